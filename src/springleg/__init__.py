@@ -1,0 +1,49 @@
+"""springleg: spring-mass (SLIP-family) models for designing the legs of running robots.
+
+Implements the study "The effect of leg design on robotic running gaits" (Kilevskaya, Clark and
+Galloway, 2007): the conservative SLIP (eqs. 1-2), the damped clock-driven SLIP (eqs. 3-4),
+and the C-leg rest-length (eq. 5) and stiffness (eq. 11) laws, with an exact, compiled hybrid
+engine.
+
+Examples
+--------
+>>> import springleg as sl
+>>> cfg = sl.load_config("examples/edubot.toml")          # doctest: +SKIP
+>>> res = sl.simulate(cfg.model, cfg.initial, strides=50)  # doctest: +SKIP
+>>> res.outcome, res.strides["apex_height"]                # doctest: +SKIP
+"""
+
+from springleg._version import __version__
+from springleg.engine import (
+    EventRecord,
+    InitialState,
+    Outcome,
+    SimulationResult,
+    SolverSettings,
+    StrideTable,
+    simulate,
+)
+from springleg.errors import ConfigError, SpringlegError
+from springleg.io.config import Config, load_config, parse_config
+from springleg.legs import LegParameters
+from springleg.models import ClockDrivenSLIP, ConservativeSLIP, GaitRules
+
+__all__ = [
+    "ClockDrivenSLIP",
+    "Config",
+    "ConfigError",
+    "ConservativeSLIP",
+    "EventRecord",
+    "GaitRules",
+    "InitialState",
+    "LegParameters",
+    "Outcome",
+    "SimulationResult",
+    "SolverSettings",
+    "SpringlegError",
+    "StrideTable",
+    "__version__",
+    "load_config",
+    "parse_config",
+    "simulate",
+]

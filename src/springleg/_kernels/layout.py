@@ -1,0 +1,140 @@
+"""Integer layouts shared by the kernels and the layers above.
+
+The kernels see a model as a float64 parameter vector ``P``, the engine settings as a float64
+vector ``S``, and write one row of ``N_REC`` floats per stride.  The names here are the only
+place where a position in those vectors is given a meaning.
+"""
+
+# ---------------------------------------------------------------- model families
+FAMILY_CONSERVATIVE = 0  # eqs. (1)-(2): passive leg, free pivot, Cartesian stance
+FAMILY_CLOCK = 1  # eqs. (3)-(4): damped leg swept at a constant rate, polar stance
+
+# ---------------------------------------------------------------- parameter vector P
+P_FAMILY = 0
+P_MASS = 1  # M, kg
+P_GRAVITY = 2  # g, m/s^2 (magnitude; acceleration is -g along y)
+P_DAMPING = 3  # b, N s/m
+P_SWEEP_RATE = 4  # phi' = C1, rad/s
+P_CENTRIPETAL = 5  # 1: exact r phi'^2 term, 0: eq. (4) as printed
+P_DAMPING_MODE = 6  # DAMP_RADIAL or DAMP_VELOCITY
+P_TD_ANGLE = 7  # phi0 (theta0), rad
+P_REST_LENGTH = 8  # l0 of a constant-length leg, m
+P_STIFFNESS = 9  # k (k0 of eq. 11), N/m
+P_RADIUS = 10  # r_l, m
+P_DECAY = 11  # C2 of eq. (11), dimensionless
+P_ROLL_SPEED = 12  # foot slide speed in stance, m/s
+P_REST_LAW = 13  # REST_CONSTANT or REST_CLEG
+P_STIFF_LAW = 14  # STIFF_CONSTANT or STIFF_COSINE
+P_LIFTOFF_RULE = 15  # LIFTOFF_REST_LENGTH or LIFTOFF_ZERO_FORCE
+P_SWEEP_LIMIT = 16  # leg angle at which stance is ended, rad
+P_AT_LIMIT = 17  # AT_LIMIT_LIFTOFF or AT_LIMIT_FAIL
+P_LOW_APEX = 18  # LOW_APEX_FAIL or LOW_APEX_STEEPER
+P_GROUND_CLEARANCE = 19  # body height counted as reaching the ground, m
+N_P = 20
+
+DAMP_RADIAL = 0
+DAMP_VELOCITY = 1
+REST_CONSTANT = 0
+REST_CLEG = 1
+STIFF_CONSTANT = 0
+STIFF_COSINE = 1
+LIFTOFF_REST_LENGTH = 0
+LIFTOFF_ZERO_FORCE = 1
+AT_LIMIT_LIFTOFF = 0
+AT_LIMIT_FAIL = 1
+LOW_APEX_FAIL = 0
+LOW_APEX_STEEPER = 1
+
+# ---------------------------------------------------------------- settings vector S
+S_RTOL = 0
+S_ATOL = 1
+S_MAX_STEP = 2
+S_FIXED_STEP = 3  # > 0: fixed step, no error control (order studies)
+S_EVENT_TOL = 4  # relative tolerance on event times
+S_MAX_STEPS = 5  # integration steps allowed in one stride
+S_MAX_STANCE_TIME = 6  # s
+S_SAMPLE_DT = 7  # flight sampling interval of dense output, s
+S_MAX_EVENT_ITER = 8
+N_S = 9
+
+# ---------------------------------------------------------------- stance state (kernel view)
+# conservative: [x - x_foot, y, vx - v_slide, vy, W_spring, W_slide]
+# clock-driven: [r, r', W_motor, W_damper, W_spring, W_slide]
+N_STANCE = 6
+
+# ---------------------------------------------------------------- sections and phases
+SECTION_APEX = 0
+SECTION_TOUCHDOWN = 1
+PHASE_FLIGHT = 0
+PHASE_STANCE = 1
+
+# ---------------------------------------------------------------- how stance ended
+END_REST_LENGTH = 0  # spring back at its rest length
+END_ZERO_FORCE = 1  # leg force fell to zero
+END_SWEEP_LIMIT = 2  # leg reached the sweep limit while loaded, and was lifted
+END_NOT_LOADED = 3  # leg was extending at touchdown: it never carried load
+
+# ---------------------------------------------------------------- outcomes (engine/outcomes.py names them)
+OUT_STRIDE_LIMIT = 0
+OUT_FELL = 1
+OUT_OVER_ROTATED = 2
+OUT_NO_LIFTOFF = 3
+OUT_BACKWARDS = 4
+OUT_NO_FLIGHT = 5
+OUT_NO_TOUCHDOWN = 6
+OUT_CHATTER = 7
+OUT_SOLVER_FAILURE = 8
+
+# ---------------------------------------------------------------- per-stride record
+R_T_START = 0  # time the stride starts (apex, or touchdown for a touchdown section)
+R_T_TD = 1
+R_X_TD = 2
+R_Y_TD = 3
+R_VX_TD = 4  # before the touchdown reset
+R_VY_TD = 5
+R_FOOT_X = 6
+R_PHI_TD = 7  # leg angle at touchdown (negative: foot ahead)
+R_T_LO = 8
+R_X_LO = 9
+R_Y_LO = 10
+R_VX_LO = 11
+R_VY_LO = 12
+R_PHI_LO = 13
+R_R_LO = 14
+R_T_APEX = 15
+R_X_APEX = 16
+R_Y_APEX = 17
+R_VX_APEX = 18
+R_E_TD_MINUS = 19  # body energy just before touchdown, J
+R_E_TD_PLUS = 20  # just after the touchdown reset
+R_E_LO = 21
+R_E_APEX = 22
+R_W_MOTOR = 23  # hip motor work in stance (continuous part), J
+R_W_DAMPER = 24  # energy dissipated by the damper, J (>= 0)
+R_W_SPRING = 25  # work of the spring force on the body, foot frame, J
+R_W_SLIDE = 26  # work of the leg force through the sliding foot, J
+R_U_LO = 27  # spring energy left in the leg at liftoff (lost), J
+R_MAX_COMPRESSION = 28  # largest l0 - r seen at step points, m
+R_END_EVENT = 29  # END_* code
+R_STEPS = 30  # accepted integration steps in the stride
+R_X_FOOT_LO = 31
+N_REC = 32
+
+# ---------------------------------------------------------------- dense samples
+D_T = 0
+D_X = 1
+D_Y = 2
+D_VX = 3
+D_VY = 4
+D_PHASE = 5
+D_FOOT_X = 6
+N_DENSE = 7
+
+# ---------------------------------------------------------------- final state
+F_T = 0
+F_X = 1
+F_Y = 2
+F_VX = 3
+F_VY = 4
+F_PHASE = 5
+N_FINAL = 6

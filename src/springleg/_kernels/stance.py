@@ -1,0 +1,179 @@
+"""Stance flows and guards of the two model families, in the frame of the foot.
+
+The foot slides at the constant speed ``v_s`` (Fig. 5), so the foot frame is inertial and the
+stance equations keep their form there; velocities are converted at touchdown and liftoff.
+
+Conservative SLIP, eq. (2), state ``[dx, y, u, v, W_spring, W_slide]`` (dx = x - x_foot,
+u = vx - v_s)::
+
+    x'' = (k/M)(l0 - r) sin(theta),   y'' = -g + (k/M)(l0 - r) cos(theta)
+
+Clock-driven SLIP, eq. (4), state ``[r, r', W_motor, W_damper, W_spring, W_slide]`` with
+phi = phi_td + C1 t held by the hip motor::
+
+    r'' = [r phi'^2] - g cos(phi) + (k/M)(l0 - r) - (b/M) r'
+
+The bracketed centripetal term is absent from eq. (4) as printed; ``P[P_CENTRIPETAL]`` chooses.
+g here is the magnitude (the study folds the sign into g = -9.8).
+
+The motor supplies the tangential force that holds phi' constant,
+``F_motor = M (2 r' phi' - g sin(phi)) - F_damper,t``, with torque ``r F_motor`` and power
+``r F_motor phi'``.  The quadratures satisfy, over any part of a stance with the centripetal
+term on, ``dE_body = W_motor + W_spring - W_damper + W_slide`` exactly.
+"""
+
+from __future__ import annotations
+
+import math
+
+from springleg._kernels._jit import njit
+from springleg._kernels.laws import rest_length, stiffness
+from springleg._kernels.layout import (
+    DAMP_VELOCITY,
+    FAMILY_CLOCK,
+    LIFTOFF_ZERO_FORCE,
+    P_CENTRIPETAL,
+    P_DAMPING,
+    P_DAMPING_MODE,
+    P_FAMILY,
+    P_GRAVITY,
+    P_GROUND_CLEARANCE,
+    P_LIFTOFF_RULE,
+    P_MASS,
+    P_ROLL_SPEED,
+    P_SWEEP_LIMIT,
+    P_SWEEP_RATE,
+)
+
+N_GUARDS = 3
+G_LIFTOFF = 0  # spring back at rest length (or leg force zero): stance ends normally
+G_GROUND = 1  # body reaches the ground
+G_SWEEP = 2  # leg angle reaches the sweep limit
+
+
+@njit
+def conservative_rhs(P, y, out):
+    """Eq. (2) in the foot frame, with the spring and slide work as quadratures."""
+    m = P[P_MASS]
+    g = P[P_GRAVITY]
+    dx = y[0]
+    yy = y[1]
+    u = y[2]
+    v = y[3]
+    r = math.sqrt(dx * dx + yy * yy)
+    theta = math.atan2(dx, yy)
+    l0, _ = rest_length(P, theta)
+    k, _ = stiffness(P, theta)
+    f = k * (l0 - r)  # eq. (6): force along the leg, pushing when positive
+    s = dx / r
+    c = yy / r
+    rd = s * u + c * v
+    out[0] = u
+    out[1] = v
+    out[2] = f / m * s  # eq. (2)
+    out[3] = -g + f / m * c  # eq. (2)
+    out[4] = f * rd
+    out[5] = P[P_ROLL_SPEED] * f * s
+
+
+@njit
+def clock_rhs(P, phi_td, t, y, out):
+    """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work."""
+    m = P[P_MASS]
+    g = P[P_GRAVITY]
+    b = P[P_DAMPING]
+    w = P[P_SWEEP_RATE]
+    phi = phi_td + w * t  # eq. (4): phi' = C1
+    s = math.sin(phi)
+    c = math.cos(phi)
+    r = y[0]
+    rd = y[1]
+    l0, _ = rest_length(P, phi)
+    k, _ = stiffness(P, phi)
+    fs = k * (l0 - r)  # eq. (6)
+    fd_r = -b * rd  # eq. (3)/(4): damper along the leg
+    if int(P[P_DAMPING_MODE]) == DAMP_VELOCITY:
+        fd_t = -b * r * w  # eq. (3) read literally: damper opposes the whole velocity
+        diss = b * (rd * rd + r * r * w * w)
+    else:
+        fd_t = 0.0
+        diss = b * rd * rd
+    rdd = -g * c + (fs + fd_r) / m  # eq. (4)
+    if P[P_CENTRIPETAL] != 0.0:
+        rdd += r * w * w
+    f_motor = m * (2.0 * rd * w - g * s) - fd_t  # holds phi'' = 0
+    f_r = fs + fd_r
+    f_t = f_motor + fd_t
+    out[0] = rd
+    out[1] = rdd
+    out[2] = f_motor * r * w
+    out[3] = diss
+    out[4] = fs * rd
+    out[5] = P[P_ROLL_SPEED] * (f_r * s + f_t * c)
+
+
+@njit
+def rhs(P, phi_td, t, y, out):
+    """Stance flow of the model family named in ``P``."""
+    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+        clock_rhs(P, phi_td, t, y, out)
+    else:
+        conservative_rhs(P, y, out)
+
+
+@njit
+def polar(P, phi_td, t, y):
+    """Leg length, its rate, leg angle and its rate: (r, r', phi, phi')."""
+    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+        w = P[P_SWEEP_RATE]
+        return y[0], y[1], phi_td + w * t, w
+    dx = y[0]
+    yy = y[1]
+    r2 = dx * dx + yy * yy
+    r = math.sqrt(r2)
+    rd = (dx * y[2] + yy * y[3]) / r
+    return r, rd, math.atan2(dx, yy), (y[2] * yy - dx * y[3]) / r2
+
+
+@njit
+def leg_force(P, r, rd, phi):
+    """Axial leg force (spring plus radial damper), pushing when positive."""
+    l0, _ = rest_length(P, phi)
+    k, _ = stiffness(P, phi)
+    f = k * (l0 - r)
+    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+        f -= P[P_DAMPING] * rd
+    return f
+
+
+@njit
+def guards(P, phi_td, t, y, f, gv, dgv):
+    """All stance guards and their time derivatives along the flow; each fires on - to +.
+
+    liftoff: r - l0(phi) (or minus the axial leg force, with the zero-force rule);
+    ground: clearance - body height; sweep: phi - sweep limit.
+    """
+    r, rd, phi, phid = polar(P, phi_td, t, y)
+    l0, dl0 = rest_length(P, phi)
+    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+        rdd = f[1]
+        height = r * math.cos(phi)
+        dheight = rd * math.cos(phi) - r * phid * math.sin(phi)
+        b = P[P_DAMPING]
+    else:
+        # r'' from the Cartesian acceleration: r'' = (a . e_r) + r phi'^2
+        rdd = (y[0] * f[2] + y[1] * f[3]) / r + r * phid * phid
+        height = y[1]
+        dheight = y[3]
+        b = 0.0
+    if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
+        k, dk = stiffness(P, phi)
+        gv[G_LIFTOFF] = -(k * (l0 - r) - b * rd)
+        dgv[G_LIFTOFF] = -(dk * phid * (l0 - r) + k * (dl0 * phid - rd) - b * rdd)
+    else:
+        gv[G_LIFTOFF] = r - l0
+        dgv[G_LIFTOFF] = rd - dl0 * phid
+    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - height
+    dgv[G_GROUND] = -dheight
+    gv[G_SWEEP] = phi - P[P_SWEEP_LIMIT]
+    dgv[G_SWEEP] = phid

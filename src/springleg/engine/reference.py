@@ -1,0 +1,146 @@
+"""Reference simulator: the hybrid-model protocol integrated with scipy's ``solve_ivp``.
+
+Independent of the compiled path in everything but the model's equations as written in
+``springleg.models`` (plain numpy): the integrator, the event location (scipy's), the flight
+(integrated, not closed form) and the stride logic are separate code.  It is slow; it exists
+to test the compiled engine against.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from springleg.engine.initial import InitialState
+from springleg.engine.outcomes import Outcome
+from springleg.models.base import flight_flow
+
+
+@dataclass(frozen=True)
+class ReferenceResult:
+    outcome: Outcome
+    strides: tuple[dict, ...]
+
+
+def _event(fn, direction: float):
+    def ev(t, z):
+        return fn(t, z)
+
+    ev.terminal = True
+    ev.direction = direction
+    return ev
+
+
+def _flight(model, t0, z0, event_fn, direction, opts):
+    ev = _event(event_fn, direction)
+    sol = solve_ivp(
+        lambda t, z: flight_flow(model.gravity, z), (t0, t0 + 100.0), z0, events=ev, **opts
+    )
+    if sol.t_events[0].size == 0:
+        return None, None
+    return float(sol.t_events[0][0]), np.asarray(sol.y_events[0][0], dtype=float)
+
+
+def _steeper_angle(model, height: float) -> float:
+    lo, hi = 0.0, model.leg.touchdown_angle
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if model._rest_length(-mid) * math.cos(mid) > height:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+def simulate_reference(
+    model,
+    initial: InitialState,
+    strides: int,
+    *,
+    method: str = "DOP853",
+    rtol: float = 1e-12,
+    atol: float = 1e-12,
+    max_stance_time: float = 10.0,
+) -> ReferenceResult:
+    """Simulate with ``solve_ivp``; returns the outcome and a dict per completed stride."""
+    opts = {"method": method, "rtol": rtol, "atol": atol}
+    y_td = model.touchdown_height
+    t, x = initial.t, initial.x
+    if initial.section == "apex":
+        state = np.array([x, initial.height, initial.speed, 0.0])
+        at_apex = True
+    else:
+        state = np.array([x, y_td, initial.speed, initial.vertical_speed])
+        at_apex = False
+    records: list[dict] = []
+    for _ in range(strides):
+        rec: dict = {"start_time": t}
+        angle = model.leg.touchdown_angle
+        if at_apex:
+            if state[1] <= y_td:
+                if model.rules.low_apex == "fail":
+                    return ReferenceResult(Outcome.NO_TOUCHDOWN, tuple(records))
+                angle = _steeper_angle(model, state[1])
+                t_td, z_td = t, state.copy()
+            else:
+                t_td, z_td = _flight(model, t, state, lambda t_, z: z[1] - y_td, -1.0, opts)
+        else:
+            t_td, z_td = t, state.copy()
+        rec.update(touchdown_time=t_td, touchdown_vy=z_td[3], touchdown_angle=angle)
+        rec["energy_before_touchdown"] = model.energy(*z_td)
+        zs, ctx = model.touchdown(t_td, z_td, angle)
+        rec["energy_after_touchdown"] = model.energy(*model.liftoff(t_td, zs, ctx))
+        guards = model.stance_guards(ctx)
+        events = [_event(gd.function, 1.0) for gd in guards]
+        sol = solve_ivp(
+            lambda tt, z: model.stance_flow(tt, z, ctx),
+            (t_td, t_td + max_stance_time),
+            zs,
+            events=events,
+            **opts,
+        )
+        fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events) if te.size]
+        if not fired:
+            return ReferenceResult(Outcome.NO_LIFTOFF, tuple(records))
+        t_lo, which = min(fired)
+        z_lo = np.asarray(sol.y_events[which][0], dtype=float)
+        name = guards[which].name
+        if name == "ground":
+            return ReferenceResult(Outcome.FELL, tuple(records))
+        if name == "sweep" and model.rules.at_sweep_limit == "fail":
+            return ReferenceResult(Outcome.OVER_ROTATED, tuple(records))
+        lo = model.liftoff(t_lo, z_lo, ctx)
+        r, _, phi = model.polar(t_lo, z_lo, ctx)
+        rec.update(
+            liftoff_time=t_lo,
+            liftoff_x=lo[0],
+            liftoff_y=lo[1],
+            liftoff_vx=lo[2],
+            liftoff_vy=lo[3],
+            liftoff_angle=phi,
+            liftoff_energy=model.energy(*lo),
+            spring_energy_lost=model.spring_energy(r, phi),
+            liftoff_event={"liftoff": model.rules.liftoff, "sweep": "sweep-limit"}[name],
+        )
+        rec.update({f"{k}_work" if k != "damper" else "damper_loss": v
+                    for k, v in model.stance_work(z_lo).items()})
+        if not lo[3] > 0.0:
+            return ReferenceResult(Outcome.NO_FLIGHT, tuple(records))
+        if lo[2] < 0.0:
+            return ReferenceResult(Outcome.BACKWARDS, tuple(records))
+        t_ap, z_ap = _flight(model, t_lo, lo, lambda t_, z: z[3], -1.0, opts)
+        rec.update(
+            apex_time=t_ap,
+            apex_x=z_ap[0],
+            apex_height=z_ap[1],
+            apex_speed=z_ap[2],
+            energy=model.energy(z_ap[0], z_ap[1], z_ap[2], 0.0),
+            stance_time=t_lo - t_td,
+            flight_time=(t_td - t) + (t_ap - t_lo),
+        )
+        records.append(rec)
+        t, state, at_apex = t_ap, np.array([z_ap[0], z_ap[1], z_ap[2], 0.0]), True
+    return ReferenceResult(Outcome.STRIDE_LIMIT, tuple(records))

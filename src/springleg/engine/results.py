@@ -1,0 +1,208 @@
+"""Immutable results of a run, read by name."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import Any
+
+import numpy as np
+
+from springleg._kernels import layout as L
+from springleg.engine.outcomes import END_EVENTS, Outcome
+
+# column name -> record index; the names are the public vocabulary of a stride
+_COLUMNS = {
+    "start_time": L.R_T_START,
+    "touchdown_time": L.R_T_TD,
+    "touchdown_x": L.R_X_TD,
+    "touchdown_y": L.R_Y_TD,
+    "touchdown_vx": L.R_VX_TD,
+    "touchdown_vy": L.R_VY_TD,
+    "foot_x": L.R_FOOT_X,
+    "liftoff_time": L.R_T_LO,
+    "liftoff_x": L.R_X_LO,
+    "liftoff_y": L.R_Y_LO,
+    "liftoff_vx": L.R_VX_LO,
+    "liftoff_vy": L.R_VY_LO,
+    "liftoff_angle": L.R_PHI_LO,
+    "liftoff_length": L.R_R_LO,
+    "liftoff_foot_x": L.R_X_FOOT_LO,
+    "apex_time": L.R_T_APEX,
+    "apex_x": L.R_X_APEX,
+    "apex_height": L.R_Y_APEX,
+    "apex_speed": L.R_VX_APEX,
+    "energy_before_touchdown": L.R_E_TD_MINUS,
+    "energy_after_touchdown": L.R_E_TD_PLUS,
+    "liftoff_energy": L.R_E_LO,
+    "energy": L.R_E_APEX,
+    "motor_work": L.R_W_MOTOR,
+    "damper_loss": L.R_W_DAMPER,
+    "spring_work": L.R_W_SPRING,
+    "slide_work": L.R_W_SLIDE,
+    "spring_energy_lost": L.R_U_LO,
+    "max_compression": L.R_MAX_COMPRESSION,
+    "steps": L.R_STEPS,
+}
+
+UNITS = {
+    "stride": "",
+    "start_time": "s",
+    "touchdown_time": "s",
+    "liftoff_time": "s",
+    "apex_time": "s",
+    "stance_time": "s",
+    "flight_time": "s",
+    "touchdown_angle": "rad",
+    "liftoff_angle": "rad",
+    "apex_height": "m",
+    "apex_speed": "m/s",
+    "energy": "J",
+}
+
+
+@dataclass(frozen=True)
+class StrideTable:
+    """Per-stride records as read-only columns (one entry per completed stride).
+
+    Columns: those in ``names`` — touchdown, liftoff and apex times and states, ``stance_time``,
+    ``flight_time``, ``touchdown_angle`` (rad, positive), energies (J) and works (J:
+    ``motor_work``, ``touchdown_work``, ``damper_loss``, ``spring_work``, ``slide_work``,
+    ``spring_energy_lost``), ``max_compression`` (m), ``liftoff_event`` (how stance ended).
+    """
+
+    columns: MappingProxyType
+
+    @classmethod
+    def from_records(cls, rec: np.ndarray) -> StrideTable:
+        cols: dict[str, np.ndarray] = {}
+        for name, idx in _COLUMNS.items():
+            cols[name] = rec[:, idx].copy()
+        cols["touchdown_angle"] = -rec[:, L.R_PHI_TD]
+        cols["stance_time"] = rec[:, L.R_T_LO] - rec[:, L.R_T_TD]
+        cols["flight_time"] = (rec[:, L.R_T_TD] - rec[:, L.R_T_START]) + (
+            rec[:, L.R_T_APEX] - rec[:, L.R_T_LO]
+        )
+        cols["touchdown_work"] = rec[:, L.R_E_TD_PLUS] - rec[:, L.R_E_TD_MINUS]
+        cols["liftoff_event"] = np.array(
+            [END_EVENTS.get(int(c), "none") for c in rec[:, L.R_END_EVENT]], dtype=object
+        )
+        for a in cols.values():
+            a.setflags(write=False)
+        return cls(MappingProxyType(cols))
+
+    def __getitem__(self, name: str) -> np.ndarray:
+        try:
+            return self.columns[name]
+        except KeyError:
+            raise KeyError(
+                f"no stride column {name!r}; columns are: {', '.join(sorted(self.columns))}"
+            ) from None
+
+    def __len__(self) -> int:
+        return len(self.columns["apex_time"])
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        return tuple(self.columns)
+
+    def row(self, i: int) -> dict[str, Any]:
+        """Stride ``i`` as a dict of plain Python values."""
+        out: dict[str, Any] = {}
+        for name, col in self.columns.items():
+            val = col[i]
+            out[name] = val if isinstance(val, str) else float(val)
+        out["steps"] = int(out["steps"])
+        return out
+
+
+@dataclass(frozen=True)
+class EventRecord:
+    """All occurrences of one named event: times and body states (ground frame)."""
+
+    name: str
+    time: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+
+
+@dataclass(frozen=True)
+class Samples:
+    """Dense samples for plots: time, position, velocity, phase (0 flight, 1 stance)."""
+
+    t: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    vx: np.ndarray
+    vy: np.ndarray
+    phase: np.ndarray
+    foot_x: np.ndarray
+
+
+@dataclass(frozen=True)
+class FinalState:
+    """Where the run ended: time, body state, and phase name."""
+
+    t: float
+    x: float
+    y: float
+    vx: float
+    vy: float
+    phase: str
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """Outcome, stride records, final state and (optionally) dense samples of one run."""
+
+    outcome: Outcome
+    strides: StrideTable
+    final: FinalState
+    model: Any
+    initial: Any
+    settings: Any
+    samples: Samples | None = None
+
+    @property
+    def n_strides(self) -> int:
+        return len(self.strides)
+
+    def event(self, name: str) -> EventRecord:
+        """Occurrences of ``"touchdown"``, ``"liftoff"`` or ``"apex"`` in completed strides."""
+        s = self.strides
+        if name == "touchdown":
+            return EventRecord(
+                name, s["touchdown_time"], s["touchdown_x"], s["touchdown_y"],
+                s["touchdown_vx"], s["touchdown_vy"],
+            )
+        if name == "liftoff":
+            return EventRecord(
+                name, s["liftoff_time"], s["liftoff_x"], s["liftoff_y"],
+                s["liftoff_vx"], s["liftoff_vy"],
+            )
+        if name == "apex":
+            zero = np.zeros(len(s))
+            return EventRecord(
+                name, s["apex_time"], s["apex_x"], s["apex_height"], s["apex_speed"], zero
+            )
+        raise KeyError(f"no event {name!r}; events are 'touchdown', 'liftoff', 'apex'")
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: outcome, message, strides (one dict each), final state."""
+        strides = []
+        for i in range(self.n_strides):
+            row = self.strides.row(i)
+            row["stride"] = i + 1
+            strides.append(row)
+        return {
+            "outcome": self.outcome.label,
+            "message": self.outcome.message,
+            "strides_completed": self.n_strides,
+            "strides": strides,
+            "final": {
+                "t": self.final.t, "x": self.final.x, "y": self.final.y,
+                "vx": self.final.vx, "vy": self.final.vy, "phase": self.final.phase,
+            },
+        }

@@ -1,0 +1,197 @@
+"""TOML configuration: schema, validation with one-line messages, and the objects it builds.
+
+Schema (SI units; angles in degrees only where the key ends in ``_deg``)::
+
+    [model]    type ("conservative" | "clock-driven"), mass, gravity (magnitude, default 9.81)
+               clock-driven only: damping, sweep_rate, centripetal, damping_mode
+    [leg]      touchdown_angle_deg, stiffness, rest_length, radius, rest_length_law,
+               stiffness_law, stiffness_decay, roll_speed
+    [initial]  section ("apex" | "touchdown"), height (apex), vertical_speed (touchdown),
+               speed, x
+    [rules]    liftoff, sweep_limit_deg, at_sweep_limit, low_apex, ground_clearance
+    [solver]   rtol, atol, max_step, fixed_step, event_tol, max_steps_per_stride,
+               max_stance_time, sample_dt
+    [run]      strides
+
+Every key is optional except ``model.type``, ``model.mass``, ``leg.touchdown_angle_deg``,
+``leg.stiffness``, ``initial.speed`` (and ``sweep_rate`` for the clock-driven model), and keys
+that a law needs.  An unknown key is an error (with the nearest known key suggested).
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from springleg.engine.initial import InitialState
+from springleg.engine.settings import SolverSettings
+from springleg.errors import ConfigError, SpringlegError
+from springleg.legs import LegParameters
+from springleg.models import ClockDrivenSLIP, ConservativeSLIP, GaitRules
+
+NUMBER, STRING, BOOL, INT = "a number", "a string", "true or false", "a whole number"
+
+SCHEMA: dict[str, dict[str, str]] = {
+    "model": {
+        "type": STRING, "mass": NUMBER, "gravity": NUMBER, "damping": NUMBER,
+        "sweep_rate": NUMBER, "centripetal": BOOL, "damping_mode": STRING,
+    },
+    "leg": {
+        "touchdown_angle_deg": NUMBER, "stiffness": NUMBER, "rest_length": NUMBER,
+        "radius": NUMBER, "rest_length_law": STRING, "stiffness_law": STRING,
+        "stiffness_decay": NUMBER, "roll_speed": NUMBER,
+    },
+    "initial": {
+        "section": STRING, "height": NUMBER, "speed": NUMBER, "vertical_speed": NUMBER,
+        "x": NUMBER,
+    },
+    "rules": {
+        "liftoff": STRING, "sweep_limit_deg": NUMBER, "at_sweep_limit": STRING,
+        "low_apex": STRING, "ground_clearance": NUMBER,
+    },
+    "solver": {
+        "rtol": NUMBER, "atol": NUMBER, "max_step": NUMBER, "fixed_step": NUMBER,
+        "event_tol": NUMBER, "max_steps_per_stride": INT, "max_stance_time": NUMBER,
+        "sample_dt": NUMBER,
+    },
+    "run": {"strides": INT},
+}
+CLOCK_ONLY = ("damping", "sweep_rate", "centripetal", "damping_mode")
+MODEL_TYPES = ("conservative", "clock-driven")
+
+
+@dataclass(frozen=True)
+class Config:
+    """Everything a config file says: the model, the initial state, settings, stride count."""
+
+    model: ConservativeSLIP | ClockDrivenSLIP
+    initial: InitialState
+    settings: SolverSettings
+    strides: int = 50
+    source: str = "<config>"
+
+
+def _suggest(word: str, options) -> str:
+    near = difflib.get_close_matches(word, list(options), n=1)
+    return f" (did you mean '{near[0]}'?)" if near else ""
+
+
+def _check_type(where: str, value: Any, kind: str) -> Any:
+    ok = {
+        NUMBER: isinstance(value, (int, float)) and not isinstance(value, bool),
+        INT: isinstance(value, int) and not isinstance(value, bool),
+        STRING: isinstance(value, str),
+        BOOL: isinstance(value, bool),
+    }[kind]
+    if not ok:
+        raise ConfigError(f"{where} must be {kind}, got {value!r}")
+    if kind == NUMBER and not math.isfinite(float(value)):
+        raise ConfigError(f"{where} must be a finite number, got {value!r}")
+    return float(value) if kind == NUMBER else value
+
+
+def _tables(doc: dict) -> dict[str, dict[str, Any]]:
+    out: dict[str, dict[str, Any]] = {name: {} for name in SCHEMA}
+    for name, table in doc.items():
+        if name not in SCHEMA:
+            raise ConfigError(f"unknown table [{name}]{_suggest(name, SCHEMA)}; tables are "
+                              + ", ".join(f"[{t}]" for t in SCHEMA))
+        if not isinstance(table, dict):
+            raise ConfigError(f"[{name}] must be a table of keys, got {table!r}")
+        for key, value in table.items():
+            if key not in SCHEMA[name]:
+                raise ConfigError(f"unknown key '{key}' in [{name}]{_suggest(key, SCHEMA[name])}")
+            out[name][key] = _check_type(f"[{name}] {key}", value, SCHEMA[name][key])
+    return out
+
+
+def _require(t: dict, table: str, key: str, hint: str) -> Any:
+    if key not in t[table]:
+        raise ConfigError(f"missing key '{key}' in [{table}]: {hint}")
+    return t[table][key]
+
+
+def _build(t: dict) -> Config:
+    m = t["model"]
+    mtype = _require(t, "model", "type", 'set type = "clock-driven" or "conservative"')
+    if mtype not in MODEL_TYPES:
+        raise ConfigError(f"[model] type must be 'conservative' or 'clock-driven', got {mtype!r}")
+    mass = _require(t, "model", "mass", "set mass = the body mass in kg")
+    angle_deg = _require(t, "leg", "touchdown_angle_deg", "set the touchdown angle in degrees")
+    if not 0.0 <= angle_deg < 90.0:
+        raise ConfigError(
+            f"[leg] touchdown_angle_deg must lie in [0, 90) degrees, got {angle_deg!r}"
+        )
+    _require(t, "leg", "stiffness", "set stiffness = the leg stiffness in N/m")
+    _require(t, "initial", "speed", "set speed = the initial horizontal velocity in m/s")
+
+    section = "leg"
+    try:
+        legkw = {k: val for k, val in t["leg"].items() if k != "touchdown_angle_deg"}
+        leg = LegParameters(touchdown_angle=math.radians(angle_deg), **legkw)
+        section = "rules"
+        r = dict(t["rules"])
+        if "sweep_limit_deg" in r:
+            s = r.pop("sweep_limit_deg")
+            if not 0.0 <= s <= 90.0:
+                raise SpringlegError(f"sweep_limit_deg must lie in [0, 90] degrees, got {s!r}")
+            r["sweep_limit"] = math.radians(s)
+        rules = GaitRules(**r)
+        section = "model"
+        common = {"mass": mass, "leg": leg, "rules": rules}
+        if "gravity" in m:
+            common["gravity"] = m["gravity"]
+        if mtype == "conservative":
+            extra = [k for k in CLOCK_ONLY if k in m]
+            if extra:
+                raise SpringlegError(
+                    f"{extra[0]} applies to the clock-driven model only: remove it, or set "
+                    'type = "clock-driven"'
+                )
+            model = ConservativeSLIP(**common)
+        else:
+            _require(t, "model", "sweep_rate", "set sweep_rate = leg angular velocity in rad/s")
+            kw = {k: m[k] for k in CLOCK_ONLY if k in m}
+            model = ClockDrivenSLIP(**common, **kw)
+        section = "initial"
+        initial = InitialState(**t["initial"])
+        initial.check_against(model)
+        section = "solver"
+        settings = SolverSettings(**t["solver"])
+    except SpringlegError as exc:
+        raise ConfigError(f"[{section}] {exc}") from None
+    strides = t["run"].get("strides", 50)
+    if strides < 1:
+        raise ConfigError(f"[run] strides must be >= 1, got {strides!r}")
+    return Config(model=model, initial=initial, settings=settings, strides=strides)
+
+
+def parse_config(text: str, source: str = "<config>") -> Config:
+    """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line)."""
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+    try:
+        cfg = _build(_tables(doc))
+    except ConfigError as exc:
+        raise ConfigError(f"{source}: {exc}") from None
+    return Config(cfg.model, cfg.initial, cfg.settings, cfg.strides, source)
+
+
+def load_config(path: str | Path) -> Config:
+    """Read and validate a TOML config file; raises :class:`ConfigError` (one line)."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ConfigError(f"{p}: no such file: check the path") from None
+    except IsADirectoryError:
+        raise ConfigError(f"{p}: is a folder, not a config file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"{p}: cannot read it ({exc.__class__.__name__}): check the file") from None
+    return parse_config(text, str(p))

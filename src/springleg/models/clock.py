@@ -1,0 +1,164 @@
+"""Damped clock-driven SLIP: the leg swept at a constant rate by an ideal hip motor.
+
+Reference: the study's sec. 5, eqs. (3)-(4); the clock-driven SLIP of Altendorfer, Koditschek
+and Holmes for RHex.
+
+| code name | study | unit |
+|---|---|---|
+| ``mass`` | M | kg |
+| ``gravity`` | -g (magnitude here) | m/s^2 |
+| ``damping`` | b, eq. (3) | N s/m |
+| ``sweep_rate`` | phi' = C1, eq. (4) | rad/s |
+| ``leg.touchdown_angle`` | phi0; phi runs from -phi0 at touchdown | rad |
+
+Stance (polar about the foot, which slides at ``leg.roll_speed``)::
+
+    phi' = C1,   r'' = [r C1^2] - g cos(phi) + (k/M)(l0 - r) - (b/M) r'        eq. (4)
+
+``centripetal=True`` (default) keeps the bracketed term, which Newton's laws give for a leg
+turning at C1; ``False`` is eq. (4) as printed.  ``damping_mode="radial"`` (default, eq. 4)
+damps r'; ``"velocity"`` follows eq. (3)'s words, a damper opposing the body's whole velocity
+relative to the foot.  Because phi is held by the motor, the tangential part of that damper only
+loads the motor: r(t) is the same in both modes, the motor work and damper loss differ.
+
+At touchdown the radial rate is kept and the tangential rate is set to l0 C1 by the motor (an
+impulsive change of energy, reported as the touchdown work).  The motor force that holds
+phi'' = 0 is F = M (2 r' C1 - g sin(phi)) - F_damper,t, its torque r F, its power r F C1.
+
+Stance state ``STANCE_LAYOUT = (r, rdot, motor_work, damper_loss, spring_work, slide_work)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from springleg import _validate as v
+from springleg._kernels import layout as L
+from springleg.legs import LegParameters
+from springleg.models.base import GaitRules, Guard, ModelBase, StanceContext
+
+DAMPING_MODES = {"radial": L.DAMP_RADIAL, "velocity": L.DAMP_VELOCITY}
+
+
+@dataclass(frozen=True, kw_only=True)
+class ClockDrivenSLIP(ModelBase):
+    """The damped clock-driven SLIP of eqs. (3)-(4).
+
+    Parameters
+    ----------
+    mass : float
+        M, kg (> 0).
+    gravity : float
+        Magnitude of gravity, m/s^2 (> 0).
+    leg : LegParameters
+    damping : float
+        b, N s/m (>= 0). The study gives no value.
+    sweep_rate : float
+        Leg angular velocity in stance, rad/s (>= 0); 4.19 rad/s in the study's gait.
+    centripetal : bool
+        Keep the r phi'^2 term (default True) or use eq. (4) as printed.
+    damping_mode : {"radial", "velocity"}
+    rules : GaitRules
+    """
+
+    FAMILY = L.FAMILY_CLOCK
+    STANCE_LAYOUT = ("r", "rdot", "motor_work", "damper_loss", "spring_work", "slide_work")
+    type_name = "clock-driven"
+
+    mass: float
+    gravity: float = 9.81
+    leg: LegParameters
+    damping: float = 0.0
+    sweep_rate: float
+    centripetal: bool = True
+    damping_mode: str = "radial"
+    rules: GaitRules = field(default_factory=GaitRules)
+
+    def __post_init__(self) -> None:
+        self._check_common()
+        v.nonnegative("damping", self.damping, "N s/m")
+        v.nonnegative("sweep_rate", self.sweep_rate, "rad/s")
+        v.flag("centripetal", self.centripetal)
+        v.choice("damping_mode", self.damping_mode, DAMPING_MODES)
+
+    def _default_sweep_limit(self) -> float:
+        return self.leg.touchdown_angle
+
+    def _pack_family(self, P: np.ndarray) -> None:
+        P[L.P_DAMPING] = self.damping
+        P[L.P_SWEEP_RATE] = self.sweep_rate
+        P[L.P_CENTRIPETAL] = 1.0 if self.centripetal else 0.0
+        P[L.P_DAMPING_MODE] = DAMPING_MODES[self.damping_mode]
+
+    # ------------------------------------------------------------------ protocol
+    def _phi(self, t: float, ctx: StanceContext) -> float:
+        return ctx.phi_touchdown + self.sweep_rate * (t - ctx.t_touchdown)
+
+    def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        """Eq. (4) and the work quadratures (motor, damper, spring, slide)."""
+        m, g, b, w = self.mass, self.gravity, self.damping, self.sweep_rate
+        r, rd = z[0], z[1]
+        phi = self._phi(t, ctx)
+        spring = self._stiffness(phi) * (self._rest_length(phi) - r)  # eq. (6)
+        # damper, eq. (3): along the leg, or against the velocity relative to the foot
+        v_rel = np.array([rd, r * w]) if self.damping_mode == "velocity" else np.array([rd, 0.0])
+        damper = -b * v_rel
+        rdd = -g * math.cos(phi) + (spring + damper[0]) / m  # eq. (4)
+        if self.centripetal:
+            rdd += r * w * w
+        motor = m * (2.0 * rd * w - g * math.sin(phi)) - damper[1]
+        radial, tangential = spring + damper[0], motor + damper[1]
+        fx = radial * math.sin(phi) + tangential * math.cos(phi)
+        return np.array(
+            [rd, rdd, motor * r * w, -float(damper @ v_rel), spring * rd, self.leg.roll_speed * fx]
+        )
+
+    def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
+        return z[0], z[1], self._phi(t, ctx)
+
+    def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
+        def liftoff(t: float, z: np.ndarray) -> float:
+            phi = self._phi(t, ctx)
+            if self.rules.liftoff == "zero-force":
+                spring = self._stiffness(phi) * (self._rest_length(phi) - z[0])
+                return -(spring - self.damping * z[1])
+            return z[0] - self._rest_length(phi)
+
+        def ground(t: float, z: np.ndarray) -> float:
+            return self.rules.ground_clearance - z[0] * math.cos(self._phi(t, ctx))
+
+        def sweep(t: float, z: np.ndarray) -> float:
+            return self._phi(t, ctx) - self.sweep_limit
+
+        return (Guard("liftoff", liftoff), Guard("ground", ground), Guard("sweep", sweep))
+
+    def touchdown(
+        self, t: float, flight: np.ndarray, angle: float
+    ) -> tuple[np.ndarray, StanceContext]:
+        x, y, vx, vy = flight
+        length = self._rest_length(-angle)
+        foot = x + length * math.sin(angle)
+        phi = -angle
+        # radial rate of the body relative to the foot is kept; the motor sets phi' = C1
+        rd = (vx - self.leg.roll_speed) * math.sin(phi) + vy * math.cos(phi)
+        z = np.array([length, rd, 0.0, 0.0, 0.0, 0.0])
+        return z, StanceContext(t_touchdown=t, foot_x=foot, phi_touchdown=phi)
+
+    def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        vs, w = self.leg.roll_speed, self.sweep_rate
+        phi = self._phi(t, ctx)
+        s, c = math.sin(phi), math.cos(phi)
+        r, rd = z[0], z[1]
+        foot = ctx.foot_x + vs * (t - ctx.t_touchdown)
+        return np.array([foot + r * s, r * c, vs + rd * s + r * w * c, rd * c - r * w * s])
+
+    def stance_work(self, z: np.ndarray) -> dict[str, float]:
+        return {
+            "motor": float(z[2]),
+            "damper": float(z[3]),
+            "spring": float(z[4]),
+            "slide": float(z[5]),
+        }

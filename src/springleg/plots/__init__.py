@@ -1,0 +1,1 @@
+"""Figures (matplotlib, Agg backend); nothing below this layer imports it."""
