@@ -2,6 +2,10 @@
 
 ``SPRINGLEG_DISABLE_JIT=1`` runs every kernel as plain Python (coverage, debugging); compiled
 code is cached on disk (``cache=True``) so that a second process does not recompile.
+
+The model family is passed down the kernels as an integer that :func:`literally` turns into a
+compile-time constant: each family gets its own compiled (and cached) specialisation, in which
+the branches of the other family are pruned, without passing functions as arguments.
 """
 
 from __future__ import annotations
@@ -16,11 +20,17 @@ if DISABLED:
         """Return ``func`` unchanged: kernels run as plain Python."""
         return func
 
+    def literally(value):
+        """Plain Python: the value itself."""
+        return value
+
 else:
     import numba
 
     if numba.config.DISABLE_JIT:
         DISABLED = True
+
+    literally = numba.literally
 
     def njit(func):
         """Compile ``func`` in nopython mode, cached on disk."""

@@ -34,39 +34,42 @@ E7 = -1.0 / 40.0
 
 
 @njit
-def dp5_step(P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
+def dp5_step(family, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     """One Dormand-Prince step of size h from (t, y) with f0 = f(t, y).
 
     Writes the 5th-order solution to ``ynew``, f at it to ``fnew`` (FSAL) and the embedded
     error estimate to ``yerr``.  ``K`` is a (6, n) work array.
     """
     n = y.shape[0]
+    k2 = K[0]
+    k3 = K[1]
+    k4 = K[2]
+    k5 = K[3]
+    k6 = K[4]
     tmp = K[5]
     for i in range(n):
         tmp[i] = y[i] + h * A21 * f0[i]
-    rhs(P, phi_td, t + C2 * h, tmp, K[0])
+    rhs(family, P, phi_td, t + C2 * h, tmp, k2)
     for i in range(n):
-        tmp[i] = y[i] + h * (A31 * f0[i] + A32 * K[0][i])
-    rhs(P, phi_td, t + C3 * h, tmp, K[1])
+        tmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
+    rhs(family, P, phi_td, t + C3 * h, tmp, k3)
     for i in range(n):
-        tmp[i] = y[i] + h * (A41 * f0[i] + A42 * K[0][i] + A43 * K[1][i])
-    rhs(P, phi_td, t + C4 * h, tmp, K[2])
+        tmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
+    rhs(family, P, phi_td, t + C4 * h, tmp, k4)
     for i in range(n):
-        tmp[i] = y[i] + h * (A51 * f0[i] + A52 * K[0][i] + A53 * K[1][i] + A54 * K[2][i])
-    rhs(P, phi_td, t + C5 * h, tmp, K[3])
+        tmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+    rhs(family, P, phi_td, t + C5 * h, tmp, k5)
     for i in range(n):
         tmp[i] = y[i] + h * (
-            A61 * f0[i] + A62 * K[0][i] + A63 * K[1][i] + A64 * K[2][i] + A65 * K[3][i]
+            A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]
         )
-    rhs(P, phi_td, t + h, tmp, K[4])
+    rhs(family, P, phi_td, t + h, tmp, k6)
     for i in range(n):
-        ynew[i] = y[i] + h * (
-            B1 * f0[i] + B3 * K[1][i] + B4 * K[2][i] + B5 * K[3][i] + B6 * K[4][i]
-        )
-    rhs(P, phi_td, t + h, ynew, fnew)
+        ynew[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i])
+    rhs(family, P, phi_td, t + h, ynew, fnew)
     for i in range(n):
         yerr[i] = h * (
-            E1 * f0[i] + E3 * K[1][i] + E4 * K[2][i] + E5 * K[3][i] + E6 * K[4][i] + E7 * fnew[i]
+            E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fnew[i]
         )
 
 

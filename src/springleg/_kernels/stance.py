@@ -35,7 +35,6 @@ from springleg._kernels.layout import (
     P_CENTRIPETAL,
     P_DAMPING,
     P_DAMPING_MODE,
-    P_FAMILY,
     P_GRAVITY,
     P_GROUND_CLEARANCE,
     P_LIFTOFF_RULE,
@@ -113,18 +112,18 @@ def clock_rhs(P, phi_td, t, y, out):
 
 
 @njit
-def rhs(P, phi_td, t, y, out):
-    """Stance flow of the model family named in ``P``."""
-    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+def rhs(family, P, phi_td, t, y, out):
+    """Stance flow of ``family`` (a compile-time constant in compiled code)."""
+    if family == FAMILY_CLOCK:
         clock_rhs(P, phi_td, t, y, out)
     else:
         conservative_rhs(P, y, out)
 
 
 @njit
-def polar(P, phi_td, t, y):
+def polar(family, P, phi_td, t, y):
     """Leg length, its rate, leg angle and its rate: (r, r', phi, phi')."""
-    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+    if family == FAMILY_CLOCK:
         w = P[P_SWEEP_RATE]
         return y[0], y[1], phi_td + w * t, w
     dx = y[0]
@@ -136,26 +135,26 @@ def polar(P, phi_td, t, y):
 
 
 @njit
-def leg_force(P, r, rd, phi):
+def leg_force(family, P, r, rd, phi):
     """Axial leg force (spring plus radial damper), pushing when positive."""
     l0, _ = rest_length(P, phi)
     k, _ = stiffness(P, phi)
     f = k * (l0 - r)
-    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+    if family == FAMILY_CLOCK:
         f -= P[P_DAMPING] * rd
     return f
 
 
 @njit
-def guards(P, phi_td, t, y, f, gv, dgv):
+def guards(family, P, phi_td, t, y, f, gv, dgv):
     """All stance guards and their time derivatives along the flow; each fires on - to +.
 
     liftoff: r - l0(phi) (or minus the axial leg force, with the zero-force rule);
     ground: clearance - body height; sweep: phi - sweep limit.
     """
-    r, rd, phi, phid = polar(P, phi_td, t, y)
+    r, rd, phi, phid = polar(family, P, phi_td, t, y)
     l0, dl0 = rest_length(P, phi)
-    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+    if family == FAMILY_CLOCK:
         rdd = f[1]
         height = r * math.cos(phi)
         dheight = rd * math.cos(phi) - r * phid * math.sin(phi)

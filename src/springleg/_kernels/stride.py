@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from springleg._kernels._jit import njit
+from springleg._kernels._jit import literally, njit
 from springleg._kernels.laws import angle_for_height, rest_length, stiffness, touchdown_height
 from springleg._kernels.layout import (
     AT_LIMIT_FAIL,
@@ -28,6 +28,7 @@ from springleg._kernels.layout import (
     F_X,
     F_Y,
     FAMILY_CLOCK,
+    FAMILY_CONSERVATIVE,
     LIFTOFF_ZERO_FORCE,
     LOW_APEX_FAIL,
     N_STANCE,
@@ -41,7 +42,6 @@ from springleg._kernels.layout import (
     OUT_SOLVER_FAILURE,
     OUT_STRIDE_LIMIT,
     P_AT_LIMIT,
-    P_FAMILY,
     P_GRAVITY,
     P_GROUND_CLEARANCE,
     P_LIFTOFF_RULE,
@@ -105,11 +105,11 @@ N_WORK = _K0 + 6
 
 
 @njit
-def to_ground(P, phi_td, t, y, foot0):
+def to_ground(family, P, phi_td, t, y, foot0):
     """Body position and velocity in the ground frame from the stance state at time t."""
     vs = P[P_ROLL_SPEED]
     foot = foot0 + vs * t
-    if int(P[P_FAMILY]) == FAMILY_CLOCK:
+    if family == FAMILY_CLOCK:
         w = P[P_SWEEP_RATE]
         phi = phi_td + w * t
         s = math.sin(phi)
@@ -152,7 +152,7 @@ def _dense_flight(dense, nd, g, t0, x0, y0, vx, vy0, t1, dt):
 
 
 @njit
-def _locate(P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
+def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
     """Root of guard ``i`` in a step from (t, y) by Illinois iteration on real sub-steps.
 
     Each trial time is reached by a Dormand-Prince step of that length from the step start, so
@@ -166,8 +166,8 @@ def _locate(P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
     ft = W[_FT]
     K = W[_K0 : _K0 + 6]
     ye = W[_YE]
-    dp5_step(P, phi_td, t, y, f, hb, K, yt, ft, ye)
-    guards(P, phi_td, t + hb, yt, ft, gt, dgt)
+    dp5_step(family, P, phi_td, t, y, f, hb, K, yt, ft, ye)
+    guards(family, P, phi_td, t + hb, yt, ft, gt, dgt)
     gb = gt[i]
     if not gb >= 0.0:
         return -1.0
@@ -180,8 +180,8 @@ def _locate(P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
         hm = hb - gb * (hb - ha) / (gb - ga)
         if not (ha < hm < hb):
             hm = 0.5 * (ha + hb)
-        dp5_step(P, phi_td, t, y, f, hm, K, yt, ft, ye)
-        guards(P, phi_td, t + hm, yt, ft, gt, dgt)
+        dp5_step(family, P, phi_td, t, y, f, hm, K, yt, ft, ye)
+        guards(family, P, phi_td, t + hm, yt, ft, gt, dgt)
         gm = gt[i]
         if gm >= 0.0:
             hb = hm
@@ -199,7 +199,7 @@ def _locate(P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
 
 
 @njit
-def integrate_stance(P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
+def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     """Integrate one stance from the state in ``W[0]`` until a guard fires.
 
     Returns (status, end_event, t, steps, h, max_compression, nd): ``status`` is
@@ -219,7 +219,7 @@ def integrate_stance(P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     gt = G[4]
     dgt = G[5]
     n = y.shape[0]
-    n_err = 2 if int(P[P_FAMILY]) == FAMILY_CLOCK else 4
+    n_err = 2 if family == FAMILY_CLOCK else 4
     rtol = S[S_RTOL]
     atol = S[S_ATOL]
     max_step = S[S_MAX_STEP]
@@ -230,8 +230,8 @@ def integrate_stance(P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     steps = 0
     attempts = 0
     maxcomp = 0.0
-    rhs(P, phi_td, t, y, f)
-    guards(P, phi_td, t, y, f, g0, d0)
+    rhs(family, P, phi_td, t, y, f)
+    guards(family, P, phi_td, t, y, f, g0, d0)
     if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
         return OUT_STRIDE_LIMIT, END_NOT_LOADED, t, steps, h, maxcomp, nd
     while True:
@@ -243,7 +243,7 @@ def integrate_stance(P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
         if t + hh >= t_max:
             hh = t_max - t
             last = True
-        dp5_step(P, phi_td, t, y, f, hh, K, yn, fn, ye)
+        dp5_step(family, P, phi_td, t, y, f, hh, K, yn, fn, ye)
         finite = True
         for j in range(n):
             if not math.isfinite(yn[j]):
@@ -259,20 +259,20 @@ def integrate_stance(P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
                     return OUT_SOLVER_FAILURE, -1, t, steps, h, maxcomp, nd
                 continue
             h = hh * (5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2)))
-        guards(P, phi_td, t + hh, yn, fn, g1, d1)
+        guards(family, P, phi_td, t + hh, yn, fn, g1, d1)
         best = math.inf
         which = -1
         for i in range(N_GUARDS):
             s = crossing_fraction(g0[i], d0[i], g1[i], d1[i], hh)
             if s > 0.0:
-                he = _locate(P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, gt, dgt)
+                he = _locate(family, P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, gt, dgt)
                 if he >= 0.0 and he < best:
                     best = he
                     which = i
         if which >= 0:
-            dp5_step(P, phi_td, t, y, f, best, K, yn, fn, ye)
+            dp5_step(family, P, phi_td, t, y, f, best, K, yn, fn, ye)
             hh = best
-        r, rd, phi, _ = polar(P, phi_td, t + hh, yn)
+        r, rd, phi, _ = polar(family, P, phi_td, t + hh, yn)
         l0, _ = rest_length(P, phi)
         maxcomp = max(maxcomp, l0 - r)
         t += hh
@@ -284,7 +284,7 @@ def integrate_stance(P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
             d0[j] = d1[j]
         steps += 1
         if dense.shape[0] > 0:
-            xg, yg, vxg, vyg, foot = to_ground(P, phi_td, t, y, foot0)
+            xg, yg, vxg, vyg, foot = to_ground(family, P, phi_td, t, y, foot0)
             nd = _dense_row(dense, nd, t_abs0 + t, xg, yg, vxg, vyg, PHASE_STANCE, foot)
         if which == G_LIFTOFF:
             end = END_ZERO_FORCE if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE else END_REST_LENGTH
@@ -310,20 +310,23 @@ def _set_final(final, t, x, yb, vx, vy, phase):
 
 
 @njit
-def run_strides(P, S, section, z0, n_strides, rec, dense, final):
+def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
     """Simulate up to ``n_strides`` strides from ``z0 = [t, x, y, vx, vy]``.
 
+    ``family`` is the model family (``FAMILY_*``), compiled as a constant: one specialisation
+    per family.
     ``section`` is SECTION_APEX (z0 is an apex, vy = 0) or SECTION_TOUCHDOWN (z0 is the state
     at touchdown height, descending).  Fills ``rec`` (one row per completed stride), ``dense``
     (samples, when it has rows) and ``final`` (the state where the run ended).
     Returns (outcome, strides_completed, dense_rows_needed).
     """
+    literally(family)
     m = P[P_MASS]
     g = P[P_GRAVITY]
     vs = P[P_ROLL_SPEED]
     phi0 = P[P_TD_ANGLE]
     w = P[P_SWEEP_RATE]
-    clock = int(P[P_FAMILY]) == FAMILY_CLOCK
+    clock = family == FAMILY_CLOCK
     W = np.empty((N_WORK, N_STANCE))
     G = np.empty((6, N_GUARDS))
     nd = 0
@@ -403,13 +406,13 @@ def run_strides(P, S, section, z0, n_strides, rec, dense, final):
         row[R_E_TD_MINUS] = e_minus
         row[R_E_TD_PLUS] = e_plus
         status, end, ts, steps, h, maxcomp, nd = integrate_stance(
-            P, S, phi_td, t_td, foot, W, G, h, dense, nd
+            family, P, S, phi_td, t_td, foot, W, G, h, dense, nd
         )
-        xl, yl, vxl, vyl, foot_lo = to_ground(P, phi_td, ts, ys, foot)
+        xl, yl, vxl, vyl, foot_lo = to_ground(family, P, phi_td, ts, ys, foot)
         if status != OUT_STRIDE_LIMIT:
             _set_final(final, t_td + ts, xl, yl, vxl, vyl, PHASE_STANCE)
             return status, n_done, nd
-        r, _, phi_lo, _ = polar(P, phi_td, ts, ys)
+        r, _, phi_lo, _ = polar(family, P, phi_td, ts, ys)
         l0, _ = rest_length(P, phi_lo)
         k, _ = stiffness(P, phi_lo)
         t_lo = t_td + ts
@@ -459,3 +462,18 @@ def run_strides(P, S, section, z0, n_strides, rec, dense, final):
         nd = _dense_row(dense, nd, t, x, yb, vx, vy, PHASE_FLIGHT, math.nan)
     _set_final(final, t, x, yb, vx, vy, PHASE_FLIGHT)
     return OUT_STRIDE_LIMIT, n_done, nd
+
+
+@njit
+def run_conservative(P, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides` compiled for the conservative family."""
+    return run_strides(FAMILY_CONSERVATIVE, P, S, section, z0, n_strides, rec, dense, final)
+
+
+@njit
+def run_clock(P, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides` compiled for the clock-driven family."""
+    return run_strides(FAMILY_CLOCK, P, S, section, z0, n_strides, rec, dense, final)
+
+
+ENTRY_POINTS = {FAMILY_CONSERVATIVE: run_conservative, FAMILY_CLOCK: run_clock}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from springleg._kernels import layout as L
-from springleg._kernels.stride import run_strides
+from springleg._kernels.stride import ENTRY_POINTS
 from springleg.engine.initial import InitialState
 from springleg.engine.outcomes import Outcome
 from springleg.engine.results import FinalState, Samples, SimulationResult, StrideTable
@@ -66,10 +66,11 @@ def simulate(
     buf = np.empty((0, L.N_DENSE))
     if dense:
         buf = np.empty((int(strides) * 400 + 16, L.N_DENSE))
-    code, n_done, nd = run_strides(P, S, initial.section_code, z0, int(strides), rec, buf, final)
+    run = ENTRY_POINTS[model.FAMILY]
+    code, n_done, nd = run(P, S, initial.section_code, z0, int(strides), rec, buf, final)
     if dense and nd > buf.shape[0]:
         buf = np.empty((nd + 1, L.N_DENSE))
-        code, n_done, nd = run_strides(
+        code, n_done, nd = run(
             P, S, initial.section_code, z0, int(strides), rec, buf, final
         )
     samples = None

@@ -1,0 +1,80 @@
+"""A clock-driven C-leg stride written the way a user would, with scipy's solve_ivp.
+
+This is the baseline the benchmark compares the compiled engine against: eq. (4) with the
+C-leg rest length (eq. 5) and the cosine stiffness (eq. 11), events for touchdown, liftoff and
+apex, RK45 with rtol = atol = 1e-9.  It knows nothing of springleg.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+
+def make_stride(M, g, b, w, k0, c2, rl, phi0, rtol=1e-9, atol=1e-9, method="RK45"):
+    y_td = 2 * rl * math.cos(phi0) * math.cos(phi0)
+
+    def flight(t, s):
+        return [s[2], s[3], 0.0, -g]
+
+    def touchdown(t, s):
+        return s[1] - y_td
+
+    touchdown.terminal, touchdown.direction = True, -1
+
+    def apex(t, s):
+        return s[3]
+
+    apex.terminal, apex.direction = True, -1
+
+    def stance(t, s):
+        r, rd = s
+        phi = -phi0 + w * t
+        l0 = 2 * rl * math.cos(phi)
+        k = k0 * math.cos(c2 * (phi + phi0))
+        return [rd, r * w * w - g * math.cos(phi) + k / M * (l0 - r) - b / M * rd]
+
+    def liftoff(t, s):
+        return s[0] - 2 * rl * math.cos(-phi0 + w * t)
+
+    liftoff.terminal, liftoff.direction = True, 1
+
+    def sweep_end(t, s):
+        return -phi0 + w * t - phi0
+
+    sweep_end.terminal, sweep_end.direction = True, 1
+
+    opts = {"rtol": rtol, "atol": atol, "method": method}
+
+    def stride(height, speed):
+        """Apex (height, speed) -> next apex (height, speed)."""
+        s1 = solve_ivp(flight, (0, 10), [0, height, speed, 0], events=touchdown, **opts)
+        x, y, vx, vy = s1.y_events[0][0]
+        phi = -phi0
+        l0 = 2 * rl * math.cos(phi)
+        rd = vx * math.sin(phi) + vy * math.cos(phi)
+        s2 = solve_ivp(stance, (0, 10), [l0, rd], events=[liftoff, sweep_end], **opts)
+        te = [ev[0] for ev in s2.t_events if ev.size]
+        t_lo = min(te)
+        i = [j for j, ev in enumerate(s2.t_events) if ev.size and ev[0] == t_lo][0]
+        r, rd = s2.y_events[i][0]
+        phi = -phi0 + w * t_lo
+        vx = rd * math.sin(phi) + r * w * math.cos(phi)
+        vy = rd * math.cos(phi) - r * w * math.sin(phi)
+        s3 = solve_ivp(flight, (0, 10), [0, r * math.cos(phi), vx, vy], events=apex, **opts)
+        return float(s3.y_events[0][0][1]), float(s3.y_events[0][0][2])
+
+    return stride
+
+
+if __name__ == "__main__":
+    import time
+
+    stride = make_stride(2.69, 9.8, 10.0, 4.19, 4200.0, 1.0, 0.0675, math.radians(20))
+    t = time.perf_counter()
+    for _ in range(20):
+        out = stride(0.15, 0.5)
+    print(out, (time.perf_counter() - t) / 20 * 1e3, "ms per stride")
+    _ = np
