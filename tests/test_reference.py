@@ -64,7 +64,7 @@ def test_human_conservative_against_scipy(human):
     [
         sl.GaitRules(liftoff="zero-force"),
         sl.GaitRules(sweep_limit=math.radians(10)),
-        sl.GaitRules(low_apex="steeper"),
+        sl.GaitRules(low_apex="touchdown-at-apex"),
     ],
 )
 def test_rules_against_scipy(rules):

@@ -67,16 +67,17 @@ def touchdown_height(P, angle):
 
 
 @njit
-def angle_for_height(P, height, max_angle):
-    """Touchdown angle in [0, max_angle] whose touchdown height is ``height`` (bisection).
+def angle_for_height(P, height, min_angle):
+    """Touchdown angle in [min_angle, pi/2) whose touchdown height is ``height`` (bisection).
 
-    Touchdown height l0(-a) cos(a) falls monotonically with a on [0, pi/2) for every law here.
-    Returns -1 when ``height`` is above the touchdown height at a = 0.
+    Touchdown height l0(-a) cos(a) falls monotonically with a on [0, pi/2) for every law here,
+    so a hip lower than the nominal touchdown height meets the ground at a larger angle.
+    Returns -1 when ``height`` is above the touchdown height at ``min_angle``.
     """
-    if height > touchdown_height(P, 0.0):
+    if height > touchdown_height(P, min_angle):
         return -1.0
-    lo = 0.0
-    hi = max_angle
+    lo = min_angle
+    hi = 0.5 * math.pi
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if touchdown_height(P, mid) > height:

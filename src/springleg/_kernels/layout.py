@@ -28,7 +28,7 @@ P_STIFF_LAW = 14  # STIFF_CONSTANT or STIFF_COSINE
 P_LIFTOFF_RULE = 15  # LIFTOFF_REST_LENGTH or LIFTOFF_ZERO_FORCE
 P_SWEEP_LIMIT = 16  # leg angle at which stance is ended, rad
 P_AT_LIMIT = 17  # AT_LIMIT_LIFTOFF or AT_LIMIT_FAIL
-P_LOW_APEX = 18  # LOW_APEX_FAIL or LOW_APEX_STEEPER
+P_LOW_APEX = 18  # LOW_APEX_FAIL or LOW_APEX_AT_APEX
 P_GROUND_CLEARANCE = 19  # body height counted as reaching the ground, m
 N_P = 20
 
@@ -43,7 +43,7 @@ LIFTOFF_ZERO_FORCE = 1
 AT_LIMIT_LIFTOFF = 0
 AT_LIMIT_FAIL = 1
 LOW_APEX_FAIL = 0
-LOW_APEX_STEEPER = 1
+LOW_APEX_AT_APEX = 1
 
 # ---------------------------------------------------------------- settings vector S
 S_RTOL = 0

@@ -437,12 +437,12 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
         row[R_MAX_COMPRESSION] = maxcomp
         row[R_END_EVENT] = end
         row[R_STEPS] = steps
-        if not vyl > 0.0:
-            _set_final(final, t_lo, xl, yl, vxl, vyl, PHASE_FLIGHT)
-            return OUT_NO_FLIGHT, n_done, nd
         if vxl < 0.0:
             _set_final(final, t_lo, xl, yl, vxl, vyl, PHASE_FLIGHT)
             return OUT_BACKWARDS, n_done, nd
+        if not vyl > 0.0:
+            _set_final(final, t_lo, xl, yl, vxl, vyl, PHASE_FLIGHT)
+            return OUT_NO_FLIGHT, n_done, nd
         # ---- closed-form flight to the apex, eq. (1)
         ta = vyl / g
         nd = _dense_flight(dense, nd, g, t_lo, xl, yl, vxl, vyl, t_lo + ta, sample_dt)

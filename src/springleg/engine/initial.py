@@ -73,7 +73,7 @@ class InitialState:
             if self.height <= y_td and model.rules.low_apex == "fail":
                 raise SpringlegError(
                     f"initial apex height {self.height!r} m is at or below the touchdown height "
-                    f"{y_td:.6g} m: raise height, or set low_apex = 'steeper'"
+                    f"{y_td:.6g} m: raise height, or set low_apex = 'touchdown-at-apex'"
                 )
 
     def vector(self, model) -> np.ndarray:

@@ -44,8 +44,8 @@ def _flight(model, t0, z0, event_fn, direction, opts):
     return float(sol.t_events[0][0]), np.asarray(sol.y_events[0][0], dtype=float)
 
 
-def _steeper_angle(model, height: float) -> float:
-    lo, hi = 0.0, model.leg.touchdown_angle
+def _low_apex_angle(model, height: float) -> float:
+    lo, hi = model.leg.touchdown_angle, 0.5 * math.pi
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if model._rest_length(-mid) * math.cos(mid) > height:
@@ -83,7 +83,7 @@ def simulate_reference(
             if state[1] <= y_td:
                 if model.rules.low_apex == "fail":
                     return ReferenceResult(Outcome.NO_TOUCHDOWN, tuple(records))
-                angle = _steeper_angle(model, state[1])
+                angle = _low_apex_angle(model, state[1])
                 t_td, z_td = t, state.copy()
             else:
                 t_td, z_td = _flight(model, t, state, lambda t_, z: z[1] - y_td, -1.0, opts)

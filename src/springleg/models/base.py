@@ -35,7 +35,7 @@ FLIGHT_LAYOUT = ("x", "y", "vx", "vy")
 
 LIFTOFF_RULES = {"rest-length": L.LIFTOFF_REST_LENGTH, "zero-force": L.LIFTOFF_ZERO_FORCE}
 AT_SWEEP_LIMIT = {"liftoff": L.AT_LIMIT_LIFTOFF, "fail": L.AT_LIMIT_FAIL}
-LOW_APEX = {"fail": L.LOW_APEX_FAIL, "steeper": L.LOW_APEX_STEEPER}
+LOW_APEX = {"fail": L.LOW_APEX_FAIL, "touchdown-at-apex": L.LOW_APEX_AT_APEX}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -56,11 +56,12 @@ class GaitRules:
         What reaching the sweep limit does: "liftoff", the leg is lifted (the other tripod
         takes over) and the energy left in its spring is lost; "fail", the run ends with the
         outcome ``over_rotated``.
-    low_apex : {"fail", "steeper"}
+    low_apex : {"fail", "touchdown-at-apex"}
         When an apex is at or below the touchdown height l0 cos(phi0), the next leg cannot
         touch down at -phi0 while descending.  "fail" ends the run (outcome
-        ``no_touchdown``); "steeper" touches down at once, at the apex, at the smaller angle at
-        which the leg just reaches the ground.
+        ``no_touchdown``); "touchdown-at-apex" lands the leg at once, at the apex, at the
+        larger angle at which a leg at rest length just reaches the ground (a leg swung by
+        the clock meets the ground earlier in its sweep when the body is lower).
     ground_clearance : float
         Body height (m) counted as reaching the ground (outcome ``fell``). Default 0.
     """
