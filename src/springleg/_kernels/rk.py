@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 
 from springleg._kernels._jit import njit
-from springleg._kernels.stance import rhs
+from springleg._kernels.stance import n_dynamic, rhs
 
 C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
 A21 = 1.0 / 5.0
@@ -38,28 +38,31 @@ def dp5_step(family, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     """One Dormand-Prince step of size h from (t, y) with f0 = f(t, y).
 
     Writes the 5th-order solution to ``ynew``, f at it to ``fnew`` (FSAL) and the embedded
-    error estimate to ``yerr``.  ``K`` is a (6, n) work array.
+    error estimate of the dynamic components to ``yerr``.  ``K`` is a (6, n) work array.
+    The components past ``n_dynamic(family)`` are quadratures (works) that no flow reads, so
+    their intermediate stage values are never formed: only their final combination.
     """
     n = y.shape[0]
+    nd = n_dynamic(family)
     k2 = K[0]
     k3 = K[1]
     k4 = K[2]
     k5 = K[3]
     k6 = K[4]
     tmp = K[5]
-    for i in range(n):
+    for i in range(nd):
         tmp[i] = y[i] + h * A21 * f0[i]
     rhs(family, P, phi_td, t + C2 * h, tmp, k2)
-    for i in range(n):
+    for i in range(nd):
         tmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
     rhs(family, P, phi_td, t + C3 * h, tmp, k3)
-    for i in range(n):
+    for i in range(nd):
         tmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
     rhs(family, P, phi_td, t + C4 * h, tmp, k4)
-    for i in range(n):
+    for i in range(nd):
         tmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
     rhs(family, P, phi_td, t + C5 * h, tmp, k5)
-    for i in range(n):
+    for i in range(nd):
         tmp[i] = y[i] + h * (
             A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]
         )
@@ -67,7 +70,7 @@ def dp5_step(family, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     for i in range(n):
         ynew[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i])
     rhs(family, P, phi_td, t + h, ynew, fnew)
-    for i in range(n):
+    for i in range(nd):
         yerr[i] = h * (
             E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fnew[i]
         )
@@ -134,3 +137,21 @@ def crossing_fraction(g0, d0, g1, d1, h):
     if g1 >= 0.0:
         return 1.0
     return -1.0
+
+
+@njit
+def hermite_root(g0, d0, g1, d1, h, s_end):
+    """First zero in (0, s_end] of the cubic Hermite interpolant of a guard (bisection).
+
+    ``crossing_fraction`` guarantees the interpolant is negative at 0 and >= 0 at ``s_end``;
+    the root is a starting guess for locating the event on the integrator's solution.
+    """
+    lo = 0.0
+    hi = s_end
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        if _hermite(mid, g0, d0, g1, d1, h) >= 0.0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)

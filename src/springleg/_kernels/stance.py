@@ -112,6 +112,12 @@ def clock_rhs(P, phi_td, t, y, out):
 
 
 @njit
+def n_dynamic(family):
+    """Number of leading state components that the flow reads (the rest are quadratures)."""
+    return 2 if family == FAMILY_CLOCK else 4
+
+
+@njit
 def rhs(family, P, phi_td, t, y, out):
     """Stance flow of ``family`` (a compile-time constant in compiled code)."""
     if family == FAMILY_CLOCK:

@@ -96,8 +96,17 @@ from springleg._kernels.layout import (
     S_SAMPLE_DT,
     SECTION_APEX,
 )
-from springleg._kernels.rk import crossing_fraction, dp5_step, error_norm
-from springleg._kernels.stance import G_GROUND, G_LIFTOFF, G_SWEEP, N_GUARDS, guards, polar, rhs
+from springleg._kernels.rk import crossing_fraction, dp5_step, error_norm, hermite_root
+from springleg._kernels.stance import (
+    G_GROUND,
+    G_LIFTOFF,
+    G_SWEEP,
+    N_GUARDS,
+    guards,
+    n_dynamic,
+    polar,
+    rhs,
+)
 
 # rows of the work array
 _Y, _F, _YN, _FN, _YE, _YT, _FT, _K0 = 0, 1, 2, 3, 4, 5, 6, 7
@@ -152,13 +161,15 @@ def _dense_flight(dense, nd, g, t0, x0, y0, vx, vy0, t1, dt):
 
 
 @njit
-def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
-    """Root of guard ``i`` in a step from (t, y) by Illinois iteration on real sub-steps.
+def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
+    """Root of guard ``i`` in a step from (t, y): safeguarded Newton on real sub-steps.
 
     Each trial time is reached by a Dormand-Prince step of that length from the step start, so
-    the located state lies on the integrator's own solution and the guard there is zero to the
-    event tolerance.  Returns the sub-step length at which the guard has crossed, or -1 if the
-    interpolant's hint was a false alarm.
+    the located state lies on the integrator's own solution; the guard's time derivative along
+    the flow gives the Newton step, and the bracket [0, hb] (guard < 0 at 0, >= 0 at hb) keeps
+    every iterate inside.  The first trial is ``h_guess``, the root of the guard's cubic
+    interpolant.  Returns the sub-step length of the event, to the event tolerance, or -1 if
+    the interpolant's hint of a crossing was a false alarm.
     """
     y = W[_Y]
     f = W[_F]
@@ -173,28 +184,26 @@ def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, gt, dgt):
         return -1.0
     ha = 0.0
     tol = S[S_EVENT_TOL] * max(abs(t_abs0 + t + hb), 1.0)
-    side = 0
+    h = h_guess if 0.0 < h_guess < hb else 0.5 * hb
     for _ in range(int(S[S_MAX_EVENT_ITER])):
-        if hb - ha <= tol or gb == 0.0:
-            break
-        hm = hb - gb * (hb - ha) / (gb - ga)
-        if not (ha < hm < hb):
-            hm = 0.5 * (ha + hb)
-        dp5_step(family, P, phi_td, t, y, f, hm, K, yt, ft, ye)
-        guards(family, P, phi_td, t + hm, yt, ft, gt, dgt)
-        gm = gt[i]
-        if gm >= 0.0:
-            hb = hm
-            gb = gm
-            if side == 1:
-                ga *= 0.5
-            side = 1
+        dp5_step(family, P, phi_td, t, y, f, h, K, yt, ft, ye)
+        guards(family, P, phi_td, t + h, yt, ft, gt, dgt)
+        g = gt[i]
+        if g >= 0.0:
+            hb = h
+            gb = g
         else:
-            ha = hm
-            ga = gm
-            if side == -1:
-                gb *= 0.5
-            side = -1
+            ha = h
+            ga = g
+        dg = dgt[i]
+        hn = h - g / dg if dg > 0.0 else -1.0
+        if not (ha < hn < hb):
+            hn = hb - gb * (hb - ha) / (gb - ga)  # regula falsi inside the bracket
+            if not (ha < hn < hb):
+                hn = 0.5 * (ha + hb)
+        if abs(hn - h) <= tol or hb - ha <= tol:
+            return hn
+        h = hn
     return hb
 
 
@@ -219,7 +228,7 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     gt = G[4]
     dgt = G[5]
     n = y.shape[0]
-    n_err = 2 if family == FAMILY_CLOCK else 4
+    n_err = n_dynamic(family)
     rtol = S[S_RTOL]
     atol = S[S_ATOL]
     max_step = S[S_MAX_STEP]
@@ -265,7 +274,8 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
         for i in range(N_GUARDS):
             s = crossing_fraction(g0[i], d0[i], g1[i], d1[i], hh)
             if s > 0.0:
-                he = _locate(family, P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, gt, dgt)
+                guess = hermite_root(g0[i], d0[i], g1[i], d1[i], hh, s) * hh
+                he = _locate(family, P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, guess, gt, dgt)
                 if he >= 0.0 and he < best:
                     best = he
                     which = i

@@ -61,56 +61,69 @@ UNITS = {
 }
 
 
+_DERIVED = ("touchdown_angle", "stance_time", "flight_time", "touchdown_work", "liftoff_event")
+
+
 @dataclass(frozen=True)
 class StrideTable:
     """Per-stride records as read-only columns (one entry per completed stride).
 
-    Columns: those in ``names`` — touchdown, liftoff and apex times and states, ``stance_time``,
+    Columns (``names``): touchdown, liftoff and apex times and states, ``stance_time``,
     ``flight_time``, ``touchdown_angle`` (rad, positive), energies (J) and works (J:
     ``motor_work``, ``touchdown_work``, ``damper_loss``, ``spring_work``, ``slide_work``,
     ``spring_energy_lost``), ``max_compression`` (m), ``liftoff_event`` (how stance ended).
+    Columns are formed when first read.
     """
 
-    columns: MappingProxyType
+    records: np.ndarray
 
     @classmethod
     def from_records(cls, rec: np.ndarray) -> StrideTable:
-        cols: dict[str, np.ndarray] = {}
-        for name, idx in _COLUMNS.items():
-            cols[name] = rec[:, idx].copy()
-        cols["touchdown_angle"] = -rec[:, L.R_PHI_TD]
-        cols["stance_time"] = rec[:, L.R_T_LO] - rec[:, L.R_T_TD]
-        cols["flight_time"] = (rec[:, L.R_T_TD] - rec[:, L.R_T_START]) + (
-            rec[:, L.R_T_APEX] - rec[:, L.R_T_LO]
-        )
-        cols["touchdown_work"] = rec[:, L.R_E_TD_PLUS] - rec[:, L.R_E_TD_MINUS]
-        cols["liftoff_event"] = np.array(
-            [END_EVENTS.get(int(c), "none") for c in rec[:, L.R_END_EVENT]], dtype=object
-        )
-        for a in cols.values():
-            a.setflags(write=False)
-        return cls(MappingProxyType(cols))
+        rec = np.array(rec, dtype=float, copy=True)
+        rec.setflags(write=False)
+        return cls(rec)
+
+    def _column(self, name: str) -> np.ndarray:
+        rec = self.records
+        if name in _COLUMNS:
+            return rec[:, _COLUMNS[name]]
+        if name == "touchdown_angle":
+            col = -rec[:, L.R_PHI_TD]
+        elif name == "stance_time":
+            col = rec[:, L.R_T_LO] - rec[:, L.R_T_TD]
+        elif name == "flight_time":
+            col = (rec[:, L.R_T_TD] - rec[:, L.R_T_START]) + (rec[:, L.R_T_APEX] - rec[:, L.R_T_LO])
+        elif name == "touchdown_work":
+            col = rec[:, L.R_E_TD_PLUS] - rec[:, L.R_E_TD_MINUS]
+        elif name == "liftoff_event":
+            col = np.array([END_EVENTS.get(int(c), "none") for c in rec[:, L.R_END_EVENT]],
+                           dtype=object)
+        else:
+            raise KeyError(
+                f"no stride column {name!r}; columns are: {', '.join(sorted(self.names))}"
+            )
+        col.setflags(write=False)
+        return col
 
     def __getitem__(self, name: str) -> np.ndarray:
-        try:
-            return self.columns[name]
-        except KeyError:
-            raise KeyError(
-                f"no stride column {name!r}; columns are: {', '.join(sorted(self.columns))}"
-            ) from None
+        return self._column(name)
 
     def __len__(self) -> int:
-        return len(self.columns["apex_time"])
+        return self.records.shape[0]
 
     @property
     def names(self) -> tuple[str, ...]:
-        return tuple(self.columns)
+        return tuple(_COLUMNS) + _DERIVED
+
+    @property
+    def columns(self) -> MappingProxyType:
+        return MappingProxyType({name: self._column(name) for name in self.names})
 
     def row(self, i: int) -> dict[str, Any]:
         """Stride ``i`` as a dict of plain Python values."""
         out: dict[str, Any] = {}
-        for name, col in self.columns.items():
-            val = col[i]
+        for name in self.names:
+            val = self._column(name)[i]
             out[name] = val if isinstance(val, str) else float(val)
         out["steps"] = int(out["steps"])
         return out

@@ -1,0 +1,120 @@
+"""Benchmarks, measured side by side in one run: ``make bench`` (or python benchmarks/run.py).
+
+1. One clock-driven C-leg stride (eq. 4 with the C-leg rest length, eq. 5, and the cosine
+   stiffness, eq. 11, C2 = 1): the compiled engine against scipy's solve_ivp (RK45,
+   rtol = atol = 1e-9) written the way a user would (benchmarks/scipy_user.py).  Strides per
+   second for each, their ratio, and each one's error against a tight reference
+   (springleg's scipy reference path, DOP853 at rtol = 1e-13).
+2. Start-up: import plus first stride in a fresh process, with a cold and with a warm numba
+   cache.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import springleg as sl
+from springleg.engine.batch import apex_map_batch
+from springleg.engine.reference import simulate_reference
+
+sys.path.insert(0, str(Path(__file__).parent))
+from scipy_user import make_stride  # noqa: E402
+
+M, G, B, W, K0, C2, RL, PHI0 = 2.69, 9.8, 10.0, 4.19, 4200.0, 1.0, 0.0675, math.radians(20)
+H0, V0 = 0.15, 0.5
+
+
+def model():
+    leg = sl.LegParameters(touchdown_angle=PHI0, stiffness=K0, radius=RL, rest_length_law="c-leg",
+                           stiffness_law="cosine", stiffness_decay=C2)
+    return sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
+
+
+def timed(fn, min_time=1.0):
+    """Best-of-3 time per call (s), each repeat running for about ``min_time``."""
+    fn()
+    n = 1
+    while True:
+        t = time.perf_counter()
+        for _ in range(n):
+            fn()
+        dt = time.perf_counter() - t
+        if dt > 0.2:
+            break
+        n *= 2
+    reps = max(1, int(n * min_time / dt))
+    best = math.inf
+    for _ in range(3):
+        t = time.perf_counter()
+        for _ in range(reps):
+            fn()
+        best = min(best, (time.perf_counter() - t) / reps)
+    return best
+
+
+def stride_benchmark():
+    m = model()
+    ini = sl.InitialState(height=H0, speed=V0)
+    ref = simulate_reference(m, ini, 1, rtol=1e-13, atol=1e-13).strides[0]
+    exact = np.array([ref["apex_height"], ref["apex_speed"]])
+
+    def err(state):
+        return float(np.max(np.abs(np.asarray(state) - exact)))
+
+    user = make_stride(M, G, B, W, K0, C2, RL, PHI0)
+    t_user = timed(lambda: user(H0, V0), min_time=2.0)
+    e_user = err(user(H0, V0))
+
+    rows = [("scipy solve_ivp RK45 1e-9 (user script)", t_user, e_user)]
+    batch = 2000
+    states = np.tile([H0, V0], (batch, 1))
+    for label, st in [
+        ("springleg, rtol = atol = 1e-9", sl.SolverSettings(rtol=1e-9, atol=1e-9)),
+        ("springleg, default (rtol 1e-10, atol 1e-12)", sl.SolverSettings()),
+    ]:
+        t_call = timed(lambda st=st: sl.simulate(m, ini, 1, settings=st))
+        s = sl.simulate(m, ini, 1, settings=st).strides
+        e = err([s["apex_height"][0], s["apex_speed"][0]])
+        t_batch = timed(lambda st=st: apex_map_batch(m, states, settings=st)) / batch
+        rows.append((label + ", simulate() per call", t_call, e))
+        rows.append((label + ", batched kernel", t_batch, e))
+    print("\n1. one clock-driven C-leg stride (c-leg rest length, cosine stiffness C2 = 1)")
+    print(f"   {'method':58s} {'strides/s':>12s} {'ratio':>8s} {'error':>10s}")
+    for label, t, e in rows:
+        print(f"   {label:58s} {1 / t:12.1f} {t_user / t:8.1f} {e:10.2e}")
+    return rows
+
+
+def startup_benchmark():
+    code = ("import time; t = time.perf_counter(); import springleg as sl; "
+            "c = sl.load_config('examples/edubot-tripod.toml'); "
+            "sl.simulate(c.model, c.initial, 1); print(time.perf_counter() - t)")
+    root = Path(__file__).resolve().parents[1]
+    out = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
+        for label in ("cold cache", "warm cache"):
+            t = time.perf_counter()
+            res = subprocess.run([sys.executable, "-c", code], cwd=root, env=env,
+                                 capture_output=True, text=True, check=True)
+            wall = time.perf_counter() - t
+            out.append((label, wall, float(res.stdout.strip())))
+    print("\n2. start-up: import springleg, load a config, simulate one stride (fresh process)")
+    for label, wall, inner in out:
+        print(f"   {label:12s} {wall:7.2f} s wall ({inner:.2f} s after interpreter start)")
+    return out
+
+
+if __name__ == "__main__":
+    print(f"springleg {sl.__version__} benchmarks, python {sys.version.split()[0]}, "
+          f"{os.cpu_count()} cores")
+    stride_benchmark()
+    startup_benchmark()

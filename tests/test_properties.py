@@ -1,0 +1,60 @@
+"""Invariants over random valid parameters (hypothesis)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import springleg as sl
+
+SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+
+
+@SETTINGS
+@given(
+    angle=st.floats(5.0, 35.0),
+    stiffness=st.floats(5e3, 6e4),
+    speed=st.floats(1.0, 8.0),
+    lift=st.floats(0.01, 0.3),
+)
+def test_conservative_energy_is_conserved(angle, stiffness, speed, lift):
+    leg = sl.LegParameters(touchdown_angle=math.radians(angle), stiffness=stiffness,
+                           rest_length=1.0)
+    model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
+    initial = sl.InitialState(height=model.touchdown_height + lift, speed=speed)
+    res = sl.simulate(model, initial, 5)
+    e0 = initial.energy(model)
+    s = res.strides
+    if res.n_strides:
+        assert np.max(np.abs(s["energy"] - e0)) < 1e-9 * e0
+        assert np.all(s["stance_time"] > 0) and np.all(s["flight_time"] > 0)
+    # energy is conserved through the stride where a run ends as well
+    f = res.final
+    assert abs(model.energy(f.x, f.y, f.vx, f.vy) - e0) < 1e-6 * e0 or f.phase == "stance"
+
+
+@SETTINGS
+@given(
+    damping=st.floats(0.0, 20.0),
+    rate=st.floats(2.0, 10.0),
+    stiffness=st.floats(2e3, 8e3),
+    rest=st.sampled_from(["constant", "c-leg"]),
+    stiff=st.sampled_from(["constant", "cosine"]),
+    decay=st.floats(0.0, 1.5),
+    roll=st.floats(0.0, 0.1),
+)
+def test_clock_driven_work_balance(damping, rate, stiffness, rest, stiff, decay, roll):
+    leg = sl.LegParameters(touchdown_angle=math.radians(20), stiffness=stiffness, radius=0.0675,
+                           rest_length_law=rest, stiffness_law=stiff, stiffness_decay=decay,
+                           roll_speed=roll)
+    model = sl.ClockDrivenSLIP(mass=2.69, gravity=9.8, damping=damping, sweep_rate=rate, leg=leg)
+    res = sl.simulate(model, sl.InitialState(height=0.15, speed=0.5), 4)
+    s = res.strides
+    gain = s["liftoff_energy"] - s["energy_after_touchdown"]
+    budget = s["motor_work"] + s["spring_work"] - s["damper_loss"] + s["slide_work"]
+    assert np.all(np.abs(budget - gain) < 1e-9 * 4.0)
+    assert np.all(s["damper_loss"] >= 0)
+    assert np.all(s["liftoff_angle"] <= model.sweep_limit + 1e-12)
