@@ -33,8 +33,14 @@ H0, V0 = 0.15, 0.5
 
 
 def model():
-    leg = sl.LegParameters(touchdown_angle=PHI0, stiffness=K0, radius=RL, rest_length_law="c-leg",
-                           stiffness_law="cosine", stiffness_decay=C2)
+    leg = sl.LegParameters(
+        touchdown_angle=PHI0,
+        stiffness=K0,
+        radius=RL,
+        rest_length_law="c-leg",
+        stiffness_law="cosine",
+        stiffness_decay=C2,
+    )
     return sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
 
 
@@ -94,17 +100,25 @@ def stride_benchmark():
 
 
 def startup_benchmark():
-    code = ("import time; t = time.perf_counter(); import springleg as sl; "
-            "c = sl.load_config('examples/edubot-tripod.toml'); "
-            "sl.simulate(c.model, c.initial, 1); print(time.perf_counter() - t)")
+    code = (
+        "import time; t = time.perf_counter(); import springleg as sl; "
+        "c = sl.load_config('examples/edubot-tripod.toml'); "
+        "sl.simulate(c.model, c.initial, 1); print(time.perf_counter() - t)"
+    )
     root = Path(__file__).resolve().parents[1]
     out = []
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
         for label in ("cold cache", "warm cache"):
             t = time.perf_counter()
-            res = subprocess.run([sys.executable, "-c", code], cwd=root, env=env,
-                                 capture_output=True, text=True, check=True)
+            res = subprocess.run(
+                [sys.executable, "-c", code],
+                cwd=root,
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
             wall = time.perf_counter() - t
             out.append((label, wall, float(res.stdout.strip())))
     print("\n2. start-up: import springleg, load a config, simulate one stride (fresh process)")
@@ -114,7 +128,9 @@ def startup_benchmark():
 
 
 if __name__ == "__main__":
-    print(f"springleg {sl.__version__} benchmarks, python {sys.version.split()[0]}, "
-          f"{os.cpu_count()} cores")
+    print(
+        f"springleg {sl.__version__} benchmarks, python {sys.version.split()[0]}, "
+        f"{os.cpu_count()} cores"
+    )
     stride_benchmark()
     startup_benchmark()

@@ -36,8 +36,16 @@ def clock_model(**kw):
         "radius": 0.0675,
     }
     for key in list(kw):
-        if key in ("touchdown_angle", "stiffness", "rest_length", "radius", "rest_length_law",
-                   "stiffness_law", "stiffness_decay", "roll_speed"):
+        if key in (
+            "touchdown_angle",
+            "stiffness",
+            "rest_length",
+            "radius",
+            "rest_length_law",
+            "stiffness_law",
+            "stiffness_decay",
+            "roll_speed",
+        ):
             leg_kw[key] = kw.pop(key)
     model_kw = {"mass": 2.69, "gravity": 9.8, "damping": 10.0, "sweep_rate": 4.19}
     model_kw.update(kw)

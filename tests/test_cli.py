@@ -8,9 +8,8 @@ import math
 import pytest
 
 import springleg as sl
-from springleg.cli import main
-
 from conftest import EXAMPLES
+from springleg.cli import main
 
 HUMAN = """
 [model]
@@ -40,8 +39,16 @@ def test_edubot_example_runs_with_json(capsys):
     doc = json.loads(out)
     assert doc["outcome"] == "no_touchdown"
     assert len(doc["strides"]) >= 1
-    for key in ("apex_height", "apex_speed", "energy", "touchdown_time", "liftoff_time",
-                "stance_time", "flight_time", "liftoff_event"):
+    for key in (
+        "apex_height",
+        "apex_speed",
+        "energy",
+        "touchdown_time",
+        "liftoff_time",
+        "stance_time",
+        "flight_time",
+        "liftoff_event",
+    ):
         assert key in doc["strides"][0]
 
 
@@ -54,13 +61,22 @@ def test_human_config_as_given(capsys, tmp_path):
     assert doc["outcome"] == "stride_limit" and len(doc["strides"]) == 20
     s = doc["strides"][-1]
     # energy at an apex is 1/2 M v^2 + M g y
-    assert s["energy"] == pytest.approx(0.5 * 80 * s["apex_speed"] ** 2 + 80 * 9.81 * s["apex_height"])
+    assert s["energy"] == pytest.approx(
+        0.5 * 80 * s["apex_speed"] ** 2 + 80 * 9.81 * s["apex_height"]
+    )
     assert s["stance_time"] == pytest.approx(s["liftoff_time"] - s["touchdown_time"])
 
 
 def test_out_writes_csv_trajectory_and_figure(capsys, tmp_path):
-    code, out, _ = _run(capsys, "simulate", str(EXAMPLES / "edubot-tripod.toml"), "--strides", "5",
-                        "--out", str(tmp_path / "o"))
+    code, out, _ = _run(
+        capsys,
+        "simulate",
+        str(EXAMPLES / "edubot-tripod.toml"),
+        "--strides",
+        "5",
+        "--out",
+        str(tmp_path / "o"),
+    )
     assert code == 0
     lines = (tmp_path / "o" / "strides.csv").read_text().splitlines()
     assert lines[0].startswith("stride,apex_height,apex_speed") and len(lines) == 6
@@ -113,11 +129,19 @@ BAD = {
     "bad model": ({'type = "clock-driven"': 'type = "hopper"'}, "type must be"),
     "negative damping": ({"damping = 5.0": "damping = -1.0"}, "damping must be >= 0"),
     "decay too large": (
-        {'stiffness_law = "constant"': 'stiffness_law = "cosine"', "stiffness_decay = 0.0":
-         "stiffness_decay = 3.0"}, "reach zero before the sweep limit"),
+        {
+            'stiffness_law = "constant"': 'stiffness_law = "cosine"',
+            "stiffness_decay = 0.0": "stiffness_decay = 3.0",
+        },
+        "reach zero before the sweep limit",
+    ),
     "c-leg conflict": (
-        {'rest_length_law = "constant"': 'rest_length_law = "c-leg"', "rest_length = 0.135":
-         "rest_length = 0.2"}, "conflicts with the c-leg law"),
+        {
+            'rest_length_law = "constant"': 'rest_length_law = "c-leg"',
+            "rest_length = 0.135": "rest_length = 0.2",
+        },
+        "conflicts with the c-leg law",
+    ),
     "not toml": ({"[model]": "[model"}, "not valid TOML"),
 }
 
@@ -169,13 +193,23 @@ def test_unreadable_bytes(capsys, tmp_path):
 @pytest.mark.parametrize(
     ("build", "match"),
     [
-        (lambda: sl.LegParameters(touchdown_angle=math.radians(95), stiffness=1.0, rest_length=1.0),
-         "touchdown_angle"),
-        (lambda: sl.LegParameters(touchdown_angle=0.3, stiffness=math.nan, rest_length=1.0),
-         "finite"),
+        (
+            lambda: sl.LegParameters(
+                touchdown_angle=math.radians(95), stiffness=1.0, rest_length=1.0
+            ),
+            "touchdown_angle",
+        ),
+        (
+            lambda: sl.LegParameters(touchdown_angle=0.3, stiffness=math.nan, rest_length=1.0),
+            "finite",
+        ),
         (lambda: sl.LegParameters(touchdown_angle=0.3, stiffness=1.0), "rest_length"),
-        (lambda: sl.ConservativeSLIP(mass=-1.0, leg=sl.LegParameters(
-            touchdown_angle=0.3, stiffness=1.0, rest_length=1.0)), "mass"),
+        (
+            lambda: sl.ConservativeSLIP(
+                mass=-1.0, leg=sl.LegParameters(touchdown_angle=0.3, stiffness=1.0, rest_length=1.0)
+            ),
+            "mass",
+        ),
         (lambda: sl.InitialState(height=-1.0, speed=1.0), "height"),
         (lambda: sl.InitialState(section="touchdown", speed=1.0, vertical_speed=0.5), "< 0"),
         (lambda: sl.SolverSettings(rtol=0.0), "rtol"),

@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 import springleg as sl
-from springleg.engine.reference import simulate_reference
-
 from conftest import clock_model
+from springleg.engine.reference import simulate_reference
 
 
 def _apex_error(model, initial, ref, settings):
     s = sl.simulate(model, initial, 1, settings=settings).strides
-    return max(abs(s["apex_height"][0] - ref["apex_height"]),
-               abs(s["apex_speed"][0] - ref["apex_speed"]))
+    return max(
+        abs(s["apex_height"][0] - ref["apex_height"]), abs(s["apex_speed"][0] - ref["apex_speed"])
+    )
 
 
 def test_fixed_step_error_falls_at_fifth_order(human):

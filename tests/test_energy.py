@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 import springleg as sl
-
 from conftest import clock_model
 
 
@@ -50,8 +49,11 @@ def test_touchdown_jump_is_the_motor_setting_the_tangential_rate():
 def test_clock_work_energy_balance_every_law(rest_law, stiff_law, mode):
     """dE = W_motor + W_spring - W_damper + W_slide over each stance, exactly."""
     model = clock_model(
-        rest_length_law=rest_law, stiffness_law=stiff_law, stiffness_decay=1.0,
-        roll_speed=0.05, damping_mode=mode,
+        rest_length_law=rest_law,
+        stiffness_law=stiff_law,
+        stiffness_decay=1.0,
+        roll_speed=0.05,
+        damping_mode=mode,
     )
     res = sl.simulate(model, sl.InitialState(height=0.15, speed=0.5), strides=8)
     s = res.strides
@@ -71,8 +73,11 @@ def test_conservative_with_constant_laws_does_no_spring_work(human):
 
 def test_conservative_energy_changes_by_the_spring_work_under_a_law():
     leg = sl.LegParameters(
-        touchdown_angle=math.radians(20), stiffness=4200.0, radius=0.0675,
-        rest_length_law="c-leg", roll_speed=0.02,
+        touchdown_angle=math.radians(20),
+        stiffness=4200.0,
+        radius=0.0675,
+        rest_length_law="c-leg",
+        roll_speed=0.02,
     )
     model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
     res = sl.simulate(model, sl.InitialState(height=0.13, speed=0.6), strides=2)

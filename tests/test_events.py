@@ -9,9 +9,8 @@ import pytest
 from scipy.optimize import brentq
 
 import springleg as sl
-from springleg._kernels.rk import crossing_fraction
-
 from conftest import clock_model
+from springleg._kernels.rk import crossing_fraction
 
 
 def test_liftoff_guard_is_zero_at_recorded_liftoffs():
@@ -49,7 +48,9 @@ def test_zero_force_rule_ends_stance_where_the_leg_force_vanishes():
     phi = s["liftoff_angle"]
     vx, vy = s["liftoff_vx"], s["liftoff_vy"]
     rdot = vx * np.sin(phi) + vy * np.cos(phi)
-    force = model.leg.stiffness * (model.leg.rest_length - s["liftoff_length"]) - model.damping * rdot
+    force = (
+        model.leg.stiffness * (model.leg.rest_length - s["liftoff_length"]) - model.damping * rdot
+    )
     assert np.max(np.abs(force)) < 1e-8 * model.mass * model.gravity
     # it lifts off earlier than the rest-length rule would, with the spring still compressed
     assert np.all(s["liftoff_length"] < model.leg.rest_length)
@@ -107,8 +108,9 @@ def test_engine_finds_a_fall_inside_one_step():
     assert y(step) > 0.0 and y(0.0) > 0.0  # the end points alone would not show the fall
     leg = sl.LegParameters(touchdown_angle=0.0, stiffness=k, rest_length=l0)
     model = sl.ConservativeSLIP(mass=m, gravity=g, leg=leg)
-    res = sl.simulate(model, sl.InitialState(height=h, speed=0.0), 1,
-                      settings=sl.SolverSettings(fixed_step=step))
+    res = sl.simulate(
+        model, sl.InitialState(height=h, speed=0.0), 1, settings=sl.SolverSettings(fixed_step=step)
+    )
     assert res.outcome is sl.Outcome.FELL
     t_hit = brentq(y, 0.0, t_bottom)
     t_td = math.sqrt(2 * (h - l0) / g)

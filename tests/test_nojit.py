@@ -10,7 +10,6 @@ import sys
 import numpy as np
 
 import springleg as sl
-
 from conftest import ROOT
 
 SCRIPT = """
@@ -25,8 +24,15 @@ print(json.dumps({"disabled": _jit.DISABLED, "apex": list(res.strides["apex_heig
 
 def test_uncompiled_kernels_match_compiled():
     env = dict(os.environ, SPRINGLEG_DISABLE_JIT="1")
-    out = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, check=True,
-                         capture_output=True, text=True, timeout=600)
+    out = subprocess.run(
+        [sys.executable, "-c", SCRIPT],
+        cwd=ROOT,
+        env=env,
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     doc = json.loads(out.stdout)
     assert doc["disabled"] is True
     cfg = sl.load_config(ROOT / "examples" / "edubot-tripod.toml")

@@ -10,8 +10,6 @@ import pytest
 
 import springleg as sl
 
-from conftest import clock_model
-
 
 def _human(**leg):
     kw = {"touchdown_angle": math.radians(22.0), "stiffness": 20000.0, "rest_length": 1.0}
@@ -25,8 +23,9 @@ def test_normal_end_is_the_stride_limit(human):
 
 
 def test_steep_slow_leg_falls():
-    res = sl.simulate(_human(touchdown_angle=math.radians(60)),
-                      sl.InitialState(height=1.0, speed=0.5), 5)
+    res = sl.simulate(
+        _human(touchdown_angle=math.radians(60)), sl.InitialState(height=1.0, speed=0.5), 5
+    )
     assert res.outcome is sl.Outcome.FELL
     assert res.final.phase == "stance" and res.final.y == pytest.approx(0.0, abs=1e-11)
 
@@ -61,14 +60,19 @@ def test_over_rotation_when_the_limit_is_a_failure(edubot_config):
 
 
 def test_stance_time_limit_is_no_liftoff(human):
-    res = sl.simulate(human, sl.InitialState(height=1.0, speed=5.0), 5,
-                      settings=sl.SolverSettings(max_stance_time=0.05))
+    res = sl.simulate(
+        human,
+        sl.InitialState(height=1.0, speed=5.0),
+        5,
+        settings=sl.SolverSettings(max_stance_time=0.05),
+    )
     assert res.outcome is sl.Outcome.NO_LIFTOFF
 
 
 def test_steep_slow_runner_goes_backwards():
-    res = sl.simulate(_human(touchdown_angle=math.radians(40)),
-                      sl.InitialState(height=1.0, speed=0.5), 5)
+    res = sl.simulate(
+        _human(touchdown_angle=math.radians(40)), sl.InitialState(height=1.0, speed=0.5), 5
+    )
     assert res.outcome is sl.Outcome.BACKWARDS and res.final.vx < 0
 
 
@@ -79,8 +83,12 @@ def test_soft_leg_lifts_off_descending_with_no_flight():
 
 
 def test_step_budget_is_chatter(human):
-    res = sl.simulate(human, sl.InitialState(height=1.0, speed=5.0), 5,
-                      settings=sl.SolverSettings(max_steps_per_stride=5))
+    res = sl.simulate(
+        human,
+        sl.InitialState(height=1.0, speed=5.0),
+        5,
+        settings=sl.SolverSettings(max_steps_per_stride=5),
+    )
     assert res.outcome is sl.Outcome.CHATTER
 
 

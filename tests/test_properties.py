@@ -21,8 +21,9 @@ SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[Healt
     lift=st.floats(0.01, 0.3),
 )
 def test_conservative_energy_is_conserved(angle, stiffness, speed, lift):
-    leg = sl.LegParameters(touchdown_angle=math.radians(angle), stiffness=stiffness,
-                           rest_length=1.0)
+    leg = sl.LegParameters(
+        touchdown_angle=math.radians(angle), stiffness=stiffness, rest_length=1.0
+    )
     model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
     initial = sl.InitialState(height=model.touchdown_height + lift, speed=speed)
     res = sl.simulate(model, initial, 5)
@@ -47,9 +48,15 @@ def test_conservative_energy_is_conserved(angle, stiffness, speed, lift):
     roll=st.floats(0.0, 0.1),
 )
 def test_clock_driven_work_balance(damping, rate, stiffness, rest, stiff, decay, roll):
-    leg = sl.LegParameters(touchdown_angle=math.radians(20), stiffness=stiffness, radius=0.0675,
-                           rest_length_law=rest, stiffness_law=stiff, stiffness_decay=decay,
-                           roll_speed=roll)
+    leg = sl.LegParameters(
+        touchdown_angle=math.radians(20),
+        stiffness=stiffness,
+        radius=0.0675,
+        rest_length_law=rest,
+        stiffness_law=stiff,
+        stiffness_decay=decay,
+        roll_speed=roll,
+    )
     model = sl.ClockDrivenSLIP(mass=2.69, gravity=9.8, damping=damping, sweep_rate=rate, leg=leg)
     res = sl.simulate(model, sl.InitialState(height=0.15, speed=0.5), 4)
     s = res.strides

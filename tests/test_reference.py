@@ -9,12 +9,20 @@ import numpy as np
 import pytest
 
 import springleg as sl
+from conftest import clock_model
 from springleg.engine.reference import simulate_reference
 
-from conftest import clock_model
-
-FIELDS = ("apex_height", "apex_speed", "touchdown_time", "liftoff_time", "energy", "motor_work",
-          "damper_loss", "spring_work", "slide_work")
+FIELDS = (
+    "apex_height",
+    "apex_speed",
+    "touchdown_time",
+    "liftoff_time",
+    "energy",
+    "motor_work",
+    "damper_loss",
+    "spring_work",
+    "slide_work",
+)
 
 LAWS = list(itertools.product(["constant", "c-leg"], ["constant", "cosine"], [0.0, 0.04]))
 
@@ -39,8 +47,11 @@ def _compare(model, initial, strides, tol=1e-9):
 @pytest.mark.parametrize("centripetal", [True, False])
 def test_clock_driven_against_scipy(rest_law, stiff_law, roll, centripetal):
     model = clock_model(
-        rest_length_law=rest_law, stiffness_law=stiff_law, stiffness_decay=1.0,
-        roll_speed=roll, centripetal=centripetal,
+        rest_length_law=rest_law,
+        stiffness_law=stiff_law,
+        stiffness_decay=1.0,
+        roll_speed=roll,
+        centripetal=centripetal,
     )
     _compare(model, sl.InitialState(height=0.15, speed=0.5), 4)
 
@@ -48,8 +59,13 @@ def test_clock_driven_against_scipy(rest_law, stiff_law, roll, centripetal):
 @pytest.mark.parametrize(("rest_law", "stiff_law", "roll"), LAWS)
 def test_conservative_against_scipy(rest_law, stiff_law, roll):
     leg = sl.LegParameters(
-        touchdown_angle=math.radians(20), stiffness=4200.0, radius=0.0675,
-        rest_length_law=rest_law, stiffness_law=stiff_law, stiffness_decay=0.5, roll_speed=roll,
+        touchdown_angle=math.radians(20),
+        stiffness=4200.0,
+        radius=0.0675,
+        rest_length_law=rest_law,
+        stiffness_law=stiff_law,
+        stiffness_decay=0.5,
+        roll_speed=roll,
     )
     model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
     _compare(model, sl.InitialState(height=0.135, speed=0.7), 2)

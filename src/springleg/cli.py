@@ -41,11 +41,19 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     s = sub.add_parser("simulate", help="run strides from a config's initial state")
     s.add_argument("config", help="TOML config file")
-    s.add_argument("--strides", type=_positive_int, default=None,
-                   help="strides to run (default: [run] strides, or 50)")
+    s.add_argument(
+        "--strides",
+        type=_positive_int,
+        default=None,
+        help="strides to run (default: [run] strides, or 50)",
+    )
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    s.add_argument("--out", type=Path, default=None,
-                   help="folder for strides.csv, trajectory.csv and figure4.png")
+    s.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="folder for strides.csv, trajectory.csv and figure4.png",
+    )
     return p
 
 
@@ -65,14 +73,25 @@ def _table(result) -> None:
     from rich.table import Table
 
     t = Table(title=f"{result.model.type_name} SLIP, {result.n_strides} strides")
-    for col in ("stride", "apex height (m)", "apex speed (m/s)", "energy (J)", "stance (s)",
-                "flight (s)", "stance ended by"):
+    for col in (
+        "stride",
+        "apex height (m)",
+        "apex speed (m/s)",
+        "energy (J)",
+        "stance (s)",
+        "flight (s)",
+        "stance ended by",
+    ):
         t.add_column(col, justify="right")
     s = result.strides
     for i in range(result.n_strides):
         t.add_row(
-            str(i + 1), f"{s['apex_height'][i]:.6f}", f"{s['apex_speed'][i]:.6f}",
-            f"{s['energy'][i]:.6f}", f"{s['stance_time'][i]:.5f}", f"{s['flight_time'][i]:.5f}",
+            str(i + 1),
+            f"{s['apex_height'][i]:.6f}",
+            f"{s['apex_speed'][i]:.6f}",
+            f"{s['energy'][i]:.6f}",
+            f"{s['stance_time'][i]:.5f}",
+            f"{s['flight_time'][i]:.5f}",
             s["liftoff_event"][i],
         )
     con = Console()
@@ -94,7 +113,9 @@ def _simulate(args) -> int:
         try:
             args.out.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
-            raise SpringlegError(f"cannot create output folder {args.out}: {exc.strerror}") from None
+            raise SpringlegError(
+                f"cannot create output folder {args.out}: {exc.strerror}"
+            ) from None
         write_strides_csv(result, args.out / "strides.csv")
         write_trajectory_csv(result, args.out / "trajectory.csv")
         figure4(result, args.out / "figure4.png", title=Path(args.config).name)

@@ -12,7 +12,12 @@ from __future__ import annotations
 
 import os
 
-DISABLED = os.environ.get("SPRINGLEG_DISABLE_JIT", "0").strip().lower() not in ("", "0", "false", "no")
+DISABLED = os.environ.get("SPRINGLEG_DISABLE_JIT", "0").strip().lower() not in (
+    "",
+    "0",
+    "false",
+    "no",
+)
 
 if DISABLED:
 

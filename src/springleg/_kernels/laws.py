@@ -5,7 +5,7 @@ guards can be differentiated along the flow and energy bookkeeping stays exact.
 
 | code name | study | unit |
 |---|---|---|
-| ``phi`` | phi (theta in sec. 4), leg angle with the vertical, negative when the foot is ahead | rad |
+| ``phi`` | phi (theta in sec. 4), leg angle from the vertical, < 0 with the foot ahead | rad |
 | ``P[P_REST_LENGTH]`` | l0 of a straight leg | m |
 | ``P[P_RADIUS]`` | r_l, C-leg radius | m |
 | ``P[P_STIFFNESS]`` | k, or k0 of eq. (11) | N/m |

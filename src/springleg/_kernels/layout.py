@@ -74,7 +74,7 @@ END_ZERO_FORCE = 1  # leg force fell to zero
 END_SWEEP_LIMIT = 2  # leg reached the sweep limit while loaded, and was lifted
 END_NOT_LOADED = 3  # leg was extending at touchdown: it never carried load
 
-# ---------------------------------------------------------------- outcomes (engine/outcomes.py names them)
+# -------------------------------------------------- outcomes (named in engine/outcomes.py)
 OUT_STRIDE_LIMIT = 0
 OUT_FELL = 1
 OUT_OVER_ROTATED = 2

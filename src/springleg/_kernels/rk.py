@@ -63,9 +63,7 @@ def dp5_step(family, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
         tmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
     rhs(family, P, phi_td, t + C5 * h, tmp, k5)
     for i in range(nd):
-        tmp[i] = y[i] + h * (
-            A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i]
-        )
+        tmp[i] = y[i] + h * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
     rhs(family, P, phi_td, t + h, tmp, k6)
     for i in range(n):
         ynew[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i])

@@ -154,8 +154,15 @@ def _dense_flight(dense, nd, g, t0, x0, y0, vx, vy0, t1, dt):
         if t0 + s >= t1:
             break
         nd = _dense_row(
-            dense, nd, t0 + s, x0 + vx * s, y0 + vy0 * s - 0.5 * g * s * s, vx, vy0 - g * s,
-            PHASE_FLIGHT, math.nan,
+            dense,
+            nd,
+            t0 + s,
+            x0 + vx * s,
+            y0 + vy0 * s - 0.5 * g * s * s,
+            vx,
+            vy0 - g * s,
+            PHASE_FLIGHT,
+            math.nan,
         )
     return nd
 
@@ -297,7 +304,9 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
             xg, yg, vxg, vyg, foot = to_ground(family, P, phi_td, t, y, foot0)
             nd = _dense_row(dense, nd, t_abs0 + t, xg, yg, vxg, vyg, PHASE_STANCE, foot)
         if which == G_LIFTOFF:
-            end = END_ZERO_FORCE if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE else END_REST_LENGTH
+            end = (
+                END_ZERO_FORCE if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE else END_REST_LENGTH
+            )
             return OUT_STRIDE_LIMIT, end, t, steps, h, maxcomp, nd
         if which == G_GROUND:
             return OUT_FELL, -1, t, steps, h, maxcomp, nd

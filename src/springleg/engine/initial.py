@@ -80,9 +80,7 @@ class InitialState:
         """``[t, x, y, vx, vy]`` for the kernels."""
         if self.section == "apex":
             return np.array([self.t, self.x, self.height, self.speed, 0.0])
-        return np.array(
-            [self.t, self.x, model.touchdown_height, self.speed, self.vertical_speed]
-        )
+        return np.array([self.t, self.x, model.touchdown_height, self.speed, self.vertical_speed])
 
     @property
     def section_code(self) -> int:
@@ -96,5 +94,3 @@ class InitialState:
 
 def apex_state(height: float, speed: float) -> InitialState:
     return InitialState(section="apex", height=height, speed=speed)
-
-

@@ -96,7 +96,7 @@ def simulate_reference(
         guards = model.stance_guards(ctx)
         events = [_event(gd.function, 1.0) for gd in guards]
         sol = solve_ivp(
-            lambda tt, z: model.stance_flow(tt, z, ctx),
+            lambda tt, z, ctx=ctx: model.stance_flow(tt, z, ctx),
             (t_td, t_td + max_stance_time),
             zs,
             events=events,
@@ -125,8 +125,12 @@ def simulate_reference(
             spring_energy_lost=model.spring_energy(r, phi),
             liftoff_event={"liftoff": model.rules.liftoff, "sweep": "sweep-limit"}[name],
         )
-        rec.update({f"{k}_work" if k != "damper" else "damper_loss": v
-                    for k, v in model.stance_work(z_lo).items()})
+        rec.update(
+            {
+                f"{k}_work" if k != "damper" else "damper_loss": v
+                for k, v in model.stance_work(z_lo).items()
+            }
+        )
         if not lo[3] > 0.0:
             return ReferenceResult(Outcome.NO_FLIGHT, tuple(records))
         if lo[2] < 0.0:

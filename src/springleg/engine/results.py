@@ -96,8 +96,9 @@ class StrideTable:
         elif name == "touchdown_work":
             col = rec[:, L.R_E_TD_PLUS] - rec[:, L.R_E_TD_MINUS]
         elif name == "liftoff_event":
-            col = np.array([END_EVENTS.get(int(c), "none") for c in rec[:, L.R_END_EVENT]],
-                           dtype=object)
+            col = np.array(
+                [END_EVENTS.get(int(c), "none") for c in rec[:, L.R_END_EVENT]], dtype=object
+            )
         else:
             raise KeyError(
                 f"no stride column {name!r}; columns are: {', '.join(sorted(self.names))}"
@@ -187,13 +188,21 @@ class SimulationResult:
         s = self.strides
         if name == "touchdown":
             return EventRecord(
-                name, s["touchdown_time"], s["touchdown_x"], s["touchdown_y"],
-                s["touchdown_vx"], s["touchdown_vy"],
+                name,
+                s["touchdown_time"],
+                s["touchdown_x"],
+                s["touchdown_y"],
+                s["touchdown_vx"],
+                s["touchdown_vy"],
             )
         if name == "liftoff":
             return EventRecord(
-                name, s["liftoff_time"], s["liftoff_x"], s["liftoff_y"],
-                s["liftoff_vx"], s["liftoff_vy"],
+                name,
+                s["liftoff_time"],
+                s["liftoff_x"],
+                s["liftoff_y"],
+                s["liftoff_vx"],
+                s["liftoff_vy"],
             )
         if name == "apex":
             zero = np.zeros(len(s))
@@ -215,7 +224,11 @@ class SimulationResult:
             "strides_completed": self.n_strides,
             "strides": strides,
             "final": {
-                "t": self.final.t, "x": self.final.x, "y": self.final.y,
-                "vx": self.final.vx, "vy": self.final.vy, "phase": self.final.phase,
+                "t": self.final.t,
+                "x": self.final.x,
+                "y": self.final.y,
+                "vx": self.final.vx,
+                "vy": self.final.vy,
+                "phase": self.final.phase,
             },
         }

@@ -70,22 +70,28 @@ def simulate(
     code, n_done, nd = run(P, S, initial.section_code, z0, int(strides), rec, buf, final)
     if dense and nd > buf.shape[0]:
         buf = np.empty((nd + 1, L.N_DENSE))
-        code, n_done, nd = run(
-            P, S, initial.section_code, z0, int(strides), rec, buf, final
-        )
+        code, n_done, nd = run(P, S, initial.section_code, z0, int(strides), rec, buf, final)
     samples = None
     if dense:
         d = buf[:nd]
         samples = Samples(
-            t=d[:, L.D_T], x=d[:, L.D_X], y=d[:, L.D_Y], vx=d[:, L.D_VX], vy=d[:, L.D_VY],
-            phase=d[:, L.D_PHASE].astype(np.int8), foot_x=d[:, L.D_FOOT_X],
+            t=d[:, L.D_T],
+            x=d[:, L.D_X],
+            y=d[:, L.D_Y],
+            vx=d[:, L.D_VX],
+            vy=d[:, L.D_VY],
+            phase=d[:, L.D_PHASE].astype(np.int8),
+            foot_x=d[:, L.D_FOOT_X],
         )
     return SimulationResult(
         outcome=Outcome.from_code(int(code)),
         strides=StrideTable.from_records(rec[:n_done]),
         final=FinalState(
-            t=float(final[L.F_T]), x=float(final[L.F_X]), y=float(final[L.F_Y]),
-            vx=float(final[L.F_VX]), vy=float(final[L.F_VY]),
+            t=float(final[L.F_T]),
+            x=float(final[L.F_X]),
+            y=float(final[L.F_Y]),
+            vx=float(final[L.F_VX]),
+            vy=float(final[L.F_VY]),
             phase=_PHASES[int(final[L.F_PHASE])],
         ),
         model=model,

@@ -37,25 +37,46 @@ NUMBER, STRING, BOOL, INT = "a number", "a string", "true or false", "a whole nu
 
 SCHEMA: dict[str, dict[str, str]] = {
     "model": {
-        "type": STRING, "mass": NUMBER, "gravity": NUMBER, "damping": NUMBER,
-        "sweep_rate": NUMBER, "centripetal": BOOL, "damping_mode": STRING,
+        "type": STRING,
+        "mass": NUMBER,
+        "gravity": NUMBER,
+        "damping": NUMBER,
+        "sweep_rate": NUMBER,
+        "centripetal": BOOL,
+        "damping_mode": STRING,
     },
     "leg": {
-        "touchdown_angle_deg": NUMBER, "stiffness": NUMBER, "rest_length": NUMBER,
-        "radius": NUMBER, "rest_length_law": STRING, "stiffness_law": STRING,
-        "stiffness_decay": NUMBER, "roll_speed": NUMBER,
+        "touchdown_angle_deg": NUMBER,
+        "stiffness": NUMBER,
+        "rest_length": NUMBER,
+        "radius": NUMBER,
+        "rest_length_law": STRING,
+        "stiffness_law": STRING,
+        "stiffness_decay": NUMBER,
+        "roll_speed": NUMBER,
     },
     "initial": {
-        "section": STRING, "height": NUMBER, "speed": NUMBER, "vertical_speed": NUMBER,
+        "section": STRING,
+        "height": NUMBER,
+        "speed": NUMBER,
+        "vertical_speed": NUMBER,
         "x": NUMBER,
     },
     "rules": {
-        "liftoff": STRING, "sweep_limit_deg": NUMBER, "at_sweep_limit": STRING,
-        "low_apex": STRING, "ground_clearance": NUMBER,
+        "liftoff": STRING,
+        "sweep_limit_deg": NUMBER,
+        "at_sweep_limit": STRING,
+        "low_apex": STRING,
+        "ground_clearance": NUMBER,
     },
     "solver": {
-        "rtol": NUMBER, "atol": NUMBER, "max_step": NUMBER, "fixed_step": NUMBER,
-        "event_tol": NUMBER, "max_steps_per_stride": INT, "max_stance_time": NUMBER,
+        "rtol": NUMBER,
+        "atol": NUMBER,
+        "max_step": NUMBER,
+        "fixed_step": NUMBER,
+        "event_tol": NUMBER,
+        "max_steps_per_stride": INT,
+        "max_stance_time": NUMBER,
         "sample_dt": NUMBER,
     },
     "run": {"strides": INT},
@@ -98,8 +119,10 @@ def _tables(doc: dict) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {name: {} for name in SCHEMA}
     for name, table in doc.items():
         if name not in SCHEMA:
-            raise ConfigError(f"unknown table [{name}]{_suggest(name, SCHEMA)}; tables are "
-                              + ", ".join(f"[{t}]" for t in SCHEMA))
+            raise ConfigError(
+                f"unknown table [{name}]{_suggest(name, SCHEMA)}; tables are "
+                + ", ".join(f"[{t}]" for t in SCHEMA)
+            )
         if not isinstance(table, dict):
             raise ConfigError(f"[{name}] must be a table of keys, got {table!r}")
         for key, value in table.items():
@@ -193,5 +216,7 @@ def load_config(path: str | Path) -> Config:
     except IsADirectoryError:
         raise ConfigError(f"{p}: is a folder, not a config file") from None
     except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{p}: cannot read it ({exc.__class__.__name__}): check the file") from None
+        raise ConfigError(
+            f"{p}: cannot read it ({exc.__class__.__name__}): check the file"
+        ) from None
     return parse_config(text, str(p))

@@ -8,11 +8,29 @@ from pathlib import Path
 from springleg.engine.results import SimulationResult
 
 STRIDE_CSV_COLUMNS = (
-    "stride", "apex_height", "apex_speed", "energy", "touchdown_time", "liftoff_time",
-    "apex_time", "stance_time", "flight_time", "liftoff_event", "touchdown_angle",
-    "liftoff_angle", "touchdown_vy", "liftoff_vx", "liftoff_vy", "max_compression",
-    "touchdown_work", "motor_work", "damper_loss", "spring_work", "slide_work",
-    "spring_energy_lost", "steps",
+    "stride",
+    "apex_height",
+    "apex_speed",
+    "energy",
+    "touchdown_time",
+    "liftoff_time",
+    "apex_time",
+    "stance_time",
+    "flight_time",
+    "liftoff_event",
+    "touchdown_angle",
+    "liftoff_angle",
+    "touchdown_vy",
+    "liftoff_vx",
+    "liftoff_vy",
+    "max_compression",
+    "touchdown_work",
+    "motor_work",
+    "damper_loss",
+    "spring_work",
+    "slide_work",
+    "spring_energy_lost",
+    "steps",
 )
 
 
@@ -44,7 +62,14 @@ def write_trajectory_csv(result: SimulationResult, path: str | Path) -> Path:
         for i in range(len(s.t)):
             foot = "" if s.phase[i] == 0 else repr(float(s.foot_x[i]))
             w.writerow(
-                (repr(float(s.t[i])), repr(float(s.x[i])), repr(float(s.y[i])),
-                 repr(float(s.vx[i])), repr(float(s.vy[i])), names[s.phase[i]], foot)
+                (
+                    repr(float(s.t[i])),
+                    repr(float(s.x[i])),
+                    repr(float(s.y[i])),
+                    repr(float(s.vx[i])),
+                    repr(float(s.vy[i])),
+                    names[s.phase[i]],
+                    foot,
+                )
             )
     return p

@@ -11,7 +11,7 @@ Reference: the study's sec. 6 (C-leg characteristics), eqs. (5) and (11).
 | ``rest_length_law`` | ``"constant"`` or ``"c-leg"`` (eq. 5, l0 = 2 r_l cos phi) | |
 | ``stiffness_law`` | ``"constant"`` or ``"cosine"`` (eq. 11, k = k0 cos(C2 (phi + phi0))) | |
 | ``stiffness_decay`` | C2 of eq. (11) | 1 |
-| ``roll_speed`` | speed at which the foot end of the spring slides forward in stance (Fig. 5) | m/s |
+| ``roll_speed`` | speed of the foot end of the spring sliding forward in stance (Fig. 5) | m/s |
 
 Under the C-leg law the rest length grows from touchdown until the leg is vertical and shrinks
 after it (the chord of a half circle is longest at phi = 0); the study's word "increasing"

@@ -83,7 +83,9 @@ class LegParameters:
                 )
         elif self.rest_length is None:
             if self.radius is None:
-                raise SpringlegError("a constant-length leg needs rest_length (or radius, for 2 r_l)")
+                raise SpringlegError(
+                    "a constant-length leg needs rest_length (or radius, for 2 r_l)"
+                )
             object.__setattr__(self, "rest_length", 2.0 * self.radius)
 
     # ------------------------------------------------------------------ evaluation

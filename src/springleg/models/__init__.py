@@ -1,6 +1,6 @@
 """Hybrid models of running: parameters, state layouts, phases, flows, guards and resets."""
 
-from springleg.models.base import FLIGHT, GaitRules, Guard, HybridModel, STANCE
+from springleg.models.base import FLIGHT, STANCE, GaitRules, Guard, HybridModel
 from springleg.models.clock import ClockDrivenSLIP
 from springleg.models.conservative import ConservativeSLIP
 

@@ -15,7 +15,7 @@ from springleg.engine.results import SimulationResult  # noqa: E402
 
 def _shade_stance(ax, result: SimulationResult) -> None:
     s = result.strides
-    for t0, t1 in zip(s["touchdown_time"], s["liftoff_time"]):
+    for t0, t1 in zip(s["touchdown_time"], s["liftoff_time"], strict=True):
         ax.axvspan(t0, t1, color="0.9", lw=0)
 
 
