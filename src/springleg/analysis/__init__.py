@@ -1,0 +1,1 @@
+"""Analyses over the hybrid-model protocol: return maps, Jacobians, fixed points, continuation."""

@@ -205,6 +205,17 @@ class ModelBase:
             )
         return self.leg.stiffness
 
+    def _rest_length_slope(self, phi: float) -> float:
+        if self.leg.rest_length_law == "c-leg":
+            return -2.0 * self.leg.radius * math.sin(phi)
+        return 0.0
+
+    def _stiffness_slope(self, phi: float) -> float:
+        if self.leg.stiffness_law == "cosine":
+            c2 = self.leg.stiffness_decay
+            return -self.leg.stiffness * c2 * math.sin(c2 * (phi + self.leg.touchdown_angle))
+        return 0.0
+
     def spring_energy(self, r: float, phi: float) -> float:
         """Energy stored in the leg spring (J) at length r and angle phi."""
         return 0.5 * self._stiffness(phi) * (self._rest_length(phi) - r) ** 2

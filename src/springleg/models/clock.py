@@ -162,3 +162,65 @@ class ClockDrivenSLIP(ModelBase):
             "spring": float(z[4]),
             "slide": float(z[5]),
         }
+
+    # ------------------------------------------------------------------ linearisation
+    # dynamic stance state w = (r, r', tau), tau the time since touchdown (phi = phi_td + C1 tau);
+    # flight state q = (y, vx, vy) (x drops out)
+    def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        return np.array([z[0], z[1], t - ctx.t_touchdown], dtype=float)
+
+    def _ctx_phi(self, w: np.ndarray, ctx: StanceContext) -> float:
+        return ctx.phi_touchdown + self.sweep_rate * w[2]
+
+    def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        z = np.array([w[0], w[1], 0.0, 0.0, 0.0, 0.0])
+        f = self.stance_flow(ctx.t_touchdown + w[2], z, ctx)
+        return np.array([f[0], f[1], 1.0])
+
+    def var_matrix(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        """A = df/dw of eq. (4) with tau' = 1, analytic."""
+        m, g, b, om = self.mass, self.gravity, self.damping, self.sweep_rate
+        phi = self._ctx_phi(w, ctx)
+        r = w[0]
+        l0, dl0 = self._rest_length(phi), self._rest_length_slope(phi)
+        k, dk = self._stiffness(phi), self._stiffness_slope(phi)
+        A = np.zeros((3, 3))
+        A[0, 1] = 1.0
+        A[1, 0] = (om * om if self.centripetal else 0.0) - k / m
+        A[1, 1] = -b / m
+        A[1, 2] = om * (g * math.sin(phi) + (dk * (l0 - r) + k * dl0) / m)
+        return A
+
+    def var_touchdown(self, q: np.ndarray, angle: float) -> np.ndarray:
+        """d w / d q at touchdown: r = l0 and tau = 0 fixed; r' = v_rel . e_r."""
+        phi = -angle
+        return np.array([[0.0, 0, 0], [0, math.sin(phi), math.cos(phi)], [0, 0, 0]])
+
+    def var_liftoff(self, w: np.ndarray, ctx: StanceContext) -> tuple[np.ndarray, np.ndarray]:
+        om, vs = self.sweep_rate, self.leg.roll_speed
+        phi = self._ctx_phi(w, ctx)
+        s, c = math.sin(phi), math.cos(phi)
+        r, rd = w[0], w[1]
+        q = np.array([r * c, vs + rd * s + r * om * c, rd * c - r * om * s])
+        D = np.array(
+            [
+                [c, 0.0, -r * om * s],
+                [om * c, s, om * (rd * c - r * om * s)],
+                [-om * s, c, om * (-rd * s - r * om * c)],
+            ]
+        )
+        return q, D
+
+    def var_guard_gradient(self, name: str, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        om = self.sweep_rate
+        phi = self._ctx_phi(w, ctx)
+        r = w[0]
+        if name == "sweep":
+            return np.array([0.0, 0.0, om])
+        if name == "ground":
+            return np.array([-math.cos(phi), 0.0, r * om * math.sin(phi)])
+        l0, dl0 = self._rest_length(phi), self._rest_length_slope(phi)
+        if self.rules.liftoff == "zero-force":
+            k, dk = self._stiffness(phi), self._stiffness_slope(phi)
+            return np.array([k, self.damping, -om * (dk * (l0 - r) + k * dl0)])
+        return np.array([1.0, 0.0, -dl0 * om])

@@ -114,3 +114,57 @@ class ConservativeSLIP(ModelBase):
 
     def stance_work(self, z: np.ndarray) -> dict[str, float]:
         return {"motor": 0.0, "damper": 0.0, "spring": float(z[4]), "slide": float(z[5])}
+
+    # ------------------------------------------------------------------ linearisation
+    # dynamic stance state w = (dx, y, u, vy); flight state q = (y, vx, vy) (x drops out)
+    def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        return np.array(z[:4], dtype=float)
+
+    def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        return self.stance_flow(0.0, np.concatenate([w, [0.0, 0.0]]), ctx)[:4]
+
+    def _geometry(self, w: np.ndarray):
+        dx, y = w[0], w[1]
+        r = math.hypot(dx, y)
+        s, c = dx / r, y / r
+        theta = math.atan2(dx, y)
+        grad_r = np.array([s, c, 0.0, 0.0])
+        grad_theta = np.array([c / r, -s / r, 0.0, 0.0])
+        return r, s, c, theta, grad_r, grad_theta
+
+    def var_matrix(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        """A = df/dw of eq. (2), analytic."""
+        r, s, c, theta, grad_r, grad_theta = self._geometry(w)
+        l0, dl0 = self._rest_length(theta), self._rest_length_slope(theta)
+        k, dk = self._stiffness(theta), self._stiffness_slope(theta)
+        force = k * (l0 - r)
+        grad_f = -k * grad_r + (dk * (l0 - r) + k * dl0) * grad_theta
+        # d(sin theta), d(cos theta) with respect to (dx, y)
+        grad_s = np.array([c * c / r, -s * c / r, 0.0, 0.0])
+        grad_c = np.array([-s * c / r, s * s / r, 0.0, 0.0])
+        A = np.zeros((4, 4))
+        A[0, 2] = 1.0
+        A[1, 3] = 1.0
+        A[2] = (grad_f * s + force * grad_s) / self.mass
+        A[3] = (grad_f * c + force * grad_c) / self.mass
+        return A
+
+    def var_touchdown(self, q: np.ndarray, angle: float) -> np.ndarray:
+        """d w / d q at touchdown (the foot is placed relative to the hip)."""
+        return np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]])
+
+    def var_liftoff(self, w: np.ndarray, ctx: StanceContext) -> tuple[np.ndarray, np.ndarray]:
+        q = np.array([w[1], w[2] + self.leg.roll_speed, w[3]])
+        return q, np.array([[0.0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])
+
+    def var_guard_gradient(self, name: str, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        r, s, c, theta, grad_r, grad_theta = self._geometry(w)
+        if name == "sweep":
+            return grad_theta
+        if name == "ground":
+            return np.array([0.0, -1.0, 0.0, 0.0])
+        l0, dl0 = self._rest_length(theta), self._rest_length_slope(theta)
+        if self.rules.liftoff == "zero-force":
+            k, dk = self._stiffness(theta), self._stiffness_slope(theta)
+            return k * grad_r - (dk * (l0 - r) + k * dl0) * grad_theta
+        return grad_r - dl0 * grad_theta

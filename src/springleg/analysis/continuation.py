@@ -1,0 +1,186 @@
+"""Continuation of a branch of periodic gaits along one parameter.
+
+Pseudo-arclength continuation of G(x, p) = P(x; p) - x = 0 in scaled coordinates (each state
+coordinate by max(|x0|, 0.1), the parameter by the range asked for): a secant-free tangent
+predictor (the null vector of [G_x, G_p]), a Newton corrector on G = 0 plus the arclength
+condition, and step halving on failure.  Because the tangent can turn, the branch goes round
+folds: a fold is marked where the parameter component of the tangent changes sign (two fixed
+points merge there and vanish beyond it; a multiplier passes through +1), a period doubling
+(flip) where det(P_x + I) changes sign (a multiplier passes through -1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from springleg.analysis.fixedpoints import _multipliers, find_fixed_point
+from springleg.analysis.jacobian import fd_jacobian
+from springleg.analysis.parameters import canonical, check_applies, level_energy, with_parameter
+from springleg.analysis.returnmap import ReturnMap
+from springleg.errors import SpringlegError
+
+
+@dataclass(frozen=True)
+class Branch:
+    """A branch of fixed points along parameter ``name`` (in the unit the name gives)."""
+
+    name: str
+    parameter: np.ndarray
+    state: np.ndarray
+    apex_height: np.ndarray
+    apex_speed: np.ndarray
+    multipliers: np.ndarray
+    folds: tuple[int, ...] = ()
+    flips: tuple[int, ...] = ()
+    message: str = ""
+    state_names: tuple[str, ...] = field(default=())
+
+    @property
+    def stable(self) -> np.ndarray:
+        return np.max(np.abs(self.multipliers), axis=1) < 1.0 if len(self.parameter) else np.array([])
+
+    def __len__(self) -> int:
+        return len(self.parameter)
+
+
+class _Family:
+    """P(x; p) for one parameter: model copies, or energy levels of the conservative model."""
+
+    def __init__(self, model, name, section, level_default):
+        self.model, self.name, self.section = model, name, section
+        self.base, _ = canonical(name)
+        self.level = self.base in ("energy", "speed")
+        self.level_default = level_default
+
+    def rmap(self, p: float) -> ReturnMap:
+        if self.level:
+            return ReturnMap(self.model, section=self.section,
+                             energy=level_energy(self.model, self.base, p))
+        m = with_parameter(self.model, self.name, p)
+        energy = self.level_default if m.type_name == "conservative" else None
+        return ReturnMap(m, section=self.section, energy=energy)
+
+    def G(self, x, p):
+        r = self.rmap(p)
+        px, _ = r(x)
+        return px - x
+
+    def jac(self, x, p, dp_scale):
+        r = self.rmap(p)
+        Gx = fd_jacobian(r, x) - np.eye(x.size)
+        dp = 1e-6 * max(abs(p), dp_scale)
+        Gp = (self.G(x, p + dp) - self.G(x, p - dp)) / (2 * dp)
+        return Gx, Gp
+
+
+def _null(Gx, Gp):
+    M = np.column_stack([Gx, Gp])
+    _, _, vt = np.linalg.svd(M)
+    return vt[-1]
+
+
+def continue_branch(
+    model,
+    guess,
+    name: str,
+    start: float,
+    stop: float,
+    *,
+    section: str = "apex",
+    max_points: int = 300,
+    tol: float = 1e-10,
+    step: float = 0.02,
+) -> Branch:
+    """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
+
+    ``name`` is a parameter of :data:`springleg.analysis.PARAMETERS` (``*_deg`` for degrees).
+    For the conservative model a model parameter is continued at the energy of ``guess``;
+    ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
+    step as a fraction of the range.  The branch goes round folds; it ends when it leaves
+    [start, stop], after ``max_points``, or when the step underflows (the message says which).
+    """
+    canonical(name)
+    check_applies(model, name)
+    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
+        raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
+    guess = np.asarray(guess, dtype=float).ravel()
+    base, _ = canonical(name)
+    level_default = None
+    if model.type_name == "conservative" and base not in ("energy", "speed"):
+        level_default = model.energy(0.0, guess[0], guess[1], 0.0)
+    fam = _Family(model, name, section, level_default)
+    r0 = fam.rmap(start)
+    fp = find_fixed_point(r0.model, guess, section=section, energy=r0.energy, tol=tol,
+                          jacobian="fd")
+    if not fp.converged:
+        return Branch(name, np.array([]), np.zeros((0, r0.dim)), np.array([]), np.array([]),
+                      np.zeros((0, r0.dim), complex),
+                      message=f"no fixed point at the start: {fp.message}",
+                      state_names=r0.names)
+    x = np.array(fp.state)
+    p = float(start)
+    span = abs(stop - start)
+    lo, hi = min(start, stop), max(start, stop)
+    sx = np.maximum(np.abs(x), 0.1)
+    scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
+
+    def tangent(x, p, prev=None):
+        Gx, Gp = fam.jac(x, p, span)
+        t = _null(Gx * sx[None, :], Gp * span)
+        if prev is None:
+            t = t if t[-1] * (stop - start) > 0 else -t
+        elif t @ prev < 0:
+            t = -t
+        return t, Gx
+
+    t, Gx = tangent(x, p)
+    params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
+    ds = step
+    message = "reached the end of the range"
+    while len(params) < max_points:
+        u = np.concatenate([x, [p]]) / scale
+        up = u + ds * t
+        v = up.copy()
+        ok = False
+        for _ in range(10):
+            xv, pv = v[:-1] * sx, v[-1] * span
+            G = fam.G(xv, pv)
+            if not np.all(np.isfinite(G)):
+                break
+            if np.max(np.abs(G)) <= tol:
+                ok = True
+                break
+            Gx_v, Gp_v = fam.jac(xv, pv, span)
+            J = np.vstack([np.column_stack([Gx_v * sx[None, :], Gp_v * span]), t[None, :]])
+            rhs = -np.concatenate([G, [t @ (v - up)]])
+            try:
+                v = v + np.linalg.solve(J, rhs)
+            except np.linalg.LinAlgError:
+                break
+        if not ok:
+            ds *= 0.5
+            if ds < 1e-7:
+                message = "step underflow: the branch ends (the map fails beyond it)"
+                break
+            continue
+        x, p = v[:-1] * sx, float(v[-1] * span)
+        t, Gx = tangent(x, p, prev=t)
+        params.append(p)
+        states.append(x.copy())
+        mults.append(_multipliers(Gx + np.eye(x.size)))
+        ds = min(ds * 1.3, 0.1)
+        if not lo - 1e-12 * span <= p <= hi + 1e-12 * span:
+            break
+    else:
+        message = "reached the point limit"
+    P = np.array(params)
+    X = np.array(states)
+    Mu = np.array(mults, dtype=complex)
+    dp = np.diff(P)
+    folds = tuple(int(i) + 1 for i in range(len(dp) - 1) if dp[i] * dp[i + 1] < 0)
+    detp = np.real(np.prod(Mu + 1.0, axis=1))
+    flips = tuple(int(i) + 1 for i in range(len(detp) - 1) if detp[i] * detp[i + 1] < 0)
+    apex = np.array([fam.rmap(pp).to_apex(xx)[0] for pp, xx in zip(P, X, strict=True)])
+    return Branch(name, P, X, apex[:, 0], apex[:, 1], Mu, folds, flips, message, r0.names)

@@ -1,0 +1,160 @@
+"""Poincare return maps, written once over every model.
+
+Sections
+--------
+``"apex"``: the state is (apex height, horizontal speed); the map runs one stride, apex to apex.
+``"touchdown"``: the state is (vx, vy) at the instant of touchdown (the hip at the touchdown
+height l0 cos(phi0)); the map runs touchdown to touchdown.  Flight is ballistic, so the
+touchdown map is the apex map conjugated by the smooth change of coordinates
+h = y_td + vy^2 / (2 g), v = vx: both have the same fixed points and multipliers.
+
+The conservative model conserves energy, so its full map has a unit multiplier along the
+energy direction.  ``ReturnMap(..., energy=E)`` restricts it to the level set E: the reduced
+apex state is the height alone (speed sqrt(2 (E/M - g h))), the reduced touchdown state the
+vertical velocity alone.  Reported multipliers are those of the reduced map.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from springleg.engine.batch import apex_map_batch
+from springleg.engine.outcomes import Outcome
+from springleg.engine.settings import SolverSettings
+from springleg.errors import SpringlegError
+
+SECTIONS = ("apex", "touchdown")
+
+
+def analysis_settings() -> SolverSettings:
+    """Tighter than the simulation default, so that maps are smooth to ~1e-13."""
+    return SolverSettings(rtol=1e-12, atol=1e-14)
+
+
+@dataclass(frozen=True)
+class ReturnMap:
+    """The Poincare map of ``model`` at ``section``, optionally on an energy level.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+    section : {"apex", "touchdown"}
+    energy : float, optional
+        Restrict the conservative model to this energy (J); the state is then 1-D.
+    settings : SolverSettings, optional
+        Engine settings; default rtol = 1e-12, atol = 1e-14.
+    strides : int
+        Strides per application of the map (2 for period-two gaits).
+    """
+
+    model: object
+    section: str = "apex"
+    energy: float | None = None
+    settings: SolverSettings = field(default_factory=analysis_settings)
+    strides: int = 1
+
+    def __post_init__(self) -> None:
+        if self.section not in SECTIONS:
+            raise SpringlegError(f"section must be 'apex' or 'touchdown', got {self.section!r}")
+        if self.energy is not None:
+            if self.model.type_name != "conservative":
+                raise SpringlegError("an energy level applies to the conservative model only")
+            if not (math.isfinite(self.energy) and self.energy > 0):
+                raise SpringlegError(f"energy must be > 0 J, got {self.energy!r}")
+
+    # ------------------------------------------------------------------ coordinates
+    @property
+    def dim(self) -> int:
+        return 1 if self.energy is not None else 2
+
+    @property
+    def names(self) -> tuple[str, ...]:
+        """Names of the section coordinates."""
+        if self.section == "apex":
+            return ("apex_height",) if self.energy is not None else ("apex_height", "apex_speed")
+        return ("vy",) if self.energy is not None else ("vx", "vy")
+
+    def to_apex_jacobian(self, x) -> np.ndarray:
+        """d(apex height, speed)/d(section coordinates), shape (2, dim)."""
+        a = self.to_apex(x)[0]
+        g = self.model.gravity
+        if self.section == "apex":
+            return np.eye(2) if self.energy is None else np.array([[1.0], [-g / a[1]]])
+        x = np.asarray(x, dtype=float).ravel()
+        if self.energy is None:
+            return np.array([[0.0, x[1] / g], [1.0, 0.0]])
+        return np.array([[x[0] / g], [-x[0] / a[1]]])
+
+    def from_apex_jacobian(self, a) -> np.ndarray:
+        """d(section coordinates)/d(apex height, speed), shape (dim, 2)."""
+        a = np.asarray(a, dtype=float).ravel()
+        if self.section == "apex":
+            return np.eye(2) if self.energy is None else np.array([[1.0, 0.0]])
+        vy = self.from_apex(a)[0, -1]
+        g = self.model.gravity
+        if self.energy is None:
+            return np.array([[0.0, 1.0], [g / vy, 0.0]])
+        return np.array([[g / vy, 0.0]])
+
+    def to_apex(self, x: np.ndarray) -> np.ndarray:
+        """Section coordinates (n, dim) -> apex (height, speed) (n, 2); NaN where impossible."""
+        x = np.asarray(x, dtype=float).reshape(-1, self.dim)
+        m, g = self.model.mass, self.model.gravity
+        y_td = self.model.touchdown_height
+        if self.section == "apex":
+            if self.energy is None:
+                return x.copy()
+            h = x[:, 0]
+            v2 = 2.0 * (self.energy / m - g * h)
+            with np.errstate(invalid="ignore"):
+                return np.column_stack([h, np.where(v2 >= 0, np.sqrt(v2), np.nan)])
+        if self.energy is None:
+            vx, vy = x[:, 0], x[:, 1]
+        else:
+            vy = x[:, 0]
+            vx2 = 2.0 * (self.energy / m - g * y_td) - vy**2
+            with np.errstate(invalid="ignore"):
+                vx = np.where(vx2 >= 0, np.sqrt(vx2), np.nan)
+        h = np.where(vy < 0, y_td + vy**2 / (2.0 * g), np.nan)
+        return np.column_stack([h, vx])
+
+    def from_apex(self, a: np.ndarray) -> np.ndarray:
+        """Apex (height, speed) (n, 2) -> section coordinates (n, dim)."""
+        a = np.asarray(a, dtype=float).reshape(-1, 2)
+        if self.section == "apex":
+            return a[:, :1].copy() if self.energy is not None else a.copy()
+        g, y_td = self.model.gravity, self.model.touchdown_height
+        with np.errstate(invalid="ignore"):
+            vy = -np.sqrt(2.0 * g * (a[:, 0] - y_td))
+        vy = np.where(a[:, 0] > y_td, vy, np.nan)
+        return vy[:, None] if self.energy is not None else np.column_stack([a[:, 1], vy])
+
+    # ------------------------------------------------------------------ application
+    def batch(self, x: np.ndarray, params: np.ndarray | None = None):
+        """Apply the map to each row of ``x`` (n, dim): returns (mapped (n, dim), codes (n,))."""
+        apex = self.to_apex(x)
+        bad = ~np.all(np.isfinite(apex), axis=1)
+        safe = np.where(bad[:, None], [[1.0, 0.0]], apex)
+        out, codes = apex_map_batch(
+            self.model, safe, params=params, strides=self.strides, settings=self.settings
+        )
+        codes = np.where(bad, Outcome.NO_TOUCHDOWN.code, codes)
+        mapped = self.from_apex(out)
+        mapped[bad] = np.nan
+        return mapped, codes
+
+    def __call__(self, x) -> tuple[np.ndarray, Outcome]:
+        """Apply the map to one state: returns (mapped state, outcome)."""
+        out, codes = self.batch(np.atleast_1d(np.asarray(x, dtype=float))[None, :])
+        return out[0], Outcome.from_code(int(codes[0]))
+
+    def residual(self, x) -> np.ndarray:
+        """P(x) - x (NaN where the map is undefined)."""
+        px, _ = self(x)
+        return px - np.asarray(x, dtype=float)
+
+    def energy_of(self, apex_height: float, apex_speed: float) -> float:
+        return self.model.energy(0.0, apex_height, apex_speed, 0.0)
