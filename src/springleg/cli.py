@@ -1,7 +1,14 @@
-"""Command line: ``springleg simulate CONFIG.toml [--strides N] [--json] [--out DIR]``.
+"""Command line.
 
-A thin layer: it parses, calls the library, and maps errors to exit codes (0 success, 2 bad
-input, with one line on stderr).  A run that falls is a result (exit 0), reported by outcome.
+``springleg simulate CONFIG.toml [--strides N] [--json] [--out DIR]``
+``springleg fixed-point CONFIG.toml [--json] [--section apex|touchdown]``
+``springleg fixed-points CONFIG.toml [--box LO:HI[,LO:HI]] [--mesh N] [--json]``
+``springleg continue CONFIG.toml --param NAME --from A --to B [--out DIR] [--json]``
+``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
+
+A thin layer: it parses, calls the library, and maps errors to exit codes (0 success, 1 no
+periodic gait found by ``fixed-point``, 2 bad input, with one line on stderr).  A run that
+falls is a result (exit 0), reported by outcome.
 """
 
 from __future__ import annotations
@@ -54,6 +61,55 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="folder for strides.csv, trajectory.csv and figure4.png",
     )
+
+    f = sub.add_parser("fixed-point", help="the periodic gait nearest the config's initial state")
+    f.add_argument("config")
+    f.add_argument("--json", action="store_true")
+    f.add_argument("--section", choices=("apex", "touchdown"), default="apex")
+    f.add_argument(
+        "--jacobian",
+        choices=("exact", "fd"),
+        default="exact",
+        help="multipliers from saltation matrices (exact) or finite differences",
+    )
+
+    fs = sub.add_parser("fixed-points", help="every periodic gait in a box (mesh search)")
+    fs.add_argument("config")
+    fs.add_argument(
+        "--box",
+        default=None,
+        help="apex heights LO:HI (conservative, at the config's energy) or "
+        "LO:HI,LO:HI for (height, speed); default: the physical range",
+    )
+    fs.add_argument("--mesh", type=_positive_int, default=40)
+    fs.add_argument("--json", action="store_true")
+
+    c = sub.add_parser("continue", help="follow a branch of periodic gaits along a parameter")
+    c.add_argument("config")
+    c.add_argument(
+        "--param",
+        required=True,
+        help="parameter name, e.g. stiffness, speed, touchdown_angle_deg, sweep_rate, damping",
+    )
+    c.add_argument("--from", dest="start", type=float, required=True)
+    c.add_argument("--to", dest="stop", type=float, required=True)
+    c.add_argument("--max-points", type=_positive_int, default=300)
+    c.add_argument("--out", type=Path, default=None, help="folder for branch.csv and branch.png")
+    c.add_argument("--json", action="store_true")
+
+    m = sub.add_parser("stability-map", help="fixed points and their class over a 2-D grid")
+    m.add_argument("config")
+    m.add_argument("--x", required=True, help="NAME=START:STOP:NUM")
+    m.add_argument("--y", required=True, help="NAME=START:STOP:NUM")
+    m.add_argument("--out", type=Path, required=True, help="folder for map.nc and map.png")
+    m.add_argument(
+        "--mesh",
+        type=_positive_int,
+        default=40,
+        help="apex heights in each conservative mesh search",
+    )
+    m.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
+    m.add_argument("--workers", type=_positive_int, default=None)
     return p
 
 
@@ -130,6 +186,185 @@ def _simulate(args) -> int:
     return 0
 
 
+def _guess(cfg):
+    """Apex (height, speed) of the config's initial state."""
+    ini, model = cfg.initial, cfg.model
+    if ini.section == "apex":
+        return (ini.height, ini.speed)
+    return (model.touchdown_height + ini.vertical_speed**2 / (2 * model.gravity), ini.speed)
+
+
+def _mkdir(path: Path) -> None:
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SpringlegError(f"cannot create output folder {path}: {exc.strerror}") from None
+
+
+def _fmt_mult(mults) -> str:
+    return (
+        ", ".join(f"{m.real:.6g}" if m.imag == 0 else f"{m.real:.6g}{m.imag:+.6g}j" for m in mults)
+        or "-"
+    )
+
+
+def _fixed_point(args) -> int:
+    from springleg.analysis.fixedpoints import find_fixed_point
+    from springleg.io.config import load_config
+
+    cfg = load_config(args.config)
+    fp = find_fixed_point(cfg.model, _guess(cfg), section=args.section, jacobian=args.jacobian)
+    if args.json:
+        print(json.dumps(_finite(fp.to_dict())))
+    elif fp.converged:
+        print(
+            f"periodic gait: apex height {fp.apex_height:.9g} m, apex speed "
+            f"{fp.apex_speed:.9g} m/s, residual {fp.residual:.2e}"
+        )
+        print(
+            f"multipliers: {_fmt_mult(fp.multipliers)} ({fp.jacobian_method}); "
+            f"{'stable' if fp.stable else 'unstable'}"
+        )
+    else:
+        print(f"no periodic gait found: {fp.message}")
+    return 0 if fp.converged else 1
+
+
+def _parse_box(text: str | None, model, guess):
+    if text is None:
+        y_td = model.touchdown_height
+        if model.type_name == "conservative":
+            top = model.energy(0, guess[0], guess[1], 0) / (model.mass * model.gravity)
+            return [(y_td + 1e-9, top - 1e-9 * top)]
+        length = model.leg.rest_length_at(0.0)
+        return [(y_td + 1e-9, y_td + length), (0.0, 2.0 * guess[1] + 0.5)]
+    box = []
+    for part in text.split(","):
+        lo, sep, hi = part.partition(":")
+        try:
+            box.append((float(lo), float(hi)))
+        except ValueError:
+            raise SpringlegError(f"--box {text!r} must read LO:HI or LO:HI,LO:HI") from None
+        if not sep:
+            raise SpringlegError(f"--box {text!r} must read LO:HI or LO:HI,LO:HI")
+    dim = 1 if model.type_name == "conservative" else 2
+    if len(box) != dim:
+        raise SpringlegError(
+            f"--box needs {dim} range(s) for the {model.type_name} model, got {len(box)}"
+        )
+    return box
+
+
+def _fixed_points(args) -> int:
+    from springleg.analysis.fixedpoints import find_fixed_points
+    from springleg.io.config import load_config
+
+    cfg = load_config(args.config)
+    guess = _guess(cfg)
+    energy = None
+    if cfg.model.type_name == "conservative":
+        energy = cfg.model.energy(0, guess[0], guess[1], 0)
+    box = _parse_box(args.box, cfg.model, guess)
+    fps = find_fixed_points(cfg.model, box, mesh=args.mesh, energy=energy)
+    if args.json:
+        print(
+            json.dumps(
+                _finite({"box": box, "energy": energy, "fixed_points": [p.to_dict() for p in fps]})
+            )
+        )
+        return 0
+    print(f"{len(fps)} fixed point(s) in the box" + (f" at {energy:.6g} J" if energy else ""))
+    for p in fps:
+        print(
+            f"  apex {p.apex_height:.9g} m, {p.apex_speed:.9g} m/s; multipliers "
+            f"{_fmt_mult(p.multipliers)}; {'stable' if p.stable else 'unstable'}"
+        )
+    return 0
+
+
+def _continue(args) -> int:
+    from springleg.analysis.continuation import continue_branch
+    from springleg.io.config import load_config
+
+    cfg = load_config(args.config)
+    for v in (args.start, args.stop):
+        if not math.isfinite(v):
+            raise SpringlegError(f"--from and --to must be finite numbers, got {v!r}")
+    if args.start == args.stop:
+        raise SpringlegError(f"the range {args.start:g}:{args.stop:g} is empty")
+    br = continue_branch(
+        cfg.model, _guess(cfg), args.param, args.start, args.stop, max_points=args.max_points
+    )
+    if args.out is not None:
+        from springleg.io.tables import write_branch_csv
+        from springleg.plots.figures import branch_figure
+
+        _mkdir(args.out)
+        write_branch_csv(br, args.out / "branch.csv")
+        if len(br):
+            branch_figure(br, args.out / "branch.png", title=Path(args.config).name)
+    doc = {
+        "parameter": args.param,
+        "points": len(br),
+        "message": br.message,
+        "folds": [float(br.parameter[i]) for i in br.folds],
+        "flips": [float(br.parameter[i]) for i in br.flips],
+    }
+    if args.json:
+        print(json.dumps(_finite(doc)))
+    else:
+        print(f"{len(br)} points along {args.param}: {br.message}")
+        print(f"folds at {doc['folds'] or 'none'}; period doublings at {doc['flips'] or 'none'}")
+        if args.out is not None:
+            print(f"wrote {args.out}/branch.csv" + (", branch.png" if len(br) else ""))
+    return 0 if len(br) else 1
+
+
+def _stability_map(args) -> int:
+    from rich.progress import Progress
+
+    from springleg.io.config import load_config
+    from springleg.io.tables import write_netcdf
+    from springleg.plots.figures import stability_map_figure
+    from springleg.sweeps.grid import parse_axis
+    from springleg.sweeps.stability import stability_map
+
+    cfg = load_config(args.config)
+    xa, ya = parse_axis(args.x), parse_axis(args.y)
+    _mkdir(args.out)
+    with Progress(transient=True) as bar:
+        task = bar.add_task(f"stability map {xa.num} x {ya.num}", total=xa.num)
+        ds = stability_map(
+            cfg.model,
+            _guess(cfg),
+            xa,
+            ya,
+            mesh=args.mesh,
+            executor=args.executor,
+            workers=args.workers,
+            progress=lambda: bar.advance(task),
+        )
+    write_netcdf(ds, args.out / "map.nc")
+    stability_map_figure(ds, args.out / "map.png", title=Path(args.config).name)
+    counts = {
+        name: int((ds["class"].values == k).sum())
+        for k, name in enumerate(ds["class"].attrs["flag_meanings"].split())
+    }
+    print(
+        f"wrote {args.out}/map.nc and map.png; " + ", ".join(f"{v} {k}" for k, v in counts.items())
+    )
+    return 0
+
+
+COMMANDS = {
+    "simulate": lambda a: _simulate(a),
+    "fixed-point": _fixed_point,
+    "fixed-points": _fixed_points,
+    "continue": _continue,
+    "stability-map": _stability_map,
+}
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     parser = build_parser()
@@ -138,8 +373,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.command is None:
             parser.print_help()
             return 2
-        if args.command == "simulate":
-            return _simulate(args)
+        return COMMANDS[args.command](args)
     except _UsageError as exc:
         print(f"springleg: error: {exc} (see 'springleg --help')", file=sys.stderr)
         return 2

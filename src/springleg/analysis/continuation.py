@@ -39,7 +39,9 @@ class Branch:
 
     @property
     def stable(self) -> np.ndarray:
-        return np.max(np.abs(self.multipliers), axis=1) < 1.0 if len(self.parameter) else np.array([])
+        return (
+            np.max(np.abs(self.multipliers), axis=1) < 1.0 if len(self.parameter) else np.array([])
+        )
 
     def __len__(self) -> int:
         return len(self.parameter)
@@ -56,8 +58,9 @@ class _Family:
 
     def rmap(self, p: float) -> ReturnMap:
         if self.level:
-            return ReturnMap(self.model, section=self.section,
-                             energy=level_energy(self.model, self.base, p))
+            return ReturnMap(
+                self.model, section=self.section, energy=level_energy(self.model, self.base, p)
+            )
         m = with_parameter(self.model, self.name, p)
         energy = self.level_default if m.type_name == "conservative" else None
         return ReturnMap(m, section=self.section, energy=energy)
@@ -112,13 +115,20 @@ def continue_branch(
         level_default = model.energy(0.0, guess[0], guess[1], 0.0)
     fam = _Family(model, name, section, level_default)
     r0 = fam.rmap(start)
-    fp = find_fixed_point(r0.model, guess, section=section, energy=r0.energy, tol=tol,
-                          jacobian="fd")
+    fp = find_fixed_point(
+        r0.model, guess, section=section, energy=r0.energy, tol=tol, jacobian="fd"
+    )
     if not fp.converged:
-        return Branch(name, np.array([]), np.zeros((0, r0.dim)), np.array([]), np.array([]),
-                      np.zeros((0, r0.dim), complex),
-                      message=f"no fixed point at the start: {fp.message}",
-                      state_names=r0.names)
+        return Branch(
+            name,
+            np.array([]),
+            np.zeros((0, r0.dim)),
+            np.array([]),
+            np.array([]),
+            np.zeros((0, r0.dim), complex),
+            message=f"no fixed point at the start: {fp.message}",
+            state_names=r0.names,
+        )
     x = np.array(fp.state)
     p = float(start)
     span = abs(stop - start)

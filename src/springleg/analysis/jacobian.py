@@ -93,10 +93,13 @@ def apex_jacobian_saltation(model, height: float, speed: float, *, rtol=1e-12, a
         z = Z[:nz]
         w = model.var_state(t, z, ctx)
         Phi = Z[nz:].reshape(nw, nw)
-        return np.concatenate([model.stance_flow(t, z, ctx), (model.var_matrix(w, ctx) @ Phi).ravel()])
+        return np.concatenate(
+            [model.stance_flow(t, z, ctx), (model.var_matrix(w, ctx) @ Phi).ravel()]
+        )
 
     events = []
     for gd in guards:
+
         def ev(t, Z, fn=gd.function):
             return fn(t, Z[:nz])
 
@@ -104,8 +107,9 @@ def apex_jacobian_saltation(model, height: float, speed: float, *, rtol=1e-12, a
         ev.direction = 1.0
         events.append(ev)
     Z0 = np.concatenate([z0, np.eye(nw).ravel()])
-    sol = solve_ivp(rhs, (t_f, t_f + 10.0), Z0, method="DOP853", rtol=rtol, atol=atol,
-                    events=events)
+    sol = solve_ivp(
+        rhs, (t_f, t_f + 10.0), Z0, method="DOP853", rtol=rtol, atol=atol, events=events
+    )
     fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events) if te.size]
     if not fired:
         raise SpringlegError("no liftoff: no saltation Jacobian")

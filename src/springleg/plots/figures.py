@@ -65,3 +65,62 @@ def apex_series(result: SimulationResult, path: str | Path, title: str | None = 
     fig.savefig(p, dpi=120)
     plt.close(fig)
     return p
+
+
+def branch_figure(branch, path: str | Path, title: str | None = None) -> Path:
+    """Apex height and spectral radius along a branch; stable solid, unstable dashed."""
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
+    p = branch.parameter
+    rho = np.max(np.abs(branch.multipliers), axis=1) if len(branch) else np.array([])
+    stable = branch.stable
+    for ax, yv, label in (
+        (ax1, branch.apex_height, "apex height (m)"),
+        (ax2, rho, "spectral radius"),
+    ):
+        ax.plot(p, np.where(stable, yv, np.nan), "-", color="C0", label="stable")
+        ax.plot(p, np.where(~stable, yv, np.nan), "--", color="C3", label="unstable")
+        for i in branch.folds:
+            ax.plot(p[i], yv[i], "ks", ms=6, label="fold" if i == branch.folds[0] else None)
+        for i in branch.flips:
+            ax.plot(p[i], yv[i], "m^", ms=6, label="flip" if i == branch.flips[0] else None)
+        ax.set_xlabel(branch.name)
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3)
+    ax2.axhline(1.0, color="k", lw=0.8, ls=":")
+    ax1.legend(fontsize=8)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    out = Path(path)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
+def stability_map_figure(ds, path: str | Path, title: str | None = None) -> Path:
+    """Class of each grid point (left) and spectral radius of its gait (right)."""
+    from matplotlib.colors import ListedColormap
+
+    xname, yname = ds["class"].dims
+    X, Y = ds[xname].values, ds[yname].values
+    classes = ds["class"].attrs.get("flag_meanings", "stable unstable none fell").split()
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    cmap = ListedColormap(["#2a9d4b", "#e0a030", "#d0d0d0", "#404040"][: len(classes)])
+    im = ax1.pcolormesh(
+        X, Y, ds["class"].values.T, cmap=cmap, vmin=-0.5, vmax=len(classes) - 0.5, shading="nearest"
+    )
+    cb = fig.colorbar(im, ax=ax1, ticks=range(len(classes)))
+    cb.ax.set_yticklabels(classes)
+    rho = ds["spectral_radius"].values.T
+    im2 = ax2.pcolormesh(X, Y, np.log10(rho), cmap="coolwarm", vmin=-1, vmax=1, shading="nearest")
+    fig.colorbar(im2, ax=ax2, label="log10 spectral radius")
+    if np.any(np.isfinite(rho)) and np.nanmin(rho) < 1 < np.nanmax(rho):
+        ax2.contour(X, Y, rho, levels=[1.0], colors="k", linewidths=0.8)
+    for ax in (ax1, ax2):
+        ax.set_xlabel(xname)
+        ax.set_ylabel(yname)
+    if title:
+        fig.suptitle(title, fontsize=10)
+    out = Path(path)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out

@@ -1,0 +1,257 @@
+"""Stability maps: over a 2-D parameter grid, the periodic gait at each point and its class.
+
+At each grid point the fixed point is sought (conservative model on an energy level: every
+fixed point in the box of apex heights by the mesh search, the most stable one reported;
+clock-driven model: Newton from the fixed point of the neighbouring point in the row, else from
+the guess, then iteration of the map).  Classes: ``stable`` (a fixed point with every
+non-trivial multiplier inside the unit circle), ``unstable`` (fixed points, none stable),
+``none`` (strides run but no fixed point), ``fell`` (the run from the seed ends in a failure
+outcome and no fixed point is found).
+
+Rows of the grid are the unit of work: computed in this process, over a pool of processes, or
+by dask (a local scheduler, or a cluster through a ``distributed`` client), with a progress
+bar.  Each worker returns only its row's arrays, so a grid of 10^4 points needs the memory of
+its results, not 10^4 simulations.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+import numpy as np
+import xarray as xr
+
+from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
+from springleg.analysis.parameters import (
+    PARAMETERS,
+    canonical,
+    check_applies,
+    level_energy,
+    with_parameter,
+)
+from springleg.analysis.returnmap import ReturnMap
+from springleg.engine.outcomes import Outcome
+from springleg.errors import SpringlegError
+from springleg.sweeps.grid import Axis
+
+CLASSES = ("stable", "unstable", "none", "fell")
+EXECUTORS = ("serial", "processes", "dask")
+
+
+def _point_model(model, level, axes_values):
+    energy = level
+    for name, value in axes_values:
+        base, _ = canonical(name)
+        if base in ("energy", "speed"):
+            energy = level_energy(model, base, value)
+        else:
+            model = with_parameter(model, name, value)
+    return model, energy
+
+
+def _conservative_point(model, energy, mesh):
+    y_td = model.touchdown_height
+    top = energy / (model.mass * model.gravity)
+    if not top > y_td:
+        return None, 0, CLASSES.index("fell")
+    lo = y_td + 1e-9 * max(1.0, y_td)
+    hi = top - 1e-9 * top
+    fps = find_fixed_points(model, [(lo, hi)], mesh=mesh, energy=energy, jacobian="exact")
+    if not fps:
+        # does the map run at all on this level?
+        rmap = ReturnMap(model, energy=energy)
+        xs = np.linspace(lo, hi, 8)[1:-1, None]
+        _, codes = rmap.batch(xs)
+        ran = np.any(codes == Outcome.STRIDE_LIMIT.code)
+        return None, 0, CLASSES.index("none" if ran else "fell")
+    best = min(fps, key=lambda p: p.spectral_radius)
+    return best, len(fps), CLASSES.index("stable" if best.stable else "unstable")
+
+
+def _clock_point(model, seed):
+    fp = find_fixed_point(model, seed, jacobian="exact")
+    if fp.converged:
+        return fp, 1, CLASSES.index("stable" if fp.stable else "unstable")
+    rmap = ReturnMap(model)
+    _, outcome = rmap(np.asarray(seed, dtype=float))
+    return None, 0, CLASSES.index("none" if outcome is Outcome.STRIDE_LIMIT else "fell")
+
+
+def compute_row(model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int):
+    """One row of the map (fixed x value): arrays over the y axis."""
+    n = y_axis.num
+    dim = 1 if model.type_name == "conservative" else 2
+    out = {
+        "apex_height": np.full(n, np.nan),
+        "apex_speed": np.full(n, np.nan),
+        "residual": np.full(n, np.nan),
+        "spectral_radius": np.full(n, np.nan),
+        "fixed_points": np.zeros(n, dtype=np.int16),
+        "class": np.zeros(n, dtype=np.int8),
+        "multipliers": np.full((n, dim), np.nan, dtype=complex),
+    }
+    seed = np.asarray(guess, dtype=float)
+    xv = float(x_axis.values[i])
+    for j, yv in enumerate(y_axis.values):
+        try:
+            m, energy = _point_model(model, level, [(x_axis.name, xv), (y_axis.name, float(yv))])
+        except SpringlegError:
+            out["class"][j] = CLASSES.index("fell")
+            continue
+        if m.type_name == "conservative":
+            fp, count, cls = _conservative_point(m, energy, mesh)
+        else:
+            fp, count, cls = _clock_point(m, seed)
+        out["class"][j] = cls
+        out["fixed_points"][j] = count
+        if fp is not None:
+            out["apex_height"][j] = fp.apex_height
+            out["apex_speed"][j] = fp.apex_speed
+            out["residual"][j] = fp.residual
+            out["spectral_radius"][j] = fp.spectral_radius
+            mu = np.array(fp.multipliers, dtype=complex)
+            out["multipliers"][j, : mu.size] = mu
+            seed = np.array([fp.apex_height, fp.apex_speed])
+        else:
+            seed = np.asarray(guess, dtype=float)
+    return i, out
+
+
+def _row_task(args):
+    return compute_row(*args)
+
+
+def _run_rows(tasks, executor: str, workers: int | None, progress: Callable | None):
+    results = {}
+    if executor == "serial":
+        for t in tasks:
+            i, row = _row_task(t)
+            results[i] = row
+            if progress:
+                progress()
+        return results
+    if executor == "dask":
+        try:
+            import dask
+        except ImportError:
+            raise SpringlegError(
+                "executor 'dask' needs dask: pip install 'springleg[dask]'"
+            ) from None
+        delayed = [dask.delayed(_row_task)(t) for t in tasks]
+        for i, row in dask.compute(*delayed, scheduler="processes", num_workers=workers):
+            results[i] = row
+            if progress:
+                progress()
+        return results
+    methods = multiprocessing.get_all_start_methods()
+    ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    with ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=ctx) as pool:
+        futures = [pool.submit(_row_task, t) for t in tasks]
+        for fut in as_completed(futures):
+            i, row = fut.result()
+            results[i] = row
+            if progress:
+                progress()
+    return results
+
+
+def stability_map(
+    model,
+    guess,
+    x: Axis,
+    y: Axis,
+    *,
+    energy: float | None = None,
+    mesh: int = 40,
+    executor: str = "processes",
+    workers: int | None = None,
+    progress: Callable[[], None] | None = None,
+) -> xr.Dataset:
+    """Fixed point, multipliers and class at every point of the grid ``x`` by ``y``.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+    guess : (apex height, apex speed)
+        Seed of the search; for the conservative model, also its energy level unless an axis
+        is ``energy`` or ``speed`` or ``energy`` is given.
+    x, y : Axis
+    mesh : int
+        Apex heights in the mesh search of the conservative model.
+    executor : {"processes", "serial", "dask"}
+    workers : int, optional
+        Processes (default: all cores).
+    progress : callable, optional
+        Called once per finished row.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions (x name, y name); variables ``apex_height``, ``apex_speed``, ``residual``,
+        ``spectral_radius``, ``fixed_points``, ``class`` (codes into ``CLASSES``), and
+        ``multiplier_K_real`` / ``_imag``.
+    """
+    if executor not in EXECUTORS:
+        raise SpringlegError(f"executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
+    if canonical(x.name)[0] == canonical(y.name)[0]:
+        raise SpringlegError(f"the two axes name the same parameter {x.name!r}")
+    for ax in (x, y):
+        check_applies(model, ax.name)
+        # the ends of each axis must make a valid model (one-line error, before any work)
+        for v in (ax.start, ax.stop):
+            _point_model(model, None, [(ax.name, v)])
+    guess = np.asarray(guess, dtype=float).ravel()
+    level = energy
+    if model.type_name == "conservative" and level is None:
+        level = model.energy(0.0, guess[0], guess[1], 0.0)
+    # compile (or load) the kernels here, so forked workers start warm
+    ReturnMap(model, energy=level if model.type_name == "conservative" else None)(
+        ReturnMap(model, energy=level if model.type_name == "conservative" else None).from_apex(
+            guess
+        )[0]
+    )
+    tasks = [(model, guess, level, x, i, y, mesh) for i in range(x.num)]
+    rows = _run_rows(tasks, executor, workers, progress)
+
+    def stack(key):
+        return np.stack([rows[i][key] for i in range(x.num)])
+
+    mult = stack("multipliers")
+    coords = {x.name: x.values, y.name: y.values}
+    dims = (x.name, y.name)
+    data = {
+        "apex_height": (dims, stack("apex_height"), {"units": "m"}),
+        "apex_speed": (dims, stack("apex_speed"), {"units": "m/s"}),
+        "residual": (dims, stack("residual"), {"units": "SI"}),
+        "spectral_radius": (dims, stack("spectral_radius"), {"units": "1"}),
+        "fixed_points": (dims, stack("fixed_points"), {"long_name": "fixed points found"}),
+        "class": (
+            dims,
+            stack("class"),
+            {
+                "flag_values": np.arange(len(CLASSES), dtype=np.int8),
+                "flag_meanings": " ".join(CLASSES),
+            },
+        ),
+    }
+    for k in range(mult.shape[-1]):
+        data[f"multiplier_{k + 1}_real"] = (dims, mult[..., k].real, {"units": "1"})
+        data[f"multiplier_{k + 1}_imag"] = (dims, mult[..., k].imag, {"units": "1"})
+    attrs = {
+        "model": model.type_name,
+        "section": "apex",
+        "guess_apex_height": float(guess[0]),
+        "guess_apex_speed": float(guess[1]),
+        "x_unit": PARAMETERS.get(canonical(x.name)[0], "")
+        if not x.name.endswith("_deg")
+        else "deg",
+        "y_unit": PARAMETERS.get(canonical(y.name)[0], "")
+        if not y.name.endswith("_deg")
+        else "deg",
+    }
+    if level is not None:
+        attrs["energy"] = float(level)
+    return xr.Dataset(data, coords=coords, attrs=attrs)
