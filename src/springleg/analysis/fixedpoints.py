@@ -54,14 +54,14 @@ class FixedPoint:
             return float(m.real) if m.imag == 0 else [float(m.real), float(m.imag)]
 
         return {
-            "converged": self.converged,
+            "converged": bool(self.converged),
             "section": self.section,
             "apex_height": self.apex_height,
             "apex_speed": self.apex_speed,
             "energy": self.energy,
             "multipliers": [mult(m) for m in self.multipliers],
             "spectral_radius": self.spectral_radius,
-            "stable": self.stable,
+            "stable": bool(self.stable),
             "residual": self.residual,
             "jacobian_method": self.jacobian_method,
             "iterations": self.iterations,

@@ -31,6 +31,7 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
+from springleg.engine.reference import armed_event
 from springleg.errors import SpringlegError
 
 
@@ -97,15 +98,7 @@ def apex_jacobian_saltation(model, height: float, speed: float, *, rtol=1e-12, a
             [model.stance_flow(t, z, ctx), (model.var_matrix(w, ctx) @ Phi).ravel()]
         )
 
-    events = []
-    for gd in guards:
-
-        def ev(t, Z, fn=gd.function):
-            return fn(t, Z[:nz])
-
-        ev.terminal = True
-        ev.direction = 1.0
-        events.append(ev)
+    events = [armed_event(gd.function, slice(0, nz)) for gd in guards]
     Z0 = np.concatenate([z0, np.eye(nw).ravel()])
     sol = solve_ivp(
         rhs, (t_f, t_f + 10.0), Z0, method="DOP853", rtol=rtol, atol=atol, events=events

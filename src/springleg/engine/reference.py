@@ -34,6 +34,25 @@ def _event(fn, direction: float):
     return ev
 
 
+def armed_event(fn, state_slice=slice(None)):
+    """A terminal event on ``fn`` rising through zero, armed only once ``fn`` was < 0.
+
+    This gives scipy's events the engine's rule: a guard that is zero at the start of a phase
+    (or stays zero) does not fire.
+    """
+    armed = [False]
+
+    def ev(t, z):
+        g = fn(t, z[state_slice])
+        if g < 0.0:
+            armed[0] = True
+        return g if armed[0] else -1.0
+
+    ev.terminal = True
+    ev.direction = 1.0
+    return ev
+
+
 def _flight(model, t0, z0, event_fn, direction, opts):
     ev = _event(event_fn, direction)
     sol = solve_ivp(
@@ -94,7 +113,7 @@ def simulate_reference(
         zs, ctx = model.touchdown(t_td, z_td, angle)
         rec["energy_after_touchdown"] = model.energy(*model.liftoff(t_td, zs, ctx))
         guards = model.stance_guards(ctx)
-        events = [_event(gd.function, 1.0) for gd in guards]
+        events = [armed_event(gd.function) for gd in guards]
         sol = solve_ivp(
             lambda tt, z, ctx=ctx: model.stance_flow(tt, z, ctx),
             (t_td, t_td + max_stance_time),
