@@ -9,11 +9,10 @@ import numpy as np
 import pytest
 
 import springleg as sl
+from conftest import clock_model
 from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
 from springleg.analysis.jacobian import apex_jacobian_saltation, fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
-
-from conftest import clock_model
 
 
 @pytest.fixture(scope="module")
