@@ -7,6 +7,10 @@
    (springleg's scipy reference path, DOP853 at rtol = 1e-13).
 2. Start-up: import plus first stride in a fresh process, with a cold and with a warm numba
    cache.
+3. A 100 x 100 stability map of the human-scale conservative SLIP (80 kg, l0 = 1 m,
+   g = 9.81) over touchdown angle x stiffness at the energy of 5 m/s at a 1 m apex: wall time
+   and fixed points per second over all cores, beside a plain scipy script (solve_ivp RK45 at
+   rtol 1e-10, mesh search and brentq, benchmarks/scipy_user.py) timed on a subset of the grid.
 """
 
 from __future__ import annotations
@@ -26,7 +30,7 @@ from springleg.engine.batch import apex_map_batch
 from springleg.engine.reference import simulate_reference
 
 sys.path.insert(0, str(Path(__file__).parent))
-from scipy_user import make_stride  # noqa: E402
+from scipy_user import conservative_fixed_points, make_stride  # noqa: E402
 
 M, G, B, W, K0, C2, RL, PHI0 = 2.69, 9.8, 10.0, 4.19, 4200.0, 1.0, 0.0675, math.radians(20)
 H0, V0 = 0.15, 0.5
@@ -127,6 +131,42 @@ def startup_benchmark():
     return out
 
 
+def map_benchmark(n=100, subset=8):
+    from springleg.sweeps import Axis, stability_map
+
+    leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
+    model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
+    x = Axis("touchdown_angle_deg", 10.0, 40.0, n)
+    y = Axis("stiffness", 5e3, 5e4, n)
+    t = time.perf_counter()
+    ds = stability_map(model, (1.0, 5.0), x, y, executor="processes")
+    wall = time.perf_counter() - t
+    found = int(ds["fixed_points"].values.sum())
+    energy = float(ds.attrs["energy"])
+    # scipy on a subset: points along the grid's diagonal
+    idx = np.linspace(0, n - 1, subset).astype(int)
+    t = time.perf_counter()
+    scipy_found, err = 0, 0.0
+    for i in idx:
+        ang, k = math.radians(x.values[i]), y.values[i]
+        pts = conservative_fixed_points(80.0, 9.81, k, 1.0, ang, energy)
+        scipy_found += len(pts)
+        if pts:
+            best = min(pts, key=lambda p: abs(p[1]))
+            err = max(err, abs(best[0] - float(ds["apex_height"].values[i, i])))
+    t_scipy = (time.perf_counter() - t) / subset
+    per_point = wall / (n * n)
+    print(f"\n3. stability map {n} x {n}, conservative SLIP at 5 m/s / 1 m apex "
+          f"({os.cpu_count()} processes)")
+    print(f"   springleg: {wall:7.1f} s wall, {n * n / wall:8.1f} grid points/s, "
+          f"{found / wall:8.1f} fixed points/s ({found} fixed points)")
+    print(f"   scipy script on {subset} points: {t_scipy * 1e3:8.1f} ms per point "
+          f"({scipy_found} fixed points), est. {t_scipy * n * n:7.0f} s for the grid on one core")
+    print(f"   ratio per grid point: {t_scipy / per_point:7.1f} (springleg over all cores), "
+          f"max apex-height difference on the subset {err:.1e} m")
+    return wall
+
+
 if __name__ == "__main__":
     print(
         f"springleg {sl.__version__} benchmarks, python {sys.version.split()[0]}, "
@@ -134,3 +174,4 @@ if __name__ == "__main__":
     )
     stride_benchmark()
     startup_benchmark()
+    map_benchmark()

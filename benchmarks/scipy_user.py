@@ -78,3 +78,70 @@ if __name__ == "__main__":
         out = stride(0.15, 0.5)
     print(out, (time.perf_counter() - t) / 20 * 1e3, "ms per stride")
     _ = np
+
+
+def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, atol=1e-12):
+    """Fixed points of the conservative SLIP apex map at ``energy``, the way a user would:
+    solve_ivp for every phase, a mesh of apex heights, brentq, and a finite-difference
+    multiplier.  Returns [(apex height, multiplier), ...]."""
+    from scipy.optimize import brentq
+
+    y_td = l0 * math.cos(theta0)
+    opts = {"rtol": rtol, "atol": atol, "method": "RK45"}
+
+    def flight(t, s):
+        return [s[2], s[3], 0.0, -g]
+
+    def touchdown(t, s):
+        return s[1] - y_td
+
+    touchdown.terminal, touchdown.direction = True, -1
+
+    def apex(t, s):
+        return s[3]
+
+    apex.terminal, apex.direction = True, -1
+
+    def stance(t, s):
+        dx, y = s[0], s[1]
+        r = math.hypot(dx, y)
+        f = k * (l0 - r) / M
+        return [s[2], s[3], f * dx / r, -g + f * y / r]
+
+    def liftoff(t, s):
+        return math.hypot(s[0], s[1]) - l0
+
+    liftoff.terminal, liftoff.direction = True, 1
+
+    def ground(t, s):
+        return s[1]
+
+    ground.terminal, ground.direction = True, -1
+
+    def apex_map(h):
+        v2 = 2 * (energy / M - g * h)
+        if v2 < 0 or h <= y_td:
+            return math.nan
+        v = math.sqrt(v2)
+        s1 = solve_ivp(flight, (0, 10), [0, h, v, 0], events=touchdown, **opts)
+        x, y, vx, vy = s1.y_events[0][0]
+        s2 = solve_ivp(stance, (0, 10), [-l0 * math.sin(theta0), y, vx, vy],
+                       events=[liftoff, ground], **opts)
+        if s2.t_events[0].size == 0:
+            return math.nan
+        dx, y, vx, vy = s2.y_events[0][0]
+        if vy <= 0 or vx < 0:
+            return math.nan
+        return y + vy * vy / (2 * g)
+
+    top = energy / (M * g)
+    hs = np.linspace(y_td + 1e-9, top - 1e-9 * top, mesh)
+    F = np.array([apex_map(h) - h for h in hs])
+    out = []
+    for i in range(mesh - 1):
+        if np.isfinite(F[i]) and np.isfinite(F[i + 1]) and F[i] * F[i + 1] < 0:
+            root = brentq(lambda h: apex_map(h) - h, hs[i], hs[i + 1], xtol=1e-12)
+            d = 1e-5 * root
+            slope = (apex_map(root + d) - apex_map(root - d)) / (2 * d)
+            out.append((root, slope))
+    return out

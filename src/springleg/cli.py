@@ -105,8 +105,14 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument(
         "--mesh",
         type=_positive_int,
-        default=40,
+        default=24,
         help="apex heights in each conservative mesh search",
+    )
+    m.add_argument(
+        "--jacobian",
+        choices=("fd", "exact"),
+        default="fd",
+        help="multipliers by finite differences (fast) or saltation matrices",
     )
     m.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
     m.add_argument("--workers", type=_positive_int, default=None)
@@ -340,6 +346,7 @@ def _stability_map(args) -> int:
             xa,
             ya,
             mesh=args.mesh,
+            jacobian=args.jacobian,
             executor=args.executor,
             workers=args.workers,
             progress=lambda: bar.advance(task),

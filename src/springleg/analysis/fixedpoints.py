@@ -189,6 +189,25 @@ def find_fixed_point(
     return _result(rmap, x, ok, it, msg, jacobian)
 
 
+class _Undefined(Exception):
+    pass
+
+
+def _bracketed_root(f, a: float, b: float) -> float | None:
+    """Brent's method on [a, b]; None if the map is undefined somewhere it looks."""
+
+    def g(v):
+        r = f(v)
+        if not np.isfinite(r):
+            raise _Undefined
+        return r
+
+    try:
+        return brentq(g, a, b, xtol=1e-15, rtol=1e-15)
+    except _Undefined:
+        return None
+
+
 def _check_box(rmap: ReturnMap, box) -> np.ndarray:
     box = np.asarray(box, dtype=float).reshape(rmap.dim, 2)
     for (lo, hi), name in zip(box, rmap.names, strict=True):
@@ -247,7 +266,9 @@ def find_fixed_points(
                 elif b == 0:
                     continue
                 else:
-                    root = brentq(f, xs[i], xs[i + 1], xtol=1e-15, rtol=1e-15)
+                    root = _bracketed_root(f, xs[i], xs[i + 1])
+                    if root is None:
+                        continue  # the sign change spans a region where the map fails
                 found.append(np.array([root]))
         points = [_result(rmap, x, True, 0, "converged", jacobian) for x in found]
     else:

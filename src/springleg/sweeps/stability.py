@@ -52,14 +52,14 @@ def _point_model(model, level, axes_values):
     return model, energy
 
 
-def _conservative_point(model, energy, mesh):
+def _conservative_point(model, energy, mesh, jacobian):
     y_td = model.touchdown_height
     top = energy / (model.mass * model.gravity)
     if not top > y_td:
         return None, 0, CLASSES.index("fell")
     lo = y_td + 1e-9 * max(1.0, y_td)
     hi = top - 1e-9 * top
-    fps = find_fixed_points(model, [(lo, hi)], mesh=mesh, energy=energy, jacobian="exact")
+    fps = find_fixed_points(model, [(lo, hi)], mesh=mesh, energy=energy, jacobian=jacobian)
     if not fps:
         # does the map run at all on this level?
         rmap = ReturnMap(model, energy=energy)
@@ -71,8 +71,8 @@ def _conservative_point(model, energy, mesh):
     return best, len(fps), CLASSES.index("stable" if best.stable else "unstable")
 
 
-def _clock_point(model, seed):
-    fp = find_fixed_point(model, seed, jacobian="exact")
+def _clock_point(model, seed, jacobian):
+    fp = find_fixed_point(model, seed, jacobian=jacobian)
     if fp.converged:
         return fp, 1, CLASSES.index("stable" if fp.stable else "unstable")
     rmap = ReturnMap(model)
@@ -80,7 +80,7 @@ def _clock_point(model, seed):
     return None, 0, CLASSES.index("none" if outcome is Outcome.STRIDE_LIMIT else "fell")
 
 
-def compute_row(model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int):
+def compute_row(model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int, jacobian):
     """One row of the map (fixed x value): arrays over the y axis."""
     n = y_axis.num
     dim = 1 if model.type_name == "conservative" else 2
@@ -102,9 +102,9 @@ def compute_row(model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: i
             out["class"][j] = CLASSES.index("fell")
             continue
         if m.type_name == "conservative":
-            fp, count, cls = _conservative_point(m, energy, mesh)
+            fp, count, cls = _conservative_point(m, energy, mesh, jacobian)
         else:
-            fp, count, cls = _clock_point(m, seed)
+            fp, count, cls = _clock_point(m, seed, jacobian)
         out["class"][j] = cls
         out["fixed_points"][j] = count
         if fp is not None:
@@ -165,7 +165,8 @@ def stability_map(
     y: Axis,
     *,
     energy: float | None = None,
-    mesh: int = 40,
+    mesh: int = 24,
+    jacobian: str = "fd",
     executor: str = "processes",
     workers: int | None = None,
     progress: Callable[[], None] | None = None,
@@ -180,7 +181,11 @@ def stability_map(
         is ``energy`` or ``speed`` or ``energy`` is given.
     x, y : Axis
     mesh : int
-        Apex heights in the mesh search of the conservative model.
+        Apex heights in the mesh search of the conservative model (two fixed points closer
+        than the mesh spacing, near a fold, can be missed).
+    jacobian : {"fd", "exact"}
+        Multipliers by finite differences of the compiled map (default: fast, agreeing with the
+        exact saltation Jacobian to about 1e-8) or by saltation matrices.
     executor : {"processes", "serial", "dask"}
     workers : int, optional
         Processes (default: all cores).
@@ -213,7 +218,9 @@ def stability_map(
             guess
         )[0]
     )
-    tasks = [(model, guess, level, x, i, y, mesh) for i in range(x.num)]
+    if jacobian not in ("fd", "exact"):
+        raise SpringlegError(f"jacobian must be 'fd' or 'exact', got {jacobian!r}")
+    tasks = [(model, guess, level, x, i, y, mesh, jacobian) for i in range(x.num)]
     rows = _run_rows(tasks, executor, workers, progress)
 
     def stack(key):
