@@ -207,3 +207,38 @@ def test_no_fixed_point_is_a_result(edubot_config):
 def test_bad_boxes(tripod_config, box, match):
     with pytest.raises(ValueError, match=match):
         find_fixed_points(tripod_config.model, box)
+
+
+def _edubot_conservative(angle_deg):
+    leg = sl.LegParameters(touchdown_angle=math.radians(angle_deg), stiffness=1400.0,
+                           rest_length=0.135)
+    return sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
+
+
+def _level_points(model, speed, mesh=80):
+    from springleg.analysis.parameters import level_energy
+
+    e = level_energy(model, "speed", speed)
+    top = e / (model.mass * model.gravity)
+    return e, find_fixed_points(model, [(model.touchdown_height + 1e-9, top - 1e-9)], energy=e,
+                                mesh=mesh)
+
+
+@pytest.mark.parametrize("angle", [20, 30, 40, 50])
+def test_study_search_no_stable_gait_at_the_robots_speed(angle):
+    """The study (sec. 4) found no stable fixed point of the conservative model."""
+    _, fps = _level_points(_edubot_conservative(angle), 0.5)
+    assert not any(p.stable for p in fps)
+
+
+def test_study_search_stable_gait_beyond_the_robots_speed():
+    model = _edubot_conservative(45)
+    e, fps = _level_points(model, 1.8, mesh=120)
+    stable = [p for p in fps if p.stable]
+    assert len(fps) == 2 and len(stable) == 1
+    fp = stable[0]
+    assert 0 < fp.multipliers[0].real < 0.2
+    h = fp.apex_height + 0.002
+    v = math.sqrt(2 * (e / model.mass - model.gravity * h))
+    res = sl.simulate(model, sl.InitialState(height=h, speed=v), 30)
+    assert res.strides["apex_height"][-1] == pytest.approx(fp.apex_height, abs=1e-9)
