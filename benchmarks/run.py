@@ -156,14 +156,22 @@ def map_benchmark(n=100, subset=8):
             err = max(err, abs(best[0] - float(ds["apex_height"].values[i, i])))
     t_scipy = (time.perf_counter() - t) / subset
     per_point = wall / (n * n)
-    print(f"\n3. stability map {n} x {n}, conservative SLIP at 5 m/s / 1 m apex "
-          f"({os.cpu_count()} processes)")
-    print(f"   springleg: {wall:7.1f} s wall, {n * n / wall:8.1f} grid points/s, "
-          f"{found / wall:8.1f} fixed points/s ({found} fixed points)")
-    print(f"   scipy script on {subset} points: {t_scipy * 1e3:8.1f} ms per point "
-          f"({scipy_found} fixed points), est. {t_scipy * n * n:7.0f} s for the grid on one core")
-    print(f"   ratio per grid point: {t_scipy / per_point:7.1f} (springleg over all cores), "
-          f"max apex-height difference on the subset {err:.1e} m")
+    print(
+        f"\n3. stability map {n} x {n}, conservative SLIP at 5 m/s / 1 m apex "
+        f"({os.cpu_count()} processes)"
+    )
+    print(
+        f"   springleg: {wall:7.1f} s wall, {n * n / wall:8.1f} grid points/s, "
+        f"{found / wall:8.1f} fixed points/s ({found} fixed points)"
+    )
+    print(
+        f"   scipy script on {subset} points: {t_scipy * 1e3:8.1f} ms per point "
+        f"({scipy_found} fixed points), est. {t_scipy * n * n:7.0f} s for the grid on one core"
+    )
+    print(
+        f"   ratio per grid point: {t_scipy / per_point:7.1f} (springleg over all cores), "
+        f"max apex-height difference on the subset {err:.1e} m"
+    )
     return wall
 
 

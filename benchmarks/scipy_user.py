@@ -125,8 +125,9 @@ def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, 
         v = math.sqrt(v2)
         s1 = solve_ivp(flight, (0, 10), [0, h, v, 0], events=touchdown, **opts)
         x, y, vx, vy = s1.y_events[0][0]
-        s2 = solve_ivp(stance, (0, 10), [-l0 * math.sin(theta0), y, vx, vy],
-                       events=[liftoff, ground], **opts)
+        s2 = solve_ivp(
+            stance, (0, 10), [-l0 * math.sin(theta0), y, vx, vy], events=[liftoff, ground], **opts
+        )
         if s2.t_events[0].size == 0:
             return math.nan
         dx, y, vx, vy = s2.y_events[0][0]

@@ -50,3 +50,17 @@ def clock_model(**kw):
     model_kw = {"mass": 2.69, "gravity": 9.8, "damping": 10.0, "sweep_rate": 4.19}
     model_kw.update(kw)
     return sl.ClockDrivenSLIP(leg=sl.LegParameters(**leg_kw), **model_kw)
+
+
+def vertical_hopper(m, k, b, g, l0):
+    """Clock-driven model that neither sweeps nor leans: a damped vertical hopper."""
+    return clock_model(
+        touchdown_angle=0.0,
+        stiffness=k,
+        rest_length=l0,
+        radius=None,
+        damping=b,
+        sweep_rate=0.0,
+        mass=m,
+        gravity=g,
+    )

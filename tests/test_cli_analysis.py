@@ -6,9 +6,8 @@ import json
 
 import pytest
 
-from springleg.cli import main
-
 from conftest import EXAMPLES
+from springleg.cli import main
 
 HUMAN = str(EXAMPLES / "human.toml")
 TRIPOD = str(EXAMPLES / "edubot-tripod.toml")
@@ -45,14 +44,28 @@ def test_fixed_point_none_found_exits_1_with_json(capsys):
 def test_fixed_points_table_and_json(capsys):
     code, out, _ = _run(capsys, "fixed-points", HUMAN)
     assert code == 0 and "2 fixed point(s)" in out
-    code, out, _ = _run(capsys, "fixed-points", HUMAN, "--json", "--box", "0.93:1.2", "--mesh", "20")
+    code, out, _ = _run(
+        capsys, "fixed-points", HUMAN, "--json", "--box", "0.93:1.2", "--mesh", "20"
+    )
     doc = json.loads(out)
     assert code == 0 and len(doc["fixed_points"]) == 1 and doc["fixed_points"][0]["stable"]
 
 
 def test_continue_writes_csv_and_png(capsys, tmp_path):
-    code, out, _ = _run(capsys, "continue", HUMAN, "--param", "speed", "--from", "5", "--to",
-                        "3", "--out", str(tmp_path), "--json")
+    code, out, _ = _run(
+        capsys,
+        "continue",
+        HUMAN,
+        "--param",
+        "speed",
+        "--from",
+        "5",
+        "--to",
+        "3",
+        "--out",
+        str(tmp_path),
+        "--json",
+    )
     doc = json.loads(out)
     assert code == 0 and len(doc["folds"]) == 1 and doc["points"] > 5
     lines = (tmp_path / "branch.csv").read_text().splitlines()
@@ -62,9 +75,21 @@ def test_continue_writes_csv_and_png(capsys, tmp_path):
 
 
 def test_stability_map_writes_netcdf_and_png(capsys, tmp_path):
-    code, out, _ = _run(capsys, "stability-map", HUMAN, "--x", "touchdown_angle_deg=20:24:3",
-                        "--y", "stiffness=1.8e4:2.2e4:3", "--out", str(tmp_path), "--executor",
-                        "serial", "--mesh", "20")
+    code, out, _ = _run(
+        capsys,
+        "stability-map",
+        HUMAN,
+        "--x",
+        "touchdown_angle_deg=20:24:3",
+        "--y",
+        "stiffness=1.8e4:2.2e4:3",
+        "--out",
+        str(tmp_path),
+        "--executor",
+        "serial",
+        "--mesh",
+        "20",
+    )
     assert code == 0 and "stable" in out
     assert (tmp_path / "map.nc").stat().st_size > 0
     assert (tmp_path / "map.png").read_bytes()[:4] == b"\x89PNG"
@@ -73,18 +98,38 @@ def test_stability_map_writes_netcdf_and_png(capsys, tmp_path):
 @pytest.mark.parametrize(
     ("argv", "expected"),
     [
-        (["continue", HUMAN, "--param", "stifness", "--from", "1", "--to", "2"], "unknown parameter"),
+        (
+            ["continue", HUMAN, "--param", "stifness", "--from", "1", "--to", "2"],
+            "unknown parameter",
+        ),
         (["continue", HUMAN, "--param", "speed", "--from", "2", "--to", "2"], "empty"),
         (["continue", HUMAN, "--param", "speed", "--from", "nan", "--to", "2"], "finite"),
         (["continue", HUMAN, "--param", "damping", "--from", "1", "--to", "2"], "clock-driven"),
-        (["stability-map", HUMAN, "--x", "stiffness=3:1:4", "--y", "mass=1:2:3", "--out", "o"],
-         "reversed or empty"),
-        (["stability-map", HUMAN, "--x", "stiffness=1:3:1", "--y", "mass=1:2:3", "--out", "o"],
-         "at least 2"),
-        (["stability-map", HUMAN, "--x", "stiffness", "--y", "mass=1:2:3", "--out", "o"],
-         "NAME=START:STOP:NUM"),
-        (["stability-map", HUMAN, "--x", "stiffness=1e4:2e4:3", "--y", "stiffness=1:2:3",
-          "--out", "o"], "same parameter"),
+        (
+            ["stability-map", HUMAN, "--x", "stiffness=3:1:4", "--y", "mass=1:2:3", "--out", "o"],
+            "reversed or empty",
+        ),
+        (
+            ["stability-map", HUMAN, "--x", "stiffness=1:3:1", "--y", "mass=1:2:3", "--out", "o"],
+            "at least 2",
+        ),
+        (
+            ["stability-map", HUMAN, "--x", "stiffness", "--y", "mass=1:2:3", "--out", "o"],
+            "NAME=START:STOP:NUM",
+        ),
+        (
+            [
+                "stability-map",
+                HUMAN,
+                "--x",
+                "stiffness=1e4:2e4:3",
+                "--y",
+                "stiffness=1:2:3",
+                "--out",
+                "o",
+            ],
+            "same parameter",
+        ),
         (["fixed-points", HUMAN, "--box", "0.5:0.9"], "at or below the touchdown height"),
         (["fixed-points", HUMAN, "--box", "1.2:1.0"], "increasing range"),
         (["fixed-points", HUMAN, "--box", "1:2,3:4"], "needs 1 range"),

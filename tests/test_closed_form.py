@@ -9,7 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 import springleg as sl
-from conftest import clock_model
+from conftest import vertical_hopper
 from springleg.engine.reference import simulate_reference
 
 
@@ -67,16 +67,7 @@ def test_vertical_bounce_closed_form():
 def test_damped_vertical_hopper_closed_form():
     """Clock-driven model with phi' = 0 at phi = 0: a damped oscillator with gravity."""
     m, k, b, g, l0, h = 2.69, 4200.0, 3.0, 9.8, 0.135, 0.15
-    model = clock_model(
-        touchdown_angle=0.0,
-        stiffness=k,
-        rest_length=l0,
-        radius=None,
-        damping=b,
-        sweep_rate=0.0,
-        mass=m,
-        gravity=g,
-    )
+    model = vertical_hopper(m, k, b, g, l0)
     res = sl.simulate(model, sl.InitialState(height=h, speed=0.0), strides=1)
     v0 = math.sqrt(2 * g * (h - l0))
     zeta = b / (2 * math.sqrt(k * m))

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import springleg as sl
-from conftest import clock_model
+from conftest import clock_model, vertical_hopper
 from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
 from springleg.analysis.jacobian import apex_jacobian_saltation, fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
@@ -130,16 +130,7 @@ def test_damped_hopper_map_derivative_closed_form():
     from scipy.optimize import brentq
 
     m, k, b, g, l0, h = 2.69, 4200.0, 3.0, 9.8, 0.135, 0.15
-    model = clock_model(
-        touchdown_angle=0.0,
-        stiffness=k,
-        rest_length=l0,
-        radius=None,
-        damping=b,
-        sweep_rate=0.0,
-        mass=m,
-        gravity=g,
-    )
+    model = vertical_hopper(m, k, b, g, l0)
     zeta = b / (2 * math.sqrt(k * m))
     wn = math.sqrt(k / m)
     wd = wn * math.sqrt(1 - zeta**2)
@@ -210,8 +201,9 @@ def test_bad_boxes(tripod_config, box, match):
 
 
 def _edubot_conservative(angle_deg):
-    leg = sl.LegParameters(touchdown_angle=math.radians(angle_deg), stiffness=1400.0,
-                           rest_length=0.135)
+    leg = sl.LegParameters(
+        touchdown_angle=math.radians(angle_deg), stiffness=1400.0, rest_length=0.135
+    )
     return sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
 
 
@@ -220,8 +212,9 @@ def _level_points(model, speed, mesh=80):
 
     e = level_energy(model, "speed", speed)
     top = e / (model.mass * model.gravity)
-    return e, find_fixed_points(model, [(model.touchdown_height + 1e-9, top - 1e-9)], energy=e,
-                                mesh=mesh)
+    return e, find_fixed_points(
+        model, [(model.touchdown_height + 1e-9, top - 1e-9)], energy=e, mesh=mesh
+    )
 
 
 @pytest.mark.parametrize("angle", [20, 30, 40, 50])

@@ -13,6 +13,15 @@ import numpy as np  # noqa: E402
 from springleg.engine.results import SimulationResult  # noqa: E402
 
 
+def _save(fig, path: str | Path, title: str | None = None) -> Path:
+    if title:
+        fig.suptitle(title, fontsize=10)
+    out = Path(path)
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+    return out
+
+
 def _shade_stance(ax, result: SimulationResult) -> None:
     s = result.strides
     for t0, t1 in zip(s["touchdown_time"], s["liftoff_time"], strict=True):
@@ -39,11 +48,7 @@ def figure4(result: SimulationResult, path: str | Path, title: str | None = None
     ax2.set_ylabel("vertical position y (m)")
     ax2.legend(loc="lower right", fontsize=8)
     note = f"{result.outcome.label}: {result.outcome.message} ({result.n_strides} strides)"
-    fig.suptitle((title + "\n" if title else "") + note, fontsize=10)
-    p = Path(path)
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    return p
+    return _save(fig, path, (title + "\n" if title else "") + note)
 
 
 def apex_series(result: SimulationResult, path: str | Path, title: str | None = None) -> Path:
@@ -59,12 +64,7 @@ def apex_series(result: SimulationResult, path: str | Path, title: str | None = 
     ax2.set_ylabel("apex speed (m/s)")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
-    if title:
-        fig.suptitle(title, fontsize=10)
-    p = Path(path)
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
-    return p
+    return _save(fig, path, title)
 
 
 def branch_figure(branch, path: str | Path, title: str | None = None) -> Path:
@@ -88,12 +88,7 @@ def branch_figure(branch, path: str | Path, title: str | None = None) -> Path:
         ax.grid(alpha=0.3)
     ax2.axhline(1.0, color="k", lw=0.8, ls=":")
     ax1.legend(fontsize=8)
-    if title:
-        fig.suptitle(title, fontsize=10)
-    out = Path(path)
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
-    return out
+    return _save(fig, path, title)
 
 
 def stability_map_figure(ds, path: str | Path, title: str | None = None) -> Path:
@@ -118,9 +113,4 @@ def stability_map_figure(ds, path: str | Path, title: str | None = None) -> Path
     for ax in (ax1, ax2):
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
-    if title:
-        fig.suptitle(title, fontsize=10)
-    out = Path(path)
-    fig.savefig(out, dpi=120)
-    plt.close(fig)
-    return out
+    return _save(fig, path, title)
