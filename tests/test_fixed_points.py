@@ -235,3 +235,30 @@ def test_study_search_stable_gait_beyond_the_robots_speed():
     v = math.sqrt(2 * (e / model.mass - model.gravity * h))
     res = sl.simulate(model, sl.InitialState(height=h, speed=v), 30)
     assert res.strides["apex_height"][-1] == pytest.approx(fp.apex_height, abs=1e-9)
+
+
+def test_clock_driven_has_an_exactly_zero_multiplier(tripod_config):
+    """Derived: the touchdown reset keeps only r' (the motor imposes phi' and r = l0), so every
+    apex (h, v) maps through the one number r'(touchdown); the apex map has rank one and one
+    multiplier is exactly 0.  The other is then the trace of J, and also the derivative of
+    the 1-D map r'_td -> r'_td' of the next touchdown."""
+    model = tripod_config.model
+    fp = find_fixed_point(model, (0.14, 0.5))
+    assert fp.converged and abs(fp.multipliers[1]) < 1e-12
+    J = np.array(fp.jacobian)
+    assert fp.multipliers[0].real == pytest.approx(np.trace(J), rel=1e-12)
+    phi = -model.leg.touchdown_angle
+    g, y_td = model.gravity, model.touchdown_height
+
+    def rd_td(h, v):
+        return v * math.sin(phi) - math.sqrt(2 * g * (h - y_td)) * math.cos(phi)
+
+    # walk along r'_td: perturb h, map one stride, compare the change in r'_td
+    rmap = ReturnMap(model)
+    d = 1e-6
+    a0 = np.array([fp.apex_height + d, fp.apex_speed])
+    a1, _ = rmap(a0)
+    ratio = (rd_td(*a1) - rd_td(fp.apex_height, fp.apex_speed)) / (
+        rd_td(*a0) - rd_td(fp.apex_height, fp.apex_speed)
+    )
+    assert ratio == pytest.approx(fp.multipliers[0].real, rel=1e-4)
