@@ -116,7 +116,96 @@ def build_parser() -> argparse.ArgumentParser:
     )
     m.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
     m.add_argument("--workers", type=_positive_int, default=None)
+
+    e = sub.add_parser("elastica", help="large deflection of a (curved) cantilever, unit length")
+    e.add_argument("--curvature", type=float, required=True, help="K0 = length / initial radius")
+    e.add_argument(
+        "--load-index",
+        type=float,
+        required=True,
+        help="P = F L^2 / (E I), end force perpendicular to the clamp direction",
+    )
+    e.add_argument("--json", action="store_true")
+
+    r = sub.add_parser("prbm", help="pseudo-rigid-body parameters fitted to the elastica")
+    g = r.add_mutually_exclusive_group(required=True)
+    g.add_argument("--curvature", type=float, help="K0 = length / initial radius")
+    g.add_argument("--table", help="START:STOP:NUM curvatures: a table (CSV on stdout)")
+    r.add_argument(
+        "--tolerance",
+        type=float,
+        default=0.005,
+        help="relative tip error allowed over the validity range (default 0.005)",
+    )
+    r.add_argument(
+        "--direction",
+        type=int,
+        choices=(1, -1),
+        default=1,
+        help="sign of the end force (1: towards the side the beam curves to)",
+    )
+    r.add_argument("--json", action="store_true")
     return p
+
+
+def _elastica(args) -> int:
+    from springleg.legs.elastica import solve_elastica
+
+    for name in ("curvature", "load_index"):
+        if not math.isfinite(getattr(args, name)):
+            raise SpringlegError(f"--{name.replace('_', '-')} must be a finite number")
+    if not 0.0 <= args.curvature <= 2 * math.pi:
+        raise SpringlegError(f"--curvature must lie in [0, 2 pi], got {args.curvature!r}")
+    sol = solve_elastica(args.curvature, 0.0, args.load_index)
+    u, w = sol.displacement
+    doc = {
+        "curvature": args.curvature,
+        "load_index": args.load_index,
+        "u": u,
+        "w": w,
+        "tip_angle": sol.rotation,
+        "tip_x": sol.tip[0],
+        "tip_y": sol.tip[1],
+    }
+    if args.json:
+        print(json.dumps(doc))
+    else:
+        print(
+            f"tip displacement u = {u:.12g}, w = {w:.12g} (over L); "
+            f"tip rotation {sol.rotation:.12g} rad"
+        )
+    return 0
+
+
+def _prbm(args) -> int:
+    from springleg.legs.prbm import fit_prbm
+
+    if args.table is not None:
+        from springleg.sweeps.grid import parse_axis
+
+        axis = parse_axis(f"curvature={args.table}")
+        values = axis.values
+    else:
+        values = [args.curvature]
+    rows = [
+        fit_prbm(float(k), error_tol=args.tolerance, direction=args.direction).to_dict()
+        for k in values
+    ]
+    if args.json:
+        print(json.dumps(rows[0] if args.curvature is not None else rows))
+    elif args.table is not None:
+        keys = list(rows[0])
+        print(",".join(keys))
+        for row in rows:
+            print(",".join(repr(row[k]) for k in keys))
+    else:
+        row = rows[0]
+        print(
+            f"rho = {row['rho']:.5f}, K_Theta = {row['k_theta']:.5f}; valid to "
+            f"{row['error_tol']:.2%} tip error for Theta <= {row['theta_max_deg']:.2f} deg "
+            f"(load index <= {row['load_max']:.4g})"
+        )
+    return 0
 
 
 def _finite(obj):
@@ -369,6 +458,8 @@ COMMANDS = {
     "fixed-points": _fixed_points,
     "continue": _continue,
     "stability-map": _stability_map,
+    "elastica": _elastica,
+    "prbm": _prbm,
 }
 
 

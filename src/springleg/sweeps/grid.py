@@ -21,7 +21,8 @@ class Axis:
     num: int
 
     def __post_init__(self) -> None:
-        canonical(self.name)
+        if self.name != "curvature":
+            canonical(self.name)
         for v in (self.start, self.stop):
             if not math.isfinite(v):
                 raise SpringlegError(f"axis {self.name}: values must be finite, got {v!r}")

@@ -1,0 +1,174 @@
+"""Large-deflection (elastica) solver for a planar, inextensible Euler-Bernoulli beam.
+
+A beam of unit length and unit bending stiffness (EI = 1), straight or with constant initial
+curvature ``curvature`` = L / R, is clamped at the origin pointing along +x and loaded at its
+free end by a force (fx, fy) (load index F L^2 / EI, components in the clamp frame, fixed in
+direction) and a moment ``moment`` (M L / EI).  With arc length s, tangent angle theta and
+bending moment m:
+
+    x' = cos(theta),  y' = sin(theta),  theta' = curvature + m,  m' = fx sin(theta) - fy cos(theta)
+
+with x = y = theta = 0 at s = 0 and m = moment at s = 1.  The two-point problem is solved by
+shooting on m(0), Newton with the exact sensitivity (the variational equations), and load
+stepping from zero load so that the solution followed is the one connected to the unloaded
+beam.  Integration by scipy's DOP853 at rtol 1e-12: tip position and angle to about 1e-10.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from springleg import _validate as v
+from springleg.errors import SpringlegError
+
+
+@dataclass(frozen=True)
+class ElasticaSolution:
+    """Deformed beam: tip position, tip angle, root moment, and the shape on request."""
+
+    curvature: float
+    force: tuple[float, float]
+    moment: float
+    tip: tuple[float, float]
+    tip_angle: float  # tangent angle at the tip, rad
+    root_moment: float  # m(0)
+    s: np.ndarray | None = None
+    shape: np.ndarray | None = None  # (n, 3): x, y, theta
+
+    @property
+    def undeformed_tip(self) -> tuple[float, float]:
+        return undeformed_point(self.curvature, 1.0)
+
+    @property
+    def displacement(self) -> tuple[float, float]:
+        """Tip displacement (u along the clamp direction, w across it)."""
+        x0, y0 = self.undeformed_tip
+        return self.tip[0] - x0, self.tip[1] - y0
+
+    @property
+    def rotation(self) -> float:
+        """Change of the tip's direction (rad)."""
+        return self.tip_angle - self.curvature
+
+
+def undeformed_point(curvature: float, s: float) -> tuple[float, float]:
+    """Point at arc length s of the unloaded beam (an arc of radius 1/curvature)."""
+    if abs(curvature) < 1e-12:
+        return s, 0.0
+    r = 1.0 / curvature
+    return r * math.sin(s * curvature), r * (1.0 - math.cos(s * curvature))
+
+
+def _shoot(curvature, fx, fy, m0, dense=False):
+    def rhs(s, z):
+        x, y, th, m, dth, dm = z
+        c, sn = math.cos(th), math.sin(th)
+        return [c, sn, curvature + m, fx * sn - fy * c, dm, (fx * c + fy * sn) * dth]
+
+    sol = solve_ivp(
+        rhs,
+        (0.0, 1.0),
+        [0.0, 0.0, 0.0, m0, 0.0, 1.0],
+        method="DOP853",
+        rtol=1e-12,
+        atol=1e-13,
+        dense_output=dense,
+    )
+    return sol
+
+
+def solve_elastica(
+    curvature: float,
+    fx: float,
+    fy: float,
+    moment: float = 0.0,
+    *,
+    steps: int | None = None,
+    shape_points: int = 0,
+    guess: float | None = None,
+) -> ElasticaSolution:
+    """Solve the loaded beam; see the module docstring for the conventions.
+
+    Raises ``SpringlegError`` for non-finite input or when Newton fails at some load step
+    (beyond a limit load or a snap-through).
+    """
+    for name, val in (("curvature", curvature), ("fx", fx), ("fy", fy), ("moment", moment)):
+        v.finite(name, val)
+    load = math.hypot(fx, fy) + abs(moment)
+    n = steps or max(1, int(math.ceil(load / 2.0)))
+    if guess is not None:
+        n = 1
+    m0 = 0.0
+    for i in range(1, n + 1):
+        lam = i / n
+        fxi, fyi, mi = lam * fx, lam * fy, lam * moment
+        # first guess from linear theory at this step: m(0) = moment + (xL fy - yL fx)
+        if i == 1 and guess is not None:
+            m0 = float(guess)
+        elif i == 1:
+            x0, y0 = undeformed_point(curvature, 1.0)
+            m0 = mi + x0 * fyi - y0 * fxi
+        for _ in range(50):
+            sol = _shoot(curvature, fxi, fyi, m0)
+            res = sol.y[3, -1] - mi
+            dres = sol.y[5, -1]
+            if not math.isfinite(res) or dres == 0.0:
+                raise SpringlegError("elastica: shooting failed (load too large?)")
+            step = -res / dres
+            m0 += step
+            if abs(step) < 1e-14 * max(1.0, abs(m0)):
+                break
+        else:
+            raise SpringlegError(
+                f"elastica: no convergence at load step {i}/{n}: reduce the load or add steps"
+            )
+    sol = _shoot(curvature, fx, fy, m0, dense=shape_points > 0)
+    s = shape = None
+    if shape_points > 0:
+        s = np.linspace(0.0, 1.0, shape_points)
+        shape = sol.sol(s)[:3].T.copy()
+    return ElasticaSolution(
+        curvature=curvature,
+        force=(fx, fy),
+        moment=moment,
+        tip=(float(sol.y[0, -1]), float(sol.y[1, -1])),
+        tip_angle=float(sol.y[2, -1]),
+        root_moment=float(m0),
+        s=s,
+        shape=shape,
+    )
+
+
+def cantilever_closed_form(load_index: float) -> tuple[float, float, float]:
+    """Straight cantilever, end force perpendicular to it (fixed direction): the classical
+    elliptic-integral solution (Bisshopp and Drucker, Q. Appl. Math. 3, 1945).
+
+    Returns (x_tip, y_tip, tip_angle) for the unit beam with load index P = F L^2 / EI:
+    sqrt(P) = K(k) - F(phi1, k), k^2 = (1 + sin(theta_tip)) / 2, sin(phi1) = 1 / (sqrt(2) k),
+    y_tip = 1 - 2 (E(k) - E(phi1, k)) / sqrt(P), x_tip = sqrt(2 sin(theta_tip) / P).
+    """
+    from scipy.optimize import brentq
+    from scipy.special import ellipe, ellipeinc, ellipk, ellipkinc
+
+    p = float(load_index)
+    if not p > 0:
+        raise SpringlegError(f"load index must be > 0, got {load_index!r}")
+
+    def parts(theta):
+        m = (1.0 + math.sin(theta)) / 2.0
+        phi1 = math.asin(min(1.0, 1.0 / math.sqrt(2.0 * m)))
+        return m, phi1
+
+    def f(theta):
+        m, phi1 = parts(theta)
+        return ellipk(m) - ellipkinc(phi1, m) - math.sqrt(p)
+
+    theta = brentq(f, 1e-15, math.pi / 2 - 1e-15, xtol=1e-15)
+    m, phi1 = parts(theta)
+    y = 1.0 - 2.0 * (ellipe(m) - ellipeinc(phi1, m)) / math.sqrt(p)
+    x = math.sqrt(2.0 * math.sin(theta) / p)
+    return x, y, theta
