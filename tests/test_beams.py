@@ -60,7 +60,7 @@ def test_prbm_straight_beam_limit_is_howells():
     gamma = 0.8517, K_Theta = 2.67617, parametric angle limit 64.3 degrees (0.5 % error)."""
     fit = fit_prbm(0.0)
     assert fit.rho == pytest.approx(0.8517, abs=0.002)
-    assert 2.65 <= fit.k_theta <= 2.68 + 0.005
+    assert fit.k_theta == pytest.approx(2.67617, rel=0.01)
     assert math.degrees(fit.theta_max) == pytest.approx(64.3, abs=1.0)
     assert fit.max_error <= 0.005
 

@@ -11,9 +11,10 @@ load is swept from zero with the elastica (``springleg.legs.elastica``):
   the elastica tip stays within ``error_tol`` (0.5 %, Howell's criterion: the distance between
   the tip and the link's circle over the tip deflection) of the pseudo-rigid link's circle over
   the largest range of pseudo-rigid-body angle Theta;
-- ``k_theta`` (the stiffness coefficient) is the mean of P_t / Theta over that range, with
-  P_t = F_t L^2 / EI and F_t the force component perpendicular to the link (Howell's average;
-  the least-squares slope is reported as ``k_theta_slope``), so that the torsional spring is
+- ``k_theta`` (the stiffness coefficient) is the least-squares slope through the origin of
+  P_t = F_t L^2 / EI against Theta over that range (uniform in Theta), F_t the force
+  component perpendicular to the link (the average of P_t / Theta is ``k_theta_mean``), so
+  that the torsional spring is
   k_t = rho K_Theta E I / L (the study's eq. 10 with L = h).
 
 Signs: the beam curves towards +y; the force is (0, ``direction`` * P).  For a half circle
@@ -44,7 +45,7 @@ class PRBMFit:
     load_max: float  # load index F L^2 / EI reached at theta_max
     error_tol: float
     max_error: float  # largest relative tip error over the valid range
-    k_theta_slope: float = float("nan")
+    k_theta_mean: float = float("nan")  # average of P_t / Theta over the range
     direction: int = 1
 
     def to_dict(self) -> dict:
@@ -57,14 +58,16 @@ class PRBMFit:
             "load_max": self.load_max,
             "error_tol": self.error_tol,
             "max_error": self.max_error,
-            "k_theta_slope": self.k_theta_slope,
+            "k_theta_mean": self.k_theta_mean,
             "direction": self.direction,
         }
 
 
 def load_sweep(curvature: float, load_max: float, n: int, direction: int = 1):
-    """Elastica tips for end forces (0, direction P) perpendicular to the clamp, P in (0, max]."""
-    loads = np.linspace(load_max / n, load_max, n)
+    """Elastica tips for end forces (0, direction P) perpendicular to the clamp, P from
+    1e-3 ``load_max`` to ``load_max`` in geometric steps (curved beams' fits hold at small
+    loads only)."""
+    loads = np.geomspace(1e-3 * load_max, load_max, n)
     tips = np.empty((n, 2))
     m0 = None
     for i, p in enumerate(loads):
@@ -133,14 +136,19 @@ def fit_prbm(
     th = ang[: last + 1]
     # force (0, direction P): its component perpendicular to the link direction u is P u_x
     pt = direction * p_loads[: last + 1] * unit[: last + 1, 0]
+    # least-squares slope of P_t against Theta through the origin, weighted uniformly in Theta
+    # over [0, theta_max] (the loads are spaced geometrically, so plain sums would favour
+    # small angles)
+    ath, apt = np.abs(th), np.abs(pt)
+    k_fit = float(np.trapezoid(apt * ath, ath) / np.trapezoid(ath * ath, ath))
     return PRBMFit(
         curvature=k0,
         rho=rho,
-        k_theta=float(np.mean(pt / th)),
+        k_theta=k_fit,
         theta_max=float(abs(th[-1])),
         load_max=float(p_loads[last]),
         error_tol=error_tol,
         max_error=float(err[: last + 1].max()),
-        k_theta_slope=float(np.dot(th, pt) / np.dot(th, th)),
+        k_theta_mean=float(np.trapezoid(apt / ath, ath) / (ath[-1] - ath[0])),
         direction=direction,
     )
