@@ -13,9 +13,10 @@ $(VENV)/.installed: pyproject.toml
 	touch $@
 
 demo: $(VENV)/.installed
+	$(VENV)/bin/springleg reproduce --out $(OUT)/reproduce
 	$(VENV)/bin/springleg simulate examples/edubot.toml --out $(OUT)/edubot-literal
 	$(VENV)/bin/springleg simulate examples/edubot-tripod.toml --out $(OUT)/edubot-tripod
-	@echo "outputs in $(OUT)/: edubot-literal (the study's gait as given) and edubot-tripod (a gait that runs)"
+	@echo "outputs in $(OUT)/: reproduce/report.md (the study redone), edubot-literal (its gait as given), edubot-tripod (a gait that runs)"
 
 test: $(VENV)/.installed lint
 	$(PY) -m pytest -q

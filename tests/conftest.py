@@ -21,7 +21,7 @@ def tripod_config():
     return sl.load_config(EXAMPLES / "edubot-tripod.toml")
 
 
-@pytest.fixture
+@pytest.fixture(scope="session")
 def human():
     """Human-scale conservative SLIP (80 kg, l0 = 1 m, k = 20 kN/m, 22 degrees)."""
     leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)

@@ -145,7 +145,36 @@ def build_parser() -> argparse.ArgumentParser:
         help="sign of the end force (1: towards the side the beam curves to)",
     )
     r.add_argument("--json", action="store_true")
+
+    q = sub.add_parser("reproduce", help="the study's leg comparison on periodic gaits: a report")
+    q.add_argument("--quick", action="store_true", help="coarser grids, under a minute")
+    q.add_argument("--out", type=Path, default=Path("out/reproduce"))
     return p
+
+
+def _reproduce(args) -> int:
+    import time
+
+    from rich.console import Console
+
+    from springleg import reproduce
+
+    _mkdir(args.out)
+    con = Console(stderr=True)
+    t0 = time.perf_counter()
+    with con.status("reproducing the study") as status:
+        summary = reproduce.run(
+            args.out,
+            quick=args.quick,
+            progress=lambda msg: status.update(f"{msg} ({time.perf_counter() - t0:.0f} s)"),
+        )
+    print(f"wrote {args.out}/report.md in {time.perf_counter() - t0:.0f} s")
+    for name, leg in summary["legs"].items():
+        print(
+            f"  leg {name}: {leg['speed']:.4f} m/s, max height {leg['max_height']:.4f} m, "
+            f"{'stable' if leg['stable'] else 'unstable'}"
+        )
+    return 0
 
 
 def _elastica(args) -> int:
@@ -460,6 +489,7 @@ COMMANDS = {
     "stability-map": _stability_map,
     "elastica": _elastica,
     "prbm": _prbm,
+    "reproduce": _reproduce,
 }
 
 

@@ -220,3 +220,66 @@ def load_config(path: str | Path) -> Config:
             f"{p}: cannot read it ({exc.__class__.__name__}): check the file"
         ) from None
     return parse_config(text, str(p))
+
+
+def dump_config(model, initial, *, comment: str = "") -> str:
+    """TOML text that :func:`load_config` reads back into ``model`` and ``initial``."""
+    import math as _m
+
+    def val(x):
+        if isinstance(x, bool):
+            return "true" if x else "false"
+        if isinstance(x, str):
+            return f'"{x}"'
+        return repr(float(x))
+
+    leg, rules = model.leg, model.rules
+    lines = [f"# {line}" for line in comment.splitlines()] if comment else []
+    lines += [
+        "[model]",
+        f'type = "{model.type_name}"',
+        f"mass = {val(model.mass)}",
+        f"gravity = {val(model.gravity)}",
+    ]
+    if model.type_name == "clock-driven":
+        lines += [
+            f"damping = {val(model.damping)}",
+            f"sweep_rate = {val(model.sweep_rate)}",
+            f"centripetal = {val(model.centripetal)}",
+            f"damping_mode = {val(model.damping_mode)}",
+        ]
+    lines += [
+        "",
+        "[leg]",
+        f"touchdown_angle_deg = {val(_m.degrees(leg.touchdown_angle))}",
+        f"stiffness = {val(leg.stiffness)}",
+    ]
+    if leg.rest_length_law == "constant":
+        lines.append(f"rest_length = {val(leg.rest_length)}")
+    if leg.radius is not None:
+        lines.append(f"radius = {val(leg.radius)}")
+    lines += [
+        f"rest_length_law = {val(leg.rest_length_law)}",
+        f"stiffness_law = {val(leg.stiffness_law)}",
+        f"stiffness_decay = {val(leg.stiffness_decay)}",
+        f"roll_speed = {val(leg.roll_speed)}",
+        "",
+        "[rules]",
+        f"liftoff = {val(rules.liftoff)}",
+    ]
+    if rules.sweep_limit is not None:
+        lines.append(f"sweep_limit_deg = {val(_m.degrees(rules.sweep_limit))}")
+    lines += [
+        f"at_sweep_limit = {val(rules.at_sweep_limit)}",
+        f"low_apex = {val(rules.low_apex)}",
+        f"ground_clearance = {val(rules.ground_clearance)}",
+        "",
+        "[initial]",
+        f'section = "{initial.section}"',
+        f"speed = {val(initial.speed)}",
+    ]
+    if initial.section == "apex":
+        lines.append(f"height = {val(initial.height)}")
+    else:
+        lines.append(f"vertical_speed = {val(initial.vertical_speed)}")
+    return "\n".join(lines) + "\n"

@@ -114,3 +114,42 @@ def stability_map_figure(ds, path: str | Path, title: str | None = None) -> Path
         ax.set_xlabel(xname)
         ax.set_ylabel(yname)
     return _save(fig, path, title)
+
+
+def figure10(metrics: dict, path: str | Path) -> Path:
+    """The study's Figure 10 at periodic gaits: speed, maximum height, spectral radius."""
+    names = list(metrics)
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
+    values = [
+        ([metrics[n].speed for n in names], "mean speed (m/s)"),
+        ([metrics[n].max_height for n in names], "maximum height (m)"),
+        ([metrics[n].spectral_radius for n in names], "spectral radius"),
+    ]
+    for ax, (vals, label) in zip(axes, values, strict=True):
+        ax.bar(range(len(names)), vals, color=["C0", "C1", "C2", "C3"][: len(names)])
+        ax.set_xticks(range(len(names)), [n.split("-")[0] for n in names])
+        ax.set_xlabel("leg")
+        ax.set_ylabel(label)
+        ax.grid(alpha=0.3, axis="y")
+        if label == "maximum height (m)" and vals:
+            ax.set_ylim(min(vals) * 0.95, max(vals) * 1.02)
+    axes[2].axhline(1.0, color="k", ls=":", lw=0.8)
+    return _save(fig, path, "legs: 1 linear, 2 growing rest length, 3 falling stiffness, 4 both")
+
+
+def trend_maps(rows: list[dict], path: str | Path) -> Path:
+    """Where each of the study's trends holds over damping x C2 (grey: not all legs stable)."""
+    bs = sorted({r["damping"] for r in rows})
+    cs = sorted({r["stiffness_decay"] for r in rows})
+    keys = ["2 slows and raises", "3 speeds up and lowers", "4 raises at about the same speed"]
+    fig, axes = plt.subplots(1, 3, figsize=(12, 3.6), constrained_layout=True)
+    for ax, key in zip(axes, keys, strict=True):
+        grid = np.full((len(bs), len(cs)), np.nan)
+        for r in rows:
+            if key in r:
+                grid[bs.index(r["damping"]), cs.index(r["stiffness_decay"])] = float(r[key])
+        ax.pcolormesh(bs, cs, grid.T, cmap="RdYlGn", vmin=0, vmax=1, shading="nearest")
+        ax.set_title(key, fontsize=9)
+        ax.set_xlabel("damping b (N s/m)")
+        ax.set_ylabel("C2")
+    return _save(fig, path, "green: the trend holds; red: it does not; blank: not all legs stable")

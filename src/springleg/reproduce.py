@@ -1,0 +1,352 @@
+"""``springleg reproduce``: the study's comparison of leg designs, redone on periodic gaits.
+
+Legs (the study's sec. 7-8, Figure 10), all on the damped clock-driven model:
+1 linear spring; 2 growing rest length (C-leg law, eq. 5); 3 falling stiffness (cosine law,
+eq. 11); 4 both.  The base gait is the study's (M = 2.69 kg, phi0 = 20 deg, C1 = 4.19 rad/s,
+r_l = 0.0675 m) with the readings that let it run: k = 4200 N/m (a tripod of three 1400 N/m
+legs), b = 10 N s/m, C2 = 1 (all three are readings; the study gives the 1400 N/m of one leg and
+no b or C2).  The physical legs of the study's sec. 6.2 (PRBM and elastica C-legs) are not in
+this comparison yet.
+
+Outputs (in ``--out``): ``report.md``; figures ``figure4.png`` (the base gait and the literal
+one), ``figure10.png``, ``readings_map.png``, ``trends.png``; tables ``legs.csv``,
+``trends.csv``, ``optimisation.csv``, ``robustness.csv``; ``readings_map.nc``;
+``summary.json``; and ``legs/NAME.toml``, each leg's periodic gait as a config that
+``springleg fixed-point`` reads.
+"""
+
+from __future__ import annotations
+
+import csv
+import dataclasses
+import json
+import math
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+from springleg.analysis.fixedpoints import find_fixed_point
+from springleg.analysis.metrics import gait_metrics
+from springleg.analysis.optimize import OBJECTIVES, optimise_gait
+from springleg.analysis.robustness import basin_share, step_tolerance
+from springleg.engine.initial import InitialState
+from springleg.engine.simulate import simulate
+from springleg.io.config import dump_config
+from springleg.io.tables import write_netcdf
+from springleg.legs import LegParameters
+from springleg.models import ClockDrivenSLIP
+from springleg.plots import figures
+from springleg.sweeps import Axis, stability_map
+
+LEG_NAMES = ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both")
+BASE = {"mass": 2.69, "gravity": 9.8, "damping": 10.0, "sweep_rate": 4.19}
+LEG_BASE = {"touchdown_angle": math.radians(20.0), "stiffness": 4200.0, "radius": 0.0675}
+DECAY = 1.0
+START = (0.14, 0.5)
+
+
+def leg_models(
+    damping: float = BASE["damping"], decay: float = DECAY
+) -> dict[str, ClockDrivenSLIP]:
+    """The four legs of Figure 10 at damping b and decay C2."""
+    laws = {
+        "1-linear": ("constant", "constant"),
+        "2-growing-length": ("c-leg", "constant"),
+        "3-falling-stiffness": ("constant", "cosine"),
+        "4-both": ("c-leg", "cosine"),
+    }
+    out = {}
+    for name, (rest, stiff) in laws.items():
+        leg = LegParameters(
+            **LEG_BASE,
+            rest_length_law=rest,
+            stiffness_law=stiff,
+            stiffness_decay=decay if stiff == "cosine" else 0.0,
+        )
+        out[name] = ClockDrivenSLIP(leg=leg, **{**BASE, "damping": damping})
+    return out
+
+
+def _gait(model, seed=START):
+    fp = find_fixed_point(model, seed)
+    return fp, (gait_metrics(model, fp) if fp.converged else None)
+
+
+def _write_csv(path: Path, rows: list[dict]) -> None:
+    if not rows:
+        path.write_text("")
+        return
+    keys = list(rows[0])
+    with path.open("w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow(
+                {k: (json.dumps(v) if isinstance(v, (list, dict)) else v) for k, v in r.items()}
+            )
+
+
+def _trend_checks(m: dict) -> dict[str, bool]:
+    """The study's trends, leg k against leg 1: speed and maximum height."""
+    s1, h1 = m["1-linear"].speed, m["1-linear"].max_height
+    return {
+        "2 slows and raises": m["2-growing-length"].speed < s1
+        and m["2-growing-length"].max_height > h1,
+        "3 speeds up and lowers": m["3-falling-stiffness"].speed > s1
+        and m["3-falling-stiffness"].max_height < h1,
+        "4 raises at about the same speed": m["4-both"].max_height > h1
+        and abs(m["4-both"].speed - s1) <= 0.05 * s1,
+    }
+
+
+def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | None = None) -> dict:
+    """Run the whole study into ``out``; returns the summary."""
+    say = progress or (lambda msg: None)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "legs").mkdir(exist_ok=True)
+    legs = leg_models()
+
+    # ---- Figure 4: the base gait settles; the literal one does not run
+    say("figure 4")
+    base = legs["1-linear"]
+    res = simulate(base, InitialState(height=START[0], speed=START[1]), 30, dense=True)
+    figures.figure4(res, out / "figure4.png", title="leg 1, k = 4200 N/m, b = 10 N s/m")
+    literal = dataclasses.replace(
+        base, damping=5.0, leg=dataclasses.replace(base.leg, stiffness=1400.0)
+    )
+    lit = simulate(literal, InitialState(height=START[0], speed=START[1]), 30, dense=True)
+    figures.figure4(lit, out / "figure4-literal.png", title="the study's gait as given (k = 1400)")
+
+    # ---- Figure 10 on periodic gaits
+    say("figure 10: periodic gaits of the four legs")
+    metrics, rows, summary_legs = {}, [], {}
+    for name, model in legs.items():
+        fp, met = _gait(model)
+        if met is None:
+            rows.append({"leg": name, "converged": False})
+            continue
+        metrics[name] = met
+        rows.append({"leg": name, "converged": True, **met.to_dict()})
+        summary_legs[name] = {
+            "speed": met.speed,
+            "max_height": met.max_height,
+            "multipliers": met.to_dict()["multipliers"],
+            "stable": bool(met.stable),
+            "cost_of_transport": float(met.cost_of_transport),
+            "duty_factor": met.duty_factor,
+            "stance_time": met.stance_time,
+        }
+        (out / "legs" / f"{name}.toml").write_text(
+            dump_config(
+                model,
+                InitialState(height=fp.apex_height, speed=fp.apex_speed),
+                comment=f"leg {name}: its periodic gait (springleg reproduce)",
+            )
+        )
+    _write_csv(out / "legs.csv", rows)
+    figures.figure10(metrics, out / "figure10.png")
+
+    # ---- trends across the plausible region of b and C2
+    say("trends across damping and C2")
+    bs = np.linspace(4.0, 20.0, 3 if quick else 7)
+    c2s = np.linspace(0.25, 1.5, 3 if quick else 6)
+    trend_rows = []
+    for b in bs:
+        for c2 in c2s:
+            ms = {}
+            for name, model in leg_models(float(b), float(c2)).items():
+                _, met = _gait(model)
+                if met is not None and met.stable:
+                    ms[name] = met
+            row = {"damping": float(b), "stiffness_decay": float(c2), "stable_legs": len(ms)}
+            if len(ms) == 4:
+                row.update(_trend_checks(ms))
+            trend_rows.append(row)
+    _write_csv(out / "trends.csv", trend_rows)
+    complete = [r for r in trend_rows if r["stable_legs"] == 4]
+    trend_share = {
+        k: (sum(r[k] for r in complete) / len(complete) if complete else float("nan"))
+        for k in (
+            "2 slows and raises",
+            "3 speeds up and lowers",
+            "4 raises at about the same speed",
+        )
+    }
+    figures.trend_maps(trend_rows, out / "trends.png")
+
+    # ---- which readings make Figure 4 true: a stable gait over damping x stiffness
+    say("readings map: damping x stiffness")
+    n = 5 if quick else 12
+    ds = stability_map(
+        base,
+        START,
+        Axis("damping", 1.0, 20.0, n),
+        Axis("stiffness", 1000.0, 6000.0, n),
+        executor="serial" if quick else "processes",
+    )
+    write_netcdf(ds, out / "readings_map.nc")
+    figures.stability_map_figure(
+        ds, out / "readings_map.png", title="leg 1: periodic gait over damping and stiffness"
+    )
+    stable_share = float((ds["class"].values == 0).mean())
+
+    # ---- per-leg optimisation of what the robot controls
+    say("optimisation of touchdown angle and sweep rate")
+    bounds = {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}
+    opt_rows = []
+    for name, model in legs.items():
+        for objective in OBJECTIVES:
+            o = optimise_gait(
+                model,
+                START,
+                objective,
+                bounds,
+                grid=4 if quick else 8,
+                maxiter=10 if quick else 40,
+                starts=2 if quick else 3,
+            )
+            if o is None:
+                opt_rows.append({"leg": name, "objective": objective, "found": False})
+                continue
+            opt_rows.append(
+                {
+                    "leg": name,
+                    "objective": objective,
+                    "found": True,
+                    **o.controls,
+                    "speed": o.metrics.speed,
+                    "cost_of_transport": o.metrics.cost_of_transport,
+                    "spectral_radius": o.metrics.spectral_radius,
+                    "max_height": o.metrics.max_height,
+                    "stable": o.metrics.stable,
+                }
+            )
+            (out / "legs" / f"{name}-best-{objective}.toml").write_text(
+                dump_config(
+                    o.model,
+                    InitialState(height=o.fixed_point.apex_height, speed=o.fixed_point.apex_speed),
+                    comment=f"leg {name} at its optimum for {objective} (springleg reproduce)",
+                )
+            )
+    _write_csv(out / "optimisation.csv", opt_rows)
+
+    # ---- robustness at each leg's gait
+    say("robustness: steps and basins")
+    rob_rows = []
+    g = 6 if quick else 15
+    for name, model in legs.items():
+        fp, met = _gait(model)
+        if met is None:
+            continue
+        share, _ = basin_share(
+            model,
+            fp,
+            np.linspace(model.touchdown_height + 0.002, 0.3, g),
+            np.linspace(0.1, 1.5, g),
+            strides=60 if quick else 100,
+        )
+        rob_rows.append(
+            {
+                "leg": name,
+                "step_down": step_tolerance(model, fp, "down"),
+                "step_up": step_tolerance(model, fp, "up"),
+                "basin_share": share,
+            }
+        )
+        summary_legs[name].update(
+            {
+                "step_down": rob_rows[-1]["step_down"],
+                "step_up": rob_rows[-1]["step_up"],
+                "basin_share": share,
+            }
+        )
+    _write_csv(out / "robustness.csv", rob_rows)
+
+    summary = {
+        "legs": summary_legs,
+        "trend_share": trend_share,
+        "readings_stable_share": stable_share,
+        "quick": quick,
+        "readings": {"stiffness": 4200.0, "damping": 10.0, "stiffness_decay": DECAY},
+    }
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    _report(out, rows, trend_share, complete, trend_rows, opt_rows, rob_rows, stable_share, quick)
+    return summary
+
+
+def _table(rows: list[dict], keys: list[str], fmt: str = "{:.4g}") -> str:
+    head = "| " + " | ".join(keys) + " |\n|" + "---|" * len(keys) + "\n"
+    body = ""
+    for r in rows:
+        cells = []
+        for k in keys:
+            val = r.get(k, "")
+            cells.append(fmt.format(val) if isinstance(val, float) else str(val))
+        body += "| " + " | ".join(cells) + " |\n"
+    return head + body
+
+
+FIG10_COLUMNS = [
+    "leg",
+    "speed",
+    "max_height",
+    "spectral_radius",
+    "stable",
+    "cost_of_transport",
+    "duty_factor",
+    "stance_time",
+]
+OPT_COLUMNS = [
+    "leg",
+    "objective",
+    "touchdown_angle_deg",
+    "sweep_rate",
+    "speed",
+    "cost_of_transport",
+    "spectral_radius",
+]
+
+
+def _report(out, rows, share, complete, trend_rows, opt_rows, rob_rows, stable_share, quick):
+    text = f"""# The effect of leg design on running gaits, redone
+
+Generated by `springleg reproduce{" --quick" if quick else ""}`.  Base gait: M = 2.69 kg,
+phi0 = 20 deg, C1 = 4.19 rad/s, r_l = 0.0675 m; readings k = 4200 N/m (three legs of
+1400 N/m in parallel), b = 10 N s/m, C2 = 1 (the study gives none of b and C2, and k of one leg).
+
+## Figure 4
+![figure 4](figure4.png)
+
+The study's gait as given (k = 1400 N/m, b = 5 N s/m) does not run:
+
+![figure 4 literal](figure4-literal.png)
+
+## Figure 10 at the periodic gaits
+![figure 10](figure10.png)
+
+{_table(rows, FIG10_COLUMNS)}
+Speed is the mean forward speed over a stride; max height the apex of the periodic gait;
+cost of transport the net motor work per stride over M g times the stride length.
+
+## The study's trends across damping b and decay C2
+Share of the grid points with stable gaits for all four legs ({len(complete)} of
+{len(trend_rows)}) where each trend holds:
+
+{_table([{"trend": k, "share": v} for k, v in share.items()], ["trend", "share"])}
+![trends](trends.png)
+
+## Which readings give a stable gait (leg 1, damping x stiffness)
+Stable at {stable_share:.0%} of the grid.
+
+![readings](readings_map.png)
+
+## Per-leg optimisation (touchdown angle 10-35 deg, sweep rate 2-10 rad/s)
+{_table(opt_rows, OPT_COLUMNS)}
+## Robustness at each leg's gait
+Largest step down / up survived over 30 strides (m; a step down of ten touchdown heights is the
+search bound), and the share of a grid of apex states (height x speed) that converges to the gait.
+
+{_table(rob_rows, ["leg", "step_down", "step_up", "basin_share"])}
+"""
+    (out / "report.md").write_text(text)

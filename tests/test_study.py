@@ -1,0 +1,139 @@
+"""Metrics, robustness, optimisation and the reproduce report."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import springleg as sl
+from conftest import vertical_hopper
+from springleg.analysis.fixedpoints import find_fixed_point
+from springleg.analysis.metrics import gait_metrics
+from springleg.analysis.optimize import optimise_gait
+from springleg.analysis.robustness import basin_share, step_tolerance
+from springleg.cli import main
+from springleg.reproduce import leg_models
+
+
+def test_cost_of_transport_of_the_conservative_model_is_zero(human):
+    fp = find_fixed_point(human, (1.0, 5.0))
+    m = gait_metrics(human, fp)
+    assert m.motor_work == 0.0
+    assert abs(m.cost_of_transport) < 1e-12  # the spring's work cancels to rounding
+    assert m.law_work == pytest.approx(0.0, abs=1e-9 * fp.energy)
+
+
+def test_duty_factor_of_the_vertical_bounce_closed_form():
+    """Conservative vertical bounce: stance (2 pi - 2 psi)/w, flight 2 sqrt(2 (h - l0) / g)."""
+    m, k, g, l0, h = 80.0, 20000.0, 9.81, 1.0, 1.2
+    leg = sl.LegParameters(touchdown_angle=0.0, stiffness=k, rest_length=l0)
+    model = sl.ConservativeSLIP(mass=m, gravity=g, leg=leg)
+    res = sl.simulate(model, sl.InitialState(height=h, speed=0.0), 1)
+    from springleg.analysis.metrics import stride_metrics
+
+    met = stride_metrics(model, res)
+    v0 = math.sqrt(2 * g * (h - l0))
+    w, d = math.sqrt(k / m), m * g / k
+    stance = (2 * math.pi - 2 * math.atan2(v0, w * d)) / w
+    flight = 2 * math.sqrt(2 * (h - l0) / g)
+    assert met.duty_factor == pytest.approx(stance / (stance + flight), rel=1e-9)
+
+
+@pytest.mark.parametrize("name", ["1-linear", "2-growing-length", "3-falling-stiffness", "4-both"])
+def test_actuator_work_closes_the_energy_balance_of_a_periodic_gait(name):
+    model = leg_models()[name]
+    fp = find_fixed_point(model, (0.14, 0.5))
+    m = gait_metrics(model, fp)
+    res = sl.simulate(model, sl.InitialState(height=fp.apex_height, speed=fp.apex_speed), 1)
+    s = res.strides
+    expected = s["damper_loss"][0] + s["spring_energy_lost"][0] - s["slide_work"][0]
+    assert m.actuator_work == pytest.approx(expected, rel=1e-7)
+    assert m.cost_of_transport > 0
+
+
+def test_damped_hopper_does_not_survive_as_a_gait():
+    model = vertical_hopper(2.69, 4200.0, 3.0, 9.8, 0.135)
+    fp = find_fixed_point(model, (0.15, 0.0))
+    assert not fp.converged
+
+
+def test_steps_and_basin(tripod_config):
+    model = tripod_config.model
+    fp = find_fixed_point(model, (0.14, 0.5))
+    up = step_tolerance(model, fp, "up")
+    assert 0 < up <= fp.apex_height - model.touchdown_height
+    # just above the tolerance the run fails, just below it survives
+    from springleg.analysis.returnmap import ReturnMap
+
+    rmap = ReturnMap(model, strides=30)
+    _, codes = rmap.batch(
+        np.array(
+            [
+                [fp.apex_height - up + 1e-4, fp.apex_speed],
+                [fp.apex_height - up - 1e-4, fp.apex_speed],
+            ]
+        )
+    )
+    assert codes[0] == sl.Outcome.STRIDE_LIMIT.code and codes[1] != sl.Outcome.STRIDE_LIMIT.code
+    share, mask = basin_share(
+        model, fp, np.linspace(0.13, 0.3, 5), np.linspace(0.2, 1.2, 5), strides=60
+    )
+    assert 0 < share <= 1 and mask.shape == (5, 5)
+
+
+def test_optimum_is_stable_and_confirmed_by_the_cli(tmp_path, capsys, tripod_config):
+    from springleg.io.config import dump_config
+
+    o = optimise_gait(
+        tripod_config.model,
+        (0.18, 0.59),
+        "stability",
+        {"touchdown_angle_deg": (15.0, 30.0), "sweep_rate": (3.0, 8.0)},
+        grid=3,
+        maxiter=15,
+    )
+    assert o is not None and o.metrics.stable
+    path = tmp_path / "best.toml"
+    path.write_text(
+        dump_config(
+            o.model,
+            sl.InitialState(height=o.fixed_point.apex_height, speed=o.fixed_point.apex_speed),
+        )
+    )
+    assert main(["fixed-point", str(path), "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["stable"] and doc["apex_height"] == pytest.approx(
+        o.fixed_point.apex_height, rel=1e-8
+    )
+
+
+def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
+    out = tmp_path / "rep"
+    assert main(["reproduce", "--quick", "--out", str(out)]) == 0
+    capsys.readouterr()
+    summary = json.loads((out / "summary.json").read_text())
+    assert set(summary["legs"]) == {"1-linear", "2-growing-length", "3-falling-stiffness", "4-both"}
+    for f in (
+        "report.md",
+        "figure4.png",
+        "figure10.png",
+        "legs.csv",
+        "trends.csv",
+        "optimisation.csv",
+        "robustness.csv",
+        "readings_map.nc",
+    ):
+        assert (out / f).exists(), f
+    for name, leg in summary["legs"].items():
+        for key in ("speed", "max_height", "multipliers", "stable", "cost_of_transport"):
+            assert key in leg
+        assert main(["fixed-point", str(out / "legs" / f"{name}.toml"), "--json"]) == 0
+        doc = json.loads(capsys.readouterr().out)
+        assert doc["apex_height"] == pytest.approx(leg["max_height"], rel=1e-9)
+        assert doc["stable"] == leg["stable"]
+        np.testing.assert_allclose(
+            np.abs(doc["multipliers"]), np.abs(leg["multipliers"]), atol=1e-8
+        )
