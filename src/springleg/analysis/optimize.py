@@ -6,7 +6,8 @@ clock-driven model).  Objectives: ``"speed"`` (maximise the mean forward speed),
 radius).  A grid over the box finds stable starts; Nelder-Mead (scipy, with the box as bounds)
 refines the best ``starts`` of them and the best result is kept (a local search: the best
 found, not a proven global optimum).  A point without a stable periodic gait scores a penalty,
-so the optimum is always a stable gait (confirmed by ``springleg fixed-point`` on the written config).
+so the optimum is always a stable gait (confirmed by ``springleg fixed-point`` on the written
+config).
 """
 
 from __future__ import annotations
