@@ -13,8 +13,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 
-def make_stride(M, g, b, w, k0, c2, rl, phi0, rtol=1e-9, atol=1e-9, method="RK45"):
-    y_td = 2 * rl * math.cos(phi0) * math.cos(phi0)
+def flight_phase(g, y_td):
+    """Ballistic flow and the touchdown and apex events, as solve_ivp wants them."""
 
     def flight(t, s):
         return [s[2], s[3], 0.0, -g]
@@ -28,6 +28,13 @@ def make_stride(M, g, b, w, k0, c2, rl, phi0, rtol=1e-9, atol=1e-9, method="RK45
         return s[3]
 
     apex.terminal, apex.direction = True, -1
+    return flight, touchdown, apex
+
+
+def make_stride(M, g, b, w, k0, c2, rl, phi0, rtol=1e-9, atol=1e-9, method="RK45"):
+    y_td = 2 * rl * math.cos(phi0) * math.cos(phi0)
+
+    flight, touchdown, apex = flight_phase(g, y_td)
 
     def stance(t, s):
         r, rd = s
@@ -89,18 +96,7 @@ def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, 
     y_td = l0 * math.cos(theta0)
     opts = {"rtol": rtol, "atol": atol, "method": "RK45"}
 
-    def flight(t, s):
-        return [s[2], s[3], 0.0, -g]
-
-    def touchdown(t, s):
-        return s[1] - y_td
-
-    touchdown.terminal, touchdown.direction = True, -1
-
-    def apex(t, s):
-        return s[3]
-
-    apex.terminal, apex.direction = True, -1
+    flight, touchdown, apex = flight_phase(g, y_td)
 
     def stance(t, s):
         dx, y = s[0], s[1]
