@@ -17,17 +17,25 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
 from springleg._kernels._jit import njit
 from springleg._kernels.layout import (
+    N_P,
+    P_BENDING,
     P_DECAY,
+    P_DEFLECT,
     P_RADIUS,
     P_REST_LAW,
     P_REST_LENGTH,
     P_STIFF_LAW,
     P_STIFFNESS,
+    P_TABLE_N,
     P_TD_ANGLE,
     REST_CLEG,
+    REST_CLEG_TOE,
     STIFF_COSINE,
+    STIFF_PRBM,
 )
 
 
@@ -36,9 +44,16 @@ def rest_length(P, phi):
     """Rest length l0(phi) and dl0/dphi.
 
     Constant law: l0.  C-leg law, eq. (5): l0 = 2 r_l cos(phi), the chord of a rigid half circle
-    from the hip to its lowest point on flat ground.
+    from the hip to its lowest point on flat ground.  C-leg-toe law: eq. (5) while phi < 0 (the
+    leg rolls towards its toe), 2 r_l once the chord is the diameter (it stands on its toe).
     """
-    if int(P[P_REST_LAW]) == REST_CLEG:
+    law = int(P[P_REST_LAW])
+    if law == REST_CLEG_TOE:
+        two_r = 2.0 * P[P_RADIUS]
+        if phi < 0.0:
+            return two_r * math.cos(phi), -two_r * math.sin(phi)
+        return two_r, 0.0
+    if law == REST_CLEG:
         two_r = 2.0 * P[P_RADIUS]
         return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5)
     return P[P_REST_LENGTH], 0.0
@@ -87,3 +102,115 @@ def angle_for_height(P, height, min_angle):
         if hi - lo < 1e-15:
             break
     return 0.5 * (lo + hi)
+
+
+@njit
+def _node(P, i, col):
+    return P[N_P + 5 * i + col]
+
+
+@njit
+def _prbm_table(P, curvature):
+    """(rho, K_Theta, rho', K_Theta') at ``curvature``: the natural cubic spline through the table
+    stored in
+        P as rows (curvature, rho, K_Theta, rho'', K_Theta''), so the law is twice continuously
+    differentiable and the integrators keep their order."""
+    n = int(P[P_TABLE_N])
+    k_first = _node(P, 0, 0)
+    step = (_node(P, n - 1, 0) - k_first) / (n - 1)
+    pos = (curvature - k_first) / step
+    if pos < 0.0:
+        pos = 0.0
+    if pos > n - 1:
+        pos = n - 1.0
+    i = min(int(pos), n - 2)
+    b = pos - i
+    a = 1.0 - b
+    ca = (a * a * a - a) * step * step / 6.0
+    cb = (b * b * b - b) * step * step / 6.0
+    da = -(3.0 * a * a - 1.0) * step / 6.0
+    db = (3.0 * b * b - 1.0) * step / 6.0
+    out = np.empty(4)
+    for c in range(2):
+        y0 = _node(P, i, 1 + c)
+        y1 = _node(P, i + 1, 1 + c)
+        m0 = _node(P, i, 3 + c)
+        m1 = _node(P, i + 1, 3 + c)
+        out[c] = a * y0 + b * y1 + ca * m0 + cb * m1
+        out[2 + c] = (y1 - y0) / step + da * m0 + db * m1
+    return out[0], out[1], out[2], out[3]
+
+
+@njit
+def prbm_force(P, r, phi):
+    """F_r of the PRBM C-leg, eqs. (6)-(10), (12)-(20), with dF/dr, dF/dphi, k_t and alpha.
+
+    gamma = -phi while the leg rolls (phi < 0), 0 on the toe (see ``springleg.legs.cleg``,
+    which differentiates the same geometry).
+    """
+    rl = P[P_RADIUS]
+    d = P[P_DEFLECT]
+    ei = P[P_BENDING]
+    rolling = phi < 0.0
+    gam = -phi if rolling else 0.0
+    S = rl * (math.pi - 2.0 * gam)  # eq. (17)
+    h = S - d
+    rho, k_theta, drho, dkth = _prbm_table(P, h / rl)
+    p = (1.0 - rho) * h  # eq. (16)
+    kappa = (d + p) / rl  # eq. (15)
+    j = 2.0 * rl * math.sin(0.5 * kappa)  # eq. (14)
+    mu = (S - p - d) / (2.0 * rl)  # eq. (19)
+    n = 2.0 * rl * math.sin(mu)  # eq. (18)
+    num = j * j + n * n - r * r
+    den = 2.0 * j * n
+    cs = min(1.0, max(-1.0, num / den))  # eq. (13)
+    sig = math.acos(cs)
+    alpha = 0.5 * math.pi + gam - sig  # eq. (12)
+    beta = mu + gam  # eq. (20)
+    k_t = rho * k_theta * ei / h  # eq. (10)
+    cb = math.cos(beta)
+    force = k_t * alpha / (n * cb)  # eqs. (7)-(8)
+    ssig = math.sin(sig)
+    dfdr = -k_t * r / (j * n * n * ssig * cb)
+    dfdphi = 0.0
+    if rolling:
+        dS = -2.0 * rl
+        dk0 = dS / rl
+        dp = -drho * dk0 * h + (1.0 - rho) * dS
+        dj = rl * math.cos(0.5 * kappa) * dp / rl
+        dmu = (dS - dp) / (2.0 * rl)
+        dn = 2.0 * rl * math.cos(mu) * dmu
+        dc = ((2.0 * j * dj + 2.0 * n * dn) * den - num * (2.0 * dj * n + 2.0 * j * dn)) / (
+            den * den
+        )
+        dal = 1.0 + dc / ssig
+        dbe = dmu + 1.0
+        dkt = ei * (drho * k_theta + rho * dkth) * dk0 / h - rho * k_theta * ei * dS / (h * h)
+        dfdg = (dkt * alpha + k_t * dal) / (n * cb) - force * dn / n + force * math.tan(beta) * dbe
+        dfdphi = -dfdg
+    return force, dfdr, dfdphi, k_t, alpha
+
+
+@njit
+def spring_force(P, r, phi):
+    """Force along the virtual spring (pushing when positive), dF/dr and dF/dphi.
+
+    Constant and cosine laws: F = k(phi) (l0(phi) - r), eq. (6).  PRBM law: ``prbm_force``.
+    """
+    if int(P[P_STIFF_LAW]) == STIFF_PRBM:
+        f, dfdr, dfdphi, _, _ = prbm_force(P, r, phi)
+        return f, dfdr, dfdphi
+    l0, dl0 = rest_length(P, phi)
+    k, dk = stiffness(P, phi)
+    return k * (l0 - r), -k, dk * (l0 - r) + k * dl0
+
+
+@njit
+def spring_energy(P, r, phi):
+    """Energy stored in the leg (J): k (l0 - r)^2 / 2, or k_t alpha^2 / 2 for the PRBM."""
+    if int(P[P_STIFF_LAW]) == STIFF_PRBM:
+        _, _, _, k_t, alpha = prbm_force(P, r, phi)
+        return 0.5 * k_t * alpha * alpha
+    l0, _ = rest_length(P, phi)
+    k, _ = stiffness(P, phi)
+    return 0.5 * k * (l0 - r) ** 2

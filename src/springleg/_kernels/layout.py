@@ -30,14 +30,19 @@ P_SWEEP_LIMIT = 16  # leg angle at which stance is ended, rad
 P_AT_LIMIT = 17  # AT_LIMIT_LIFTOFF or AT_LIMIT_FAIL
 P_LOW_APEX = 18  # LOW_APEX_FAIL or LOW_APEX_AT_APEX
 P_GROUND_CLEARANCE = 19  # body height counted as reaching the ground, m
-N_P = 20
+P_BENDING = 20  # E I of a PRBM C-leg, N m^2
+P_DEFLECT = 21  # d: arc length hip -> point of deflection, m
+P_TABLE_N = 22  # rows of the PRBM spline stored from P[N_P] on: (k, rho, K_Theta, rho'', K'')
+N_P = 23
 
 DAMP_RADIAL = 0
 DAMP_VELOCITY = 1
 REST_CONSTANT = 0
 REST_CLEG = 1
+REST_CLEG_TOE = 2  # rolls towards the toe until phi = 0, then stands on it
 STIFF_CONSTANT = 0
 STIFF_COSINE = 1
+STIFF_PRBM = 2
 LIFTOFF_REST_LENGTH = 0
 LIFTOFF_ZERO_FORCE = 1
 AT_LIMIT_LIFTOFF = 0

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 
 from springleg._kernels._jit import njit
-from springleg._kernels.laws import rest_length, stiffness
+from springleg._kernels.laws import rest_length, spring_force
 from springleg._kernels.layout import (
     DAMP_VELOCITY,
     FAMILY_CLOCK,
@@ -61,9 +61,7 @@ def conservative_rhs(P, y, out):
     v = y[3]
     r = math.sqrt(dx * dx + yy * yy)
     theta = math.atan2(dx, yy)
-    l0, _ = rest_length(P, theta)
-    k, _ = stiffness(P, theta)
-    f = k * (l0 - r)  # eq. (6): force along the leg, pushing when positive
+    f, _, _ = spring_force(P, r, theta)  # eq. (6): force along the leg, pushing when positive
     s = dx / r
     c = yy / r
     rd = s * u + c * v
@@ -87,9 +85,7 @@ def clock_rhs(P, phi_td, t, y, out):
     c = math.cos(phi)
     r = y[0]
     rd = y[1]
-    l0, _ = rest_length(P, phi)
-    k, _ = stiffness(P, phi)
-    fs = k * (l0 - r)  # eq. (6)
+    fs, _, _ = spring_force(P, r, phi)  # eq. (6)
     fd_r = -b * rd  # eq. (3)/(4): damper along the leg
     if int(P[P_DAMPING_MODE]) == DAMP_VELOCITY:
         fd_t = -b * r * w  # eq. (3) read literally: damper opposes the whole velocity
@@ -143,9 +139,7 @@ def polar(family, P, phi_td, t, y):
 @njit
 def leg_force(family, P, r, rd, phi):
     """Axial leg force (spring plus radial damper), pushing when positive."""
-    l0, _ = rest_length(P, phi)
-    k, _ = stiffness(P, phi)
-    f = k * (l0 - r)
+    f, _, _ = spring_force(P, r, phi)
     if family == FAMILY_CLOCK:
         f -= P[P_DAMPING] * rd
     return f
@@ -172,9 +166,9 @@ def guards(family, P, phi_td, t, y, f, gv, dgv):
         dheight = y[3]
         b = 0.0
     if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
-        k, dk = stiffness(P, phi)
-        gv[G_LIFTOFF] = -(k * (l0 - r) - b * rd)
-        dgv[G_LIFTOFF] = -(dk * phid * (l0 - r) + k * (dl0 * phid - rd) - b * rdd)
+        fs, dfdr, dfdphi = spring_force(P, r, phi)
+        gv[G_LIFTOFF] = -(fs - b * rd)
+        dgv[G_LIFTOFF] = -(dfdr * rd + dfdphi * phid - b * rdd)
     else:
         gv[G_LIFTOFF] = r - l0
         dgv[G_LIFTOFF] = rd - dl0 * phid

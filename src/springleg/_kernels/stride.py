@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from springleg._kernels._jit import literally, njit
-from springleg._kernels.laws import angle_for_height, rest_length, stiffness, touchdown_height
+from springleg._kernels.laws import angle_for_height, rest_length, spring_energy, touchdown_height
 from springleg._kernels.layout import (
     AT_LIMIT_FAIL,
     D_FOOT_X,
@@ -47,6 +47,7 @@ from springleg._kernels.layout import (
     P_LIFTOFF_RULE,
     P_LOW_APEX,
     P_MASS,
+    P_REST_LAW,
     P_ROLL_SPEED,
     P_STIFFNESS,
     P_SWEEP_RATE,
@@ -85,6 +86,7 @@ from springleg._kernels.layout import (
     R_Y_APEX,
     R_Y_LO,
     R_Y_TD,
+    REST_CLEG_TOE,
     S_ATOL,
     S_EVENT_TOL,
     S_FIXED_STEP,
@@ -215,6 +217,17 @@ def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
 
 
 @njit
+def kink_time(family, P, phi_td):
+    """Time after touchdown where the leg law has a kink (the C-leg reaches its toe at
+    phi = 0), for the clock-driven family whose phi(t) is known; -1 if none."""
+    if family == FAMILY_CLOCK and int(P[P_REST_LAW]) == REST_CLEG_TOE:
+        w = P[P_SWEEP_RATE]
+        if w > 0.0 and phi_td < 0.0:
+            return -phi_td / w
+    return -1.0
+
+
+@njit
 def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     """Integrate one stance from the state in ``W[0]`` until a guard fires.
 
@@ -246,6 +259,7 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     steps = 0
     attempts = 0
     maxcomp = 0.0
+    t_kink = kink_time(family, P, phi_td)
     rhs(family, P, phi_td, t, y, f)
     guards(family, P, phi_td, t, y, f, g0, d0)
     if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
@@ -256,6 +270,8 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
             return OUT_CHATTER, -1, t, steps, h, maxcomp, nd
         hh = fixed if fixed > 0.0 else min(h, max_step)
         last = False
+        if t < t_kink < t + hh:
+            hh = t_kink - t  # no step straddles the kink of the leg law
         if t + hh >= t_max:
             hh = t_max - t
             last = True
@@ -432,8 +448,6 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
             _set_final(final, t_td + ts, xl, yl, vxl, vyl, PHASE_STANCE)
             return status, n_done, nd
         r, _, phi_lo, _ = polar(family, P, phi_td, ts, ys)
-        l0, _ = rest_length(P, phi_lo)
-        k, _ = stiffness(P, phi_lo)
         t_lo = t_td + ts
         row[R_T_LO] = t_lo
         row[R_X_LO] = xl
@@ -451,7 +465,7 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
             row[R_W_DAMPER] = 0.0
         row[R_W_SPRING] = ys[N_STANCE - 2]
         row[R_W_SLIDE] = ys[N_STANCE - 1]
-        row[R_U_LO] = 0.5 * k * (l0 - r) ** 2
+        row[R_U_LO] = spring_energy(P, r, phi_lo)
         row[R_E_LO] = 0.5 * m * (vxl * vxl + vyl * vyl) + m * g * yl
         row[R_MAX_COMPRESSION] = maxcomp
         row[R_END_EVENT] = end

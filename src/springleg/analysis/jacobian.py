@@ -29,9 +29,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
-from springleg.engine.reference import armed_event
+from springleg.engine.reference import armed_event, solve_piecewise
 from springleg.errors import SpringlegError
 
 
@@ -100,8 +99,16 @@ def apex_jacobian_saltation(model, height: float, speed: float, *, rtol=1e-12, a
 
     events = [armed_event(gd.function, slice(0, nz)) for gd in guards]
     Z0 = np.concatenate([z0, np.eye(nw).ravel()])
-    sol = solve_ivp(
-        rhs, (t_f, t_f + 10.0), Z0, method="DOP853", rtol=rtol, atol=atol, events=events
+    sol = solve_piecewise(
+        rhs,
+        t_f,
+        t_f + 10.0,
+        Z0,
+        events,
+        model.stance_breaks(ctx),
+        method="DOP853",
+        rtol=rtol,
+        atol=atol,
     )
     fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events) if te.size]
     if not fired:

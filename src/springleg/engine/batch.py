@@ -42,7 +42,7 @@ def apex_map_batch(
     Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
     if Ps.shape[0] not in (1, states.shape[0]):
         raise ValueError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
-    S = settings.pack(model.mass, model.leg.stiffness)
+    S = settings.pack(model.mass, model.leg.nominal_stiffness)
     out = np.empty_like(states)
     codes = np.empty(states.shape[0], dtype=np.int64)
     APEX_MAPS[model.FAMILY](Ps, S, states, int(strides), out, codes)

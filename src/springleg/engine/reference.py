@@ -53,6 +53,19 @@ def armed_event(fn, state_slice=slice(None)):
     return ev
 
 
+def solve_piecewise(fun, t0, t1, y0, events, breaks, **opts):
+    """solve_ivp over [t0, t1] restarted at each time in ``breaks`` (kinks of the flow), so
+    that no step straddles one; stops at the first terminal event."""
+    cuts = [t0] + sorted(b for b in breaks if t0 < b < t1) + [t1]
+    y = np.asarray(y0, dtype=float)
+    for a, b in zip(cuts[:-1], cuts[1:], strict=True):
+        sol = solve_ivp(fun, (a, b), y, events=events, **opts)
+        if any(te.size for te in sol.t_events) or sol.status != 0:
+            return sol
+        y = sol.y[:, -1]
+    return sol
+
+
 def _flight(model, t0, z0, event_fn, direction, opts):
     ev = _event(event_fn, direction)
     sol = solve_ivp(
@@ -114,11 +127,13 @@ def simulate_reference(
         rec["energy_after_touchdown"] = model.energy(*model.liftoff(t_td, zs, ctx))
         guards = model.stance_guards(ctx)
         events = [armed_event(gd.function) for gd in guards]
-        sol = solve_ivp(
+        sol = solve_piecewise(
             lambda tt, z, ctx=ctx: model.stance_flow(tt, z, ctx),
-            (t_td, t_td + max_stance_time),
+            t_td,
+            t_td + max_stance_time,
             zs,
-            events=events,
+            events,
+            model.stance_breaks(ctx),
             **opts,
         )
         fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events) if te.size]

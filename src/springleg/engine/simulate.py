@@ -59,7 +59,7 @@ def simulate(
     settings = settings or SolverSettings()
     initial.check_against(model)
     P = model.pack()
-    S = settings.pack(model.mass, model.leg.stiffness)
+    S = settings.pack(model.mass, model.leg.nominal_stiffness)
     z0 = initial.vector(model)
     rec = np.empty((int(strides), L.N_REC))
     final = np.zeros(L.N_FINAL)

@@ -5,7 +5,8 @@ Schema (SI units; angles in degrees only where the key ends in ``_deg``)::
     [model]    type ("conservative" | "clock-driven"), mass, gravity (magnitude, default 9.81)
                clock-driven only: damping, sweep_rate, centripetal, damping_mode
     [leg]      touchdown_angle_deg, stiffness, rest_length, radius, rest_length_law,
-               stiffness_law, stiffness_decay, roll_speed
+               stiffness_law, stiffness_decay, roll_speed; for stiffness_law "prbm":
+               youngs_modulus, second_moment (or width and thickness), deflection_point
     [initial]  section ("apex" | "touchdown"), height (apex), vertical_speed (touchdown),
                speed, x
     [rules]    liftoff, sweep_limit_deg, at_sweep_limit, low_apex, ground_clearance
@@ -54,6 +55,11 @@ SCHEMA: dict[str, dict[str, str]] = {
         "stiffness_law": STRING,
         "stiffness_decay": NUMBER,
         "roll_speed": NUMBER,
+        "youngs_modulus": NUMBER,
+        "second_moment": NUMBER,
+        "width": NUMBER,
+        "thickness": NUMBER,
+        "deflection_point": NUMBER,
     },
     "initial": {
         "section": STRING,
@@ -149,7 +155,8 @@ def _build(t: dict) -> Config:
         raise ConfigError(
             f"[leg] touchdown_angle_deg must lie in [0, 90) degrees, got {angle_deg!r}"
         )
-    _require(t, "leg", "stiffness", "set stiffness = the leg stiffness in N/m")
+    if t["leg"].get("stiffness_law") != "prbm":
+        _require(t, "leg", "stiffness", "set stiffness = the leg stiffness in N/m")
     _require(t, "initial", "speed", "set speed = the initial horizontal velocity in m/s")
 
     section = "leg"
@@ -248,12 +255,12 @@ def dump_config(model, initial, *, comment: str = "") -> str:
             f"centripetal = {val(model.centripetal)}",
             f"damping_mode = {val(model.damping_mode)}",
         ]
-    lines += [
-        "",
-        "[leg]",
-        f"touchdown_angle_deg = {val(_m.degrees(leg.touchdown_angle))}",
-        f"stiffness = {val(leg.stiffness)}",
-    ]
+    lines += ["", "[leg]", f"touchdown_angle_deg = {val(_m.degrees(leg.touchdown_angle))}"]
+    if leg.stiffness_law != "prbm":
+        lines.append(f"stiffness = {val(leg.stiffness)}")
+    for key in ("youngs_modulus", "second_moment", "width", "thickness", "deflection_point"):
+        if getattr(leg, key) is not None:
+            lines.append(f"{key} = {val(getattr(leg, key))}")
     if leg.rest_length_law == "constant":
         lines.append(f"rest_length = {val(leg.rest_length)}")
     if leg.radius is not None:

@@ -12,8 +12,8 @@ from springleg._kernels import laws as _k
 from springleg._kernels import layout as L
 from springleg.errors import SpringlegError
 
-REST_LENGTH_LAWS = {"constant": L.REST_CONSTANT, "c-leg": L.REST_CLEG}
-STIFFNESS_LAWS = {"constant": L.STIFF_CONSTANT, "cosine": L.STIFF_COSINE}
+REST_LENGTH_LAWS = {"constant": L.REST_CONSTANT, "c-leg": L.REST_CLEG, "c-leg-toe": L.REST_CLEG_TOE}
+STIFFNESS_LAWS = {"constant": L.STIFF_CONSTANT, "cosine": L.STIFF_COSINE, "prbm": L.STIFF_PRBM}
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -32,12 +32,22 @@ class LegParameters:
         ``radius`` is given.  Not used by the C-leg law, where eq. (5) sets the length.
     radius : float, optional
         C-leg radius r_l (m). Required by the C-leg law.
-    rest_length_law : {"constant", "c-leg"}
-    stiffness_law : {"constant", "cosine"}
+    rest_length_law : {"constant", "c-leg", "c-leg-toe"}
+        "c-leg": eq. (5) over the whole stance; "c-leg-toe": eq. (5) while the leg rolls
+        towards its toe (phi < 0), then 2 r_l on the toe (``springleg.legs.cleg``).
+    stiffness_law : {"constant", "cosine", "prbm"}
+        "prbm": the pseudo-rigid-body C-leg of eqs. (6)-(10), (12)-(20), from
+        ``youngs_modulus``, the section and ``deflection_point``; needs "c-leg-toe".
     stiffness_decay : float
         C2 of eq. (11), >= 0; the study gives no value.
     roll_speed : float
         Foot slide speed in stance (m/s, Fig. 5); the study gives no value. Default 0.
+    youngs_modulus : float, optional
+        E of the leg material (Pa), for the PRBM law.
+    second_moment : float, optional
+        I of the section (m^4); or give ``width`` and ``thickness`` (m) of a rectangle.
+    deflection_point : float, optional
+        d, arc length from the hip to the point of deflection (m), for the PRBM law.
 
     Examples
     --------
@@ -47,13 +57,18 @@ class LegParameters:
     """
 
     touchdown_angle: float
-    stiffness: float
+    stiffness: float | None = None
     rest_length: float | None = None
     radius: float | None = None
     rest_length_law: str = "constant"
     stiffness_law: str = "constant"
     stiffness_decay: float = 0.0
     roll_speed: float = 0.0
+    youngs_modulus: float | None = None
+    second_moment: float | None = None
+    width: float | None = None
+    thickness: float | None = None
+    deflection_point: float | None = None
 
     def __post_init__(self) -> None:
         a = v.finite("touchdown_angle", self.touchdown_angle)
@@ -61,18 +76,30 @@ class LegParameters:
             raise SpringlegError(
                 f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} degrees"
             )
-        v.positive("stiffness", self.stiffness, "N/m")
         v.choice("rest_length_law", self.rest_length_law, REST_LENGTH_LAWS)
         v.choice("stiffness_law", self.stiffness_law, STIFFNESS_LAWS)
+        if self.stiffness_law == "prbm":
+            self._check_prbm()
+        elif self.stiffness is None:
+            raise SpringlegError("the leg needs stiffness (N/m)")
+        else:
+            v.positive("stiffness", self.stiffness, "N/m")
+        for name in ("youngs_modulus", "second_moment", "width", "thickness", "deflection_point"):
+            if self.stiffness_law != "prbm" and getattr(self, name) is not None:
+                raise SpringlegError(
+                    f"{name} applies to stiffness_law 'prbm' only: remove it or set the law"
+                )
         v.nonnegative("stiffness_decay", self.stiffness_decay)
         v.finite("roll_speed", self.roll_speed)
         if self.radius is not None:
             v.positive("radius", self.radius, "m")
         if self.rest_length is not None:
             v.positive("rest_length", self.rest_length, "m")
-        if self.rest_length_law == "c-leg":
+        if self.rest_length_law in ("c-leg", "c-leg-toe"):
             if self.radius is None:
-                raise SpringlegError("rest_length_law 'c-leg' needs the C-leg radius: set radius")
+                raise SpringlegError(
+                    f"rest_length_law {self.rest_length_law!r} needs the C-leg radius: set radius"
+                )
             if self.rest_length is not None and not math.isclose(
                 self.rest_length, 2.0 * self.radius, rel_tol=1e-9
             ):
@@ -88,12 +115,99 @@ class LegParameters:
                 )
             object.__setattr__(self, "rest_length", 2.0 * self.radius)
 
+    def _check_prbm(self) -> None:
+        import math as _m
+
+        if self.stiffness is not None:
+            raise SpringlegError(
+                "stiffness is set by the PRBM law: remove it (give youngs_modulus, the section "
+                "and deflection_point)"
+            )
+        if self.radius is None:
+            raise SpringlegError("stiffness_law 'prbm' needs the C-leg radius: set radius")
+        r = v.positive("radius", self.radius, "m")
+        if self.rest_length_law != "c-leg-toe":
+            raise SpringlegError(
+                "stiffness_law 'prbm' needs rest_length_law 'c-leg-toe' (its geometry: the leg "
+                "rolls to its toe, then stands on it)"
+            )
+        if self.youngs_modulus is None:
+            raise SpringlegError("stiffness_law 'prbm' needs youngs_modulus (Pa)")
+        v.positive("youngs_modulus", self.youngs_modulus, "Pa")
+        if self.second_moment is not None:
+            if self.width is not None or self.thickness is not None:
+                raise SpringlegError("give second_moment, or width and thickness, not both")
+            v.positive("second_moment", self.second_moment, "m^4")
+        else:
+            if self.width is None or self.thickness is None:
+                raise SpringlegError("the PRBM section needs second_moment, or width and thickness")
+            v.positive("width", self.width, "m")
+            t = v.positive("thickness", self.thickness, "m")
+            if t >= r:
+                raise SpringlegError(
+                    f"thickness {t!r} m must be smaller than the radius {r!r} m "
+                    "(a thin curved beam)"
+                )
+        if self.deflection_point is None:
+            raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
+        d = v.finite("deflection_point", self.deflection_point)
+        if not 0.0 <= d < _m.pi * r:
+            raise SpringlegError(
+                f"deflection_point {d!r} m lies outside the arc [0, pi r_l) = "
+                f"[0, {_m.pi * r:.6g}) m"
+            )
+        from springleg.legs.prbm_table import load_table
+
+        top = load_table()[-1, 0]
+        lowest = r * (_m.pi - 2.0 * self.touchdown_angle - top)
+        if d < lowest:
+            raise SpringlegError(
+                f"deflection_point {d!r} m leaves a loaded segment of more than {top:.3g} r_l at "
+                f"touchdown, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
+            )
+
+    @property
+    def bending_stiffness(self) -> float | None:
+        """E I (N m^2) of a PRBM leg."""
+        if self.stiffness_law != "prbm":
+            return None
+        inertia = self.second_moment
+        if inertia is None:
+            inertia = self.width * self.thickness**3 / 12.0
+        return self.youngs_modulus * inertia
+
+    @property
+    def nominal_stiffness(self) -> float:
+        """k (N/m); for the PRBM law, the effective radial stiffness at touchdown."""
+        if self.stiffness_law != "prbm":
+            return self.stiffness
+        from springleg.legs.cleg import effective_stiffness
+
+        return effective_stiffness(
+            self.radius, self.bending_stiffness, self.deflection_point, -self.touchdown_angle
+        )
+
     # ------------------------------------------------------------------ evaluation
+    def table(self) -> np.ndarray:
+        """The PRBM spline appended to the kernel vector (PRBM law only): rows (curvature,
+        rho, K_Theta, rho'', K_Theta'') of the natural cubic spline through the table."""
+        if self.stiffness_law != "prbm":
+            return np.zeros(0)
+        from springleg.legs.prbm_table import spline_rows
+
+        return np.ascontiguousarray(spline_rows()).ravel()
+
     def pack_into(self, P: np.ndarray) -> None:
-        """Write the leg's fields into a kernel parameter vector."""
+        """Write the leg's fields into a kernel parameter vector (table from P[N_P] on)."""
         P[L.P_TD_ANGLE] = self.touchdown_angle
         P[L.P_REST_LENGTH] = self.rest_length if self.rest_length is not None else 0.0
-        P[L.P_STIFFNESS] = self.stiffness
+        P[L.P_STIFFNESS] = self.nominal_stiffness
+        if self.stiffness_law == "prbm":
+            tab = self.table()
+            P[L.P_BENDING] = self.bending_stiffness
+            P[L.P_DEFLECT] = self.deflection_point
+            P[L.P_TABLE_N] = tab.size // 5
+            P[L.N_P : L.N_P + tab.size] = tab
         P[L.P_RADIUS] = self.radius if self.radius is not None else 0.0
         P[L.P_DECAY] = self.stiffness_decay
         P[L.P_ROLL_SPEED] = self.roll_speed
@@ -101,7 +215,7 @@ class LegParameters:
         P[L.P_STIFF_LAW] = STIFFNESS_LAWS[self.stiffness_law]
 
     def _packed(self) -> np.ndarray:
-        P = np.zeros(L.N_P)
+        P = np.zeros(L.N_P + self.table().size)
         self.pack_into(P)
         return P
 
@@ -110,7 +224,13 @@ class LegParameters:
         return float(_k.rest_length(self._packed(), float(phi))[0])
 
     def stiffness_at(self, phi: float) -> float:
-        """Radial stiffness (N/m) at leg angle ``phi`` (rad)."""
+        """Radial stiffness (N/m) at leg angle ``phi`` (rad); effective, for the PRBM law."""
+        if self.stiffness_law == "prbm":
+            from springleg.legs.cleg import effective_stiffness
+
+            return effective_stiffness(
+                self.radius, self.bending_stiffness, self.deflection_point, float(phi)
+            )
         return float(_k.stiffness(self._packed(), float(phi))[0])
 
     @property

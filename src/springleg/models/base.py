@@ -172,7 +172,7 @@ class ModelBase:
 
     def pack(self) -> np.ndarray:
         """Float vector read by the compiled kernels (layout in ``_kernels.layout``)."""
-        P = np.zeros(L.N_P)
+        P = np.zeros(L.N_P + self.leg.table().size)
         P[L.P_FAMILY] = self.FAMILY
         P[L.P_MASS] = self.mass
         P[L.P_GRAVITY] = self.gravity
@@ -188,6 +188,10 @@ class ModelBase:
     def _pack_family(self, P: np.ndarray) -> None:
         pass
 
+    def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
+        """Times in stance where the flow has a kink (integrators stop there); none here."""
+        return ()
+
     def energy(self, x: float, y: float, vx: float, vy: float) -> float:
         """Body mechanical energy (J), potential energy measured from the ground."""
         return 0.5 * self.mass * (vx * vx + vy * vy) + self.mass * self.gravity * y
@@ -196,6 +200,8 @@ class ModelBase:
     def _rest_length(self, phi: float) -> float:
         if self.leg.rest_length_law == "c-leg":
             return 2.0 * self.leg.radius * math.cos(phi)  # eq. (5)
+        if self.leg.rest_length_law == "c-leg-toe":
+            return 2.0 * self.leg.radius * math.cos(min(phi, 0.0))  # eq. (5), then the toe
         return self.leg.rest_length
 
     def _stiffness(self, phi: float) -> float:
@@ -208,6 +214,8 @@ class ModelBase:
     def _rest_length_slope(self, phi: float) -> float:
         if self.leg.rest_length_law == "c-leg":
             return -2.0 * self.leg.radius * math.sin(phi)
+        if self.leg.rest_length_law == "c-leg-toe":
+            return -2.0 * self.leg.radius * math.sin(min(phi, 0.0))
         return 0.0
 
     def _stiffness_slope(self, phi: float) -> float:
@@ -216,6 +224,35 @@ class ModelBase:
             return -self.leg.stiffness * c2 * math.sin(c2 * (phi + self.leg.touchdown_angle))
         return 0.0
 
+    def _spring_force(self, r: float, phi: float) -> float:
+        """Force along the virtual spring (N, pushing when positive), eq. (6) or the PRBM."""
+        if self.leg.stiffness_law == "prbm":
+            from springleg.legs import cleg
+
+            return cleg.radial_force(
+                self.leg.radius, self.leg.bending_stiffness, self.leg.deflection_point, r, phi
+            )
+        return self._stiffness(phi) * (self._rest_length(phi) - r)
+
+    def _spring_force_slopes(self, r: float, phi: float) -> tuple[float, float]:
+        """(dF/dr, dF/dphi), analytic (eq. 6, or the PRBM geometry differentiated)."""
+        if self.leg.stiffness_law == "prbm":
+            from springleg.legs import cleg
+
+            _, dfdr, dfdphi = cleg.radial_force_slopes(
+                self.leg.radius, self.leg.bending_stiffness, self.leg.deflection_point, r, phi
+            )
+            return dfdr, dfdphi
+        l0, dl0 = self._rest_length(phi), self._rest_length_slope(phi)
+        k, dk = self._stiffness(phi), self._stiffness_slope(phi)
+        return -k, dk * (l0 - r) + k * dl0
+
     def spring_energy(self, r: float, phi: float) -> float:
         """Energy stored in the leg spring (J) at length r and angle phi."""
+        if self.leg.stiffness_law == "prbm":
+            from springleg.legs import cleg
+
+            return cleg.torsion_energy(
+                self.leg.radius, self.leg.bending_stiffness, self.leg.deflection_point, r, phi
+            )
         return 0.5 * self._stiffness(phi) * (self._rest_length(phi) - r) ** 2

@@ -102,7 +102,7 @@ class ClockDrivenSLIP(ModelBase):
         m, g, b, w = self.mass, self.gravity, self.damping, self.sweep_rate
         r, rd = z[0], z[1]
         phi = self._phi(t, ctx)
-        spring = self._stiffness(phi) * (self._rest_length(phi) - r)  # eq. (6)
+        spring = self._spring_force(r, phi)  # eq. (6)
         # damper, eq. (3): along the leg, or against the velocity relative to the foot
         v_rel = np.array([rd, r * w]) if self.damping_mode == "velocity" else np.array([rd, 0.0])
         damper = -b * v_rel
@@ -119,11 +119,21 @@ class ClockDrivenSLIP(ModelBase):
     def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
         return z[0], z[1], self._phi(t, ctx)
 
+    def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
+        """The C-leg-toe law has a kink at phi = 0 (the leg reaches its toe)."""
+        if (
+            self.leg.rest_length_law == "c-leg-toe"
+            and self.sweep_rate > 0
+            and ctx.phi_touchdown < 0
+        ):
+            return (ctx.t_touchdown - ctx.phi_touchdown / self.sweep_rate,)
+        return ()
+
     def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
         def liftoff(t: float, z: np.ndarray) -> float:
             phi = self._phi(t, ctx)
             if self.rules.liftoff == "zero-force":
-                spring = self._stiffness(phi) * (self._rest_length(phi) - z[0])
+                spring = self._spring_force(z[0], phi)
                 return -(spring - self.damping * z[1])
             return z[0] - self._rest_length(phi)
 
@@ -182,13 +192,12 @@ class ClockDrivenSLIP(ModelBase):
         m, g, b, om = self.mass, self.gravity, self.damping, self.sweep_rate
         phi = self._ctx_phi(w, ctx)
         r = w[0]
-        l0, dl0 = self._rest_length(phi), self._rest_length_slope(phi)
-        k, dk = self._stiffness(phi), self._stiffness_slope(phi)
+        dfdr, dfdphi = self._spring_force_slopes(r, phi)
         A = np.zeros((3, 3))
         A[0, 1] = 1.0
-        A[1, 0] = (om * om if self.centripetal else 0.0) - k / m
+        A[1, 0] = (om * om if self.centripetal else 0.0) + dfdr / m
         A[1, 1] = -b / m
-        A[1, 2] = om * (g * math.sin(phi) + (dk * (l0 - r) + k * dl0) / m)
+        A[1, 2] = om * (g * math.sin(phi) + dfdphi / m)
         return A
 
     def var_touchdown(self, q: np.ndarray, angle: float) -> np.ndarray:
@@ -219,8 +228,7 @@ class ClockDrivenSLIP(ModelBase):
             return np.array([0.0, 0.0, om])
         if name == "ground":
             return np.array([-math.cos(phi), 0.0, r * om * math.sin(phi)])
-        l0, dl0 = self._rest_length(phi), self._rest_length_slope(phi)
         if self.rules.liftoff == "zero-force":
-            k, dk = self._stiffness(phi), self._stiffness_slope(phi)
-            return np.array([k, self.damping, -om * (dk * (l0 - r) + k * dl0)])
-        return np.array([1.0, 0.0, -dl0 * om])
+            dfdr, dfdphi = self._spring_force_slopes(r, phi)
+            return np.array([-dfdr, self.damping, -om * dfdphi])
+        return np.array([1.0, 0.0, -self._rest_length_slope(phi) * om])

@@ -70,7 +70,7 @@ class ConservativeSLIP(ModelBase):
         dx, y, u, vy = z[0], z[1], z[2], z[3]
         r = math.hypot(dx, y)
         theta = math.atan2(dx, y)
-        force = self._stiffness(theta) * (self._rest_length(theta) - r)  # eq. (6)
+        force = self._spring_force(r, theta)  # eq. (6)
         ax = force / self.mass * math.sin(theta)  # eq. (2)
         ay = -self.gravity + force / self.mass * math.cos(theta)  # eq. (2)
         rdot = (dx * u + y * vy) / r
@@ -87,7 +87,7 @@ class ConservativeSLIP(ModelBase):
         def liftoff(t: float, z: np.ndarray) -> float:
             r, rd, theta = self.polar(t, z, ctx)
             if self.rules.liftoff == "zero-force":
-                return -self._stiffness(theta) * (self._rest_length(theta) - r)
+                return -self._spring_force(r, theta)
             return r - self._rest_length(theta)
 
         def ground(t: float, z: np.ndarray) -> float:
@@ -135,10 +135,9 @@ class ConservativeSLIP(ModelBase):
     def var_matrix(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
         """A = df/dw of eq. (2), analytic."""
         r, s, c, theta, grad_r, grad_theta = self._geometry(w)
-        l0, dl0 = self._rest_length(theta), self._rest_length_slope(theta)
-        k, dk = self._stiffness(theta), self._stiffness_slope(theta)
-        force = k * (l0 - r)
-        grad_f = -k * grad_r + (dk * (l0 - r) + k * dl0) * grad_theta
+        force = self._spring_force(r, theta)
+        dfdr, dfdtheta = self._spring_force_slopes(r, theta)
+        grad_f = dfdr * grad_r + dfdtheta * grad_theta
         # d(sin theta), d(cos theta) with respect to (dx, y)
         grad_s = np.array([c * c / r, -s * c / r, 0.0, 0.0])
         grad_c = np.array([-s * c / r, s * s / r, 0.0, 0.0])
@@ -163,8 +162,7 @@ class ConservativeSLIP(ModelBase):
             return grad_theta
         if name == "ground":
             return np.array([0.0, -1.0, 0.0, 0.0])
-        l0, dl0 = self._rest_length(theta), self._rest_length_slope(theta)
         if self.rules.liftoff == "zero-force":
-            k, dk = self._stiffness(theta), self._stiffness_slope(theta)
-            return k * grad_r - (dk * (l0 - r) + k * dl0) * grad_theta
-        return grad_r - dl0 * grad_theta
+            dfdr, dfdtheta = self._spring_force_slopes(r, theta)
+            return -(dfdr * grad_r + dfdtheta * grad_theta)
+        return grad_r - self._rest_length_slope(theta) * grad_theta

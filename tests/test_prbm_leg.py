@@ -1,0 +1,137 @@
+"""The PRBM C-leg law (eqs. 6-10, 12-20) in the engine."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import springleg as sl
+from springleg._kernels import laws
+from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
+from springleg.analysis.returnmap import ReturnMap
+from springleg.engine.reference import simulate_reference
+from springleg.legs import cleg
+from springleg.legs.prbm_table import COLUMNS, compute_row, load_table
+
+R_L, E_MOD, WIDTH, THICK, D = 0.0675, 2.0e9, 0.02, 0.004, 0.07
+
+
+def prbm_leg(**kw):
+    base = {
+        "touchdown_angle": math.radians(20),
+        "radius": R_L,
+        "rest_length_law": "c-leg-toe",
+        "stiffness_law": "prbm",
+        "youngs_modulus": E_MOD,
+        "width": WIDTH,
+        "thickness": THICK,
+        "deflection_point": D,
+    }
+    base.update(kw)
+    return sl.LegParameters(**base)
+
+
+def prbm_model(**kw):
+    return sl.ClockDrivenSLIP(
+        mass=2.69, gravity=9.8, damping=10.0, sweep_rate=4.19, leg=prbm_leg(**kw)
+    )
+
+
+@pytest.mark.parametrize("phi_deg", [-20.0, -12.5, -3.0, 0.0, 7.0, 20.0])
+def test_zero_force_at_rest_length_and_push_when_compressed(phi_deg):
+    phi = math.radians(phi_deg)
+    ei = prbm_leg().bending_stiffness
+    l0 = cleg.rest_length(R_L, phi)
+    g = cleg.geometry(R_L, ei, D, l0, phi)
+    assert g["alpha"] == pytest.approx(0.0, abs=1e-12)  # eq. (12): sigma0 = pi/2 + gamma
+    assert cleg.radial_force(R_L, ei, D, l0, phi) == pytest.approx(0.0, abs=1e-9)
+    assert cleg.radial_force(R_L, ei, D, l0 - 1e-3, phi) > 0
+    assert cleg.radial_force(R_L, ei, D, l0 + 1e-4, phi) < 0
+
+
+def test_compiled_law_matches_the_python_law():
+    model = prbm_model()
+    P = model.pack()
+    ei = model.leg.bending_stiffness
+    rng = np.random.default_rng(1)
+    for _ in range(50):
+        phi = rng.uniform(-0.35, 0.35)
+        r = cleg.rest_length(R_L, phi) - rng.uniform(0, 0.01)
+        got = laws.prbm_force(P, r, phi)[:3]
+        want = cleg.radial_force_slopes(R_L, ei, D, r, phi)
+        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+
+
+def test_analytic_slopes_match_finite_differences():
+    ei = prbm_leg().bending_stiffness
+    for phi in (-0.3, -0.1, 0.05):
+        r = cleg.rest_length(R_L, phi) - 0.003
+        _, dfdr, dfdphi = cleg.radial_force_slopes(R_L, ei, D, r, phi)
+        h = 1e-6
+
+        def f(rr, pp):
+            return cleg.radial_force(R_L, ei, D, rr, pp)
+
+        assert dfdr == pytest.approx(
+            (f(r + h * R_L, phi) - f(r - h * R_L, phi)) / (2 * h * R_L), rel=1e-7
+        )
+        assert dfdphi == pytest.approx(
+            (f(r, phi + h) - f(r, phi - h)) / (2 * h), rel=1e-6, abs=1e-9
+        )
+
+
+def test_stiffness_scales_with_the_bending_stiffness():
+    a = prbm_leg().stiffness_at(-0.2)
+    b = prbm_leg(youngs_modulus=2 * E_MOD).stiffness_at(-0.2)
+    assert b == pytest.approx(2 * a, rel=1e-6)
+
+
+def test_prbm_leg_against_scipy_and_energy_balance():
+    model = prbm_model()
+    ini = sl.InitialState(height=0.15, speed=0.5)
+    res = sl.simulate(model, ini, 3)
+    ref = simulate_reference(model, ini, 3)
+    assert res.outcome is ref.outcome and res.n_strides == len(ref.strides) == 3
+    np.testing.assert_allclose(
+        res.strides["apex_height"], [s["apex_height"] for s in ref.strides], rtol=0, atol=1e-9
+    )
+    s = res.strides
+    gain = s["liftoff_energy"] - s["energy_after_touchdown"]
+    budget = s["motor_work"] + s["spring_work"] - s["damper_loss"] + s["slide_work"]
+    np.testing.assert_allclose(budget, gain, rtol=0, atol=1e-9 * float(np.max(s["energy"])))
+
+
+def test_prbm_leg_jacobians_agree():
+    rmap = ReturnMap(prbm_model())
+    x = np.array([0.15, 0.5])
+    Js, Jf = saltation_jacobian(rmap, x), fd_jacobian(rmap, x)
+    assert np.linalg.norm(Js - Jf) <= 1e-6 * np.linalg.norm(Js)
+
+
+@pytest.mark.parametrize("row", [0, 20, 43])
+def test_shipped_table_rows_recompute(row):
+    tab = load_table()
+    fresh = compute_row(tab[row, 0])
+    for j, col in enumerate(COLUMNS):
+        assert fresh[col] == pytest.approx(tab[row, j], rel=1e-9, abs=1e-12), col
+
+
+@pytest.mark.parametrize(
+    ("kw", "match"),
+    [
+        ({"youngs_modulus": -1.0}, "youngs_modulus must be > 0"),
+        ({"youngs_modulus": 0.0}, "youngs_modulus must be > 0"),
+        ({"thickness": 0.07}, "smaller than the radius"),
+        ({"deflection_point": 0.3}, "outside the arc"),
+        ({"deflection_point": -0.01}, "outside the arc"),
+        ({"deflection_point": 0.0}, "beyond the PRBM table"),
+        ({"stiffness": 1000.0}, "set by the PRBM law"),
+        ({"rest_length_law": "c-leg"}, "c-leg-toe"),
+        ({"width": None, "thickness": None}, "second_moment"),
+    ],
+)
+def test_bad_prbm_legs(kw, match):
+    with pytest.raises(ValueError, match=match):
+        prbm_leg(**kw)
