@@ -2,8 +2,9 @@
 
 ``python -m springleg.legs.prbm_table`` regenerates ``data/prbm_table.csv`` from the elastica
 (about a minute); the tests recompute rows of it.  It covers curvature ratios 0.05 to 2.2.
-Columns: curvature (h / r_l), rho, k_theta, theta_max (rad), load_max, error_tol.  Each row is fitted at the smallest tip-error
-tolerance of 0.5 %, 1 %, 2 %, 5 % and 10 % for which a pivot exists: strongly curved segments
+Columns: curvature (h / r_l), rho, k_theta, theta_max (rad), load_max, error_tol.  Each row
+is fitted at the smallest tip-error tolerance of 0.5 %, 1 %, 2 %, 5 % and 10 % for which a
+pivot exists (all rows of the shipped table hold at 0.5 %): strongly curved segments
 loaded across their clamp deflect mostly along the pseudo-rigid link, which a pinned link
 cannot follow, so their fits hold only over small angles or looser tolerances (the column
 says which).  The end force closes the curve (direction -1), as the ground reaction does on a
