@@ -127,6 +127,7 @@ def test_shipped_table_rows_recompute(row):
         ({"deflection_point": 0.3}, "outside the arc"),
         ({"deflection_point": -0.01}, "outside the arc"),
         ({"deflection_point": 0.0}, "beyond the PRBM table"),
+        ({"deflection_point": 0.06}, "beyond the PRBM table"),
         ({"stiffness": 1000.0}, "set by the PRBM law"),
         ({"rest_length_law": "c-leg"}, "c-leg-toe"),
         ({"width": None, "thickness": None}, "second_moment"),
@@ -135,3 +136,67 @@ def test_shipped_table_rows_recompute(row):
 def test_bad_prbm_legs(kw, match):
     with pytest.raises(ValueError, match=match):
         prbm_leg(**kw)
+
+
+def test_fit_recovers_a_known_bending_stiffness():
+    from springleg.analysis.legstiffness import (
+        fit_bending_stiffness,
+        slider_positions,
+        stiffness_vs_deflection,
+    )
+
+    leg = prbm_leg()
+    pos, d = slider_positions(leg)
+    truth = 1.7 * stiffness_vs_deflection(leg, d)
+    fit = fit_bending_stiffness(leg, d, truth)
+    assert fit.scale == pytest.approx(1.7, rel=1e-12)
+    assert fit.youngs_modulus == pytest.approx(1.7 * E_MOD, rel=1e-12)
+    assert fit.rms_residual < 1e-9 * truth.max()
+
+
+def test_leg_stiffness_cli(tmp_path, capsys):
+    from conftest import EXAMPLES
+    from springleg.cli import main
+
+    meas = tmp_path / "m.csv"
+    meas.write_text("slider,k\n2,1100\n6,1300\n10,3600\n")
+    out = tmp_path / "o"
+    code = main(
+        [
+            "leg-stiffness",
+            str(EXAMPLES / "edubot-prbm.toml"),
+            "--out",
+            str(out),
+            "--measured",
+            str(meas),
+        ]
+    )
+    assert code == 0
+    lines = (out / "slider.csv").read_text().splitlines()
+    assert lines[0] == "slider,deflection_point,k" and len(lines) == 12
+    assert (out / "stance.csv").exists() and (out / "fit.json").exists()
+    capsys.readouterr()
+    bad = tmp_path / "bad.csv"
+    bad.write_text("pos,k\n1,2\n")
+    for argv in (
+        ["leg-stiffness", str(EXAMPLES / "edubot-tripod.toml"), "--out", str(out)],
+        [
+            "leg-stiffness",
+            str(EXAMPLES / "edubot-prbm.toml"),
+            "--out",
+            str(out),
+            "--measured",
+            str(bad),
+        ],
+    ):
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_prbm_example_config_runs():
+    from conftest import EXAMPLES
+
+    cfg = sl.load_config(EXAMPLES / "edubot-prbm.toml")
+    res = sl.simulate(cfg.model, cfg.initial, 10)
+    assert res.n_strides >= 1

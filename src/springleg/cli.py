@@ -146,10 +146,111 @@ def build_parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--json", action="store_true")
 
+    ls = sub.add_parser("leg-stiffness", help="PRBM C-leg stiffness: slider (Fig. 8) and stance")
+    ls.add_argument("config", help="a config whose [leg] has stiffness_law = 'prbm'")
+    ls.add_argument("--out", type=Path, required=True)
+    ls.add_argument(
+        "--measured",
+        type=Path,
+        default=None,
+        help="CSV with columns slider,k (positions 0-10) to fit E I to",
+    )
+    ls.add_argument(
+        "--angle-deg",
+        type=float,
+        default=0.0,
+        help="leg angle of the slider curve (default 0: vertical)",
+    )
+    ls.add_argument("--slider-from", type=float, default=None, help="d at position 0 (m)")
+    ls.add_argument("--slider-to", type=float, default=None, help="d at position 10 (m)")
+
     q = sub.add_parser("reproduce", help="the study's leg comparison on periodic gaits: a report")
     q.add_argument("--quick", action="store_true", help="coarser grids, under a minute")
     q.add_argument("--out", type=Path, default=Path("out/reproduce"))
     return p
+
+
+def _read_measured(path: Path):
+    import csv as _csv
+
+    try:
+        rows = list(_csv.DictReader(path.read_text().splitlines()))
+    except (OSError, UnicodeDecodeError):
+        raise SpringlegError(f"{path}: cannot read the measured stiffness CSV") from None
+    if not rows or not {"slider", "k"} <= set(rows[0]):
+        raise SpringlegError(f"{path}: needs a header with columns slider,k")
+    try:
+        pos = [float(r["slider"]) for r in rows]
+        k = [float(r["k"]) for r in rows]
+    except ValueError:
+        raise SpringlegError(f"{path}: slider and k must be numbers") from None
+    if any(not 0 <= p <= 10 for p in pos):
+        raise SpringlegError(f"{path}: slider positions must lie in 0..10")
+    return pos, k
+
+
+def _leg_stiffness(args) -> int:
+    import csv as _csv
+
+    import numpy as np
+
+    from springleg.analysis import legstiffness as ls
+    from springleg.io.config import load_config
+    from springleg.plots.figures import leg_stiffness_figure
+
+    cfg = load_config(args.config)
+    leg = cfg.model.leg
+    if leg.stiffness_law != "prbm":
+        raise SpringlegError(
+            "leg-stiffness needs [leg] stiffness_law = 'prbm' (with "
+            "youngs_modulus, the section and deflection_point)"
+        )
+    if not math.isfinite(args.angle_deg) or abs(args.angle_deg) >= 90:
+        raise SpringlegError(f"--angle-deg must lie in (-90, 90), got {args.angle_deg!r}")
+    phi = math.radians(args.angle_deg)
+    pos, d = ls.slider_positions(leg, args.slider_from, args.slider_to)
+    k_slider = ls.stiffness_vs_deflection(leg, d, phi)
+    phis = np.linspace(-leg.touchdown_angle, cfg.model.sweep_limit, 41)
+    k_stance = ls.stiffness_vs_angle(leg, phis)
+    _mkdir(args.out)
+    with (args.out / "slider.csv").open("w", newline="") as fh:
+        w = _csv.writer(fh)
+        w.writerow(["slider", "deflection_point", "k"])
+        w.writerows(
+            [
+                [int(p), repr(float(x)), repr(float(k))]
+                for p, x, k in zip(pos, d, k_slider, strict=True)
+            ]
+        )
+    with (args.out / "stance.csv").open("w", newline="") as fh:
+        w = _csv.writer(fh)
+        w.writerow(["leg_angle_deg", "k"])
+        w.writerows(
+            [[repr(math.degrees(p)), repr(float(k))] for p, k in zip(phis, k_stance, strict=True)]
+        )
+    fit = measured = None
+    if args.measured is not None:
+        mpos, mk = _read_measured(args.measured)
+        md = np.interp(mpos, pos, d)
+        fit = ls.fit_bending_stiffness(leg, md, mk, phi)
+        measured = (np.array(mpos), np.array(mk))
+        (args.out / "fit.json").write_text(json.dumps(fit.to_dict(), indent=2))
+    leg_stiffness_figure(
+        pos,
+        k_slider,
+        phis,
+        k_stance,
+        args.out / "leg-stiffness.png",
+        measured=measured,
+        scale=None if fit is None else fit.scale,
+    )
+    print(f"wrote {args.out}/slider.csv, stance.csv, leg-stiffness.png")
+    if fit is not None:
+        print(
+            f"fitted E I = {fit.bending_stiffness:.6g} N m^2 (E = {fit.youngs_modulus:.6g} Pa), "
+            f"rms residual {fit.rms_residual:.4g} N/m ({fit.relative_rms:.2%})"
+        )
+    return 0
 
 
 def _reproduce(args) -> int:
@@ -490,6 +591,7 @@ COMMANDS = {
     "elastica": _elastica,
     "prbm": _prbm,
     "reproduce": _reproduce,
+    "leg-stiffness": _leg_stiffness,
 }
 
 

@@ -159,11 +159,11 @@ class LegParameters:
         from springleg.legs.prbm_table import load_table
 
         top = load_table()[-1, 0]
-        lowest = r * (_m.pi - 2.0 * self.touchdown_angle - top)
+        lowest = r * (_m.pi - top)  # the longest loaded segment: the leg on its toe
         if d < lowest:
             raise SpringlegError(
-                f"deflection_point {d!r} m leaves a loaded segment of more than {top:.3g} r_l at "
-                f"touchdown, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
+                f"deflection_point {d!r} m leaves a loaded segment of more than {top:.3g} r_l "
+                f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
             )
 
     @property
