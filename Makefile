@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 OUT ?= out
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench clean clean-cache
 
 $(VENV)/.installed: pyproject.toml
 	$(PYTHON) -m venv $(VENV)
@@ -30,3 +30,8 @@ bench: $(VENV)/.installed
 
 clean:
 	rm -rf $(VENV) $(OUT)
+
+# numba caches compiled kernels by the file that holds each kernel; after editing a kernel
+# module, clear the cache so that callers in other files recompile
+clean-cache:
+	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
