@@ -178,17 +178,30 @@ def map_benchmark(n=100, subset=8):
 def law_benchmark(batch=2000):
     """Cost of a stance with the PRBM C-leg law against the cosine law (same gait)."""
     common = {"touchdown_angle": PHI0, "radius": RL}
-    cosine = sl.LegParameters(**common, stiffness=2269.0, rest_length_law="c-leg-toe",
-                              stiffness_law="cosine", stiffness_decay=1.0)
-    prbm = sl.LegParameters(**common, rest_length_law="c-leg-toe", stiffness_law="prbm",
-                            youngs_modulus=2.0e9, width=0.02, thickness=0.004,
-                            deflection_point=0.07)
+    cosine = sl.LegParameters(
+        **common,
+        stiffness=2269.0,
+        rest_length_law="c-leg-toe",
+        stiffness_law="cosine",
+        stiffness_decay=1.0,
+    )
+    prbm = sl.LegParameters(
+        **common,
+        rest_length_law="c-leg-toe",
+        stiffness_law="prbm",
+        youngs_modulus=2.0e9,
+        width=0.02,
+        thickness=0.004,
+        deflection_point=0.07,
+    )
     states = np.tile([H0, V0], (batch, 1))
     times = {}
     for name, leg in (("cosine", cosine), ("prbm", prbm)):
         m = sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
         times[name] = timed(lambda m=m: apex_map_batch(m, states)) / batch
-    print("\n4. one stance-and-flight stride, C-leg-toe rest length, batched kernel, default tolerance")
+    print(
+        "\n4. one stance-and-flight stride, C-leg-toe rest length, batched kernel, default tolerance"
+    )
     for name, t in times.items():
         print(f"   {name:7s} stiffness law: {1 / t:10.1f} strides/s")
     print(f"   PRBM / cosine cost ratio: {times['prbm'] / times['cosine']:.2f}")
