@@ -199,9 +199,7 @@ def law_benchmark(batch=2000):
     for name, leg in (("cosine", cosine), ("prbm", prbm)):
         m = sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
         times[name] = timed(lambda m=m: apex_map_batch(m, states)) / batch
-    print(
-        "\n4. one stance-and-flight stride, C-leg-toe rest length, batched kernel, default tolerance"
-    )
+    print("\n4. one stride, C-leg-toe rest length, batched kernel, default tolerance")
     for name, t in times.items():
         print(f"   {name:7s} stiffness law: {1 / t:10.1f} strides/s")
     print(f"   PRBM / cosine cost ratio: {times['prbm'] / times['cosine']:.2f}")
