@@ -115,7 +115,13 @@ def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
     assert main(["reproduce", "--quick", "--out", str(out)]) == 0
     capsys.readouterr()
     summary = json.loads((out / "summary.json").read_text())
-    assert set(summary["legs"]) == {"1-linear", "2-growing-length", "3-falling-stiffness", "4-both"}
+    assert set(summary["legs"]) == {
+        "1-linear",
+        "2-growing-length",
+        "3-falling-stiffness",
+        "4-both",
+        "5-prbm",
+    }
     for f in (
         "report.md",
         "figure4.png",

@@ -2,11 +2,12 @@
 
 Legs (the study's sec. 7-8, Figure 10), all on the damped clock-driven model:
 1 linear spring; 2 growing rest length (C-leg law, eq. 5); 3 falling stiffness (cosine law,
-eq. 11); 4 both.  The base gait is the study's (M = 2.69 kg, phi0 = 20 deg, C1 = 4.19 rad/s,
-r_l = 0.0675 m) with the readings that let it run: k = 4200 N/m (a tripod of three 1400 N/m
-legs), b = 10 N s/m, C2 = 1 (all three are readings; the study gives the 1400 N/m of one leg and
-no b or C2).  The physical legs of the study's sec. 6.2 (PRBM and elastica C-legs) are not in
-this comparison yet.
+eq. 11); 4 both; and 5, a C-leg of given material and section under the study's PRBM law
+(eqs. 6-10, 12-20; ``springleg.legs.cleg``).  The base gait is the study's (M = 2.69 kg,
+phi0 = 20 deg, C1 = 4.19 rad/s, r_l = 0.0675 m) with the readings that let it run:
+k = 4200 N/m (a tripod of three 1400 N/m legs), b = 10 N s/m, C2 = 1 (all three are readings;
+the study gives the 1400 N/m of one leg and no b or C2).  The elastica C-leg (leg 6) is not
+in this comparison yet.
 
 Outputs (in ``--out``): ``report.md``; figures ``figure4.png`` (the base gait and the literal
 one), ``figure10.png``, ``readings_map.png``, ``trends.png``; tables ``legs.csv``,
@@ -39,7 +40,10 @@ from springleg.models import ClockDrivenSLIP
 from springleg.plots import figures
 from springleg.sweeps import Axis, stability_map
 
-LEG_NAMES = ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both")
+LEG_NAMES = ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both", "5-prbm")
+# leg 5: a C-leg of given material and section (readings: E = 2 GPa, a 20 x 5 mm section,
+# the point of deflection 0.07 m down the arc), the study's PRBM law
+PRBM_LEG = {"youngs_modulus": 2.0e9, "width": 0.02, "thickness": 0.005, "deflection_point": 0.07}
 BASE = {"mass": 2.69, "gravity": 9.8, "damping": 10.0, "sweep_rate": 4.19}
 LEG_BASE = {"touchdown_angle": math.radians(20.0), "stiffness": 4200.0, "radius": 0.0675}
 DECAY = 1.0
@@ -47,9 +51,9 @@ START = (0.14, 0.5)
 
 
 def leg_models(
-    damping: float = BASE["damping"], decay: float = DECAY
+    damping: float = BASE["damping"], decay: float = DECAY, *, physical: bool = True
 ) -> dict[str, ClockDrivenSLIP]:
-    """The four legs of Figure 10 at damping b and decay C2."""
+    """The legs of Figure 10 at damping b and decay C2, and (``physical``) the PRBM C-leg."""
     laws = {
         "1-linear": ("constant", "constant"),
         "2-growing-length": ("c-leg", "constant"),
@@ -65,6 +69,10 @@ def leg_models(
             stiffness_decay=decay if stiff == "cosine" else 0.0,
         )
         out[name] = ClockDrivenSLIP(leg=leg, **{**BASE, "damping": damping})
+    if physical:
+        kw = {k: v for k, v in LEG_BASE.items() if k != "stiffness"}
+        leg = LegParameters(**kw, rest_length_law="c-leg-toe", stiffness_law="prbm", **PRBM_LEG)
+        out["5-prbm"] = ClockDrivenSLIP(leg=leg, **{**BASE, "damping": damping})
     return out
 
 
@@ -155,7 +163,7 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
     for b in bs:
         for c2 in c2s:
             ms = {}
-            for name, model in leg_models(float(b), float(c2)).items():
+            for name, model in leg_models(float(b), float(c2), physical=False).items():
                 _, met = _gait(model)
                 if met is not None and met.stable:
                     ms[name] = met

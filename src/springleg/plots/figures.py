@@ -126,7 +126,7 @@ def figure10(metrics: dict, path: str | Path) -> Path:
         ([metrics[n].spectral_radius for n in names], "spectral radius"),
     ]
     for ax, (vals, label) in zip(axes, values, strict=True):
-        ax.bar(range(len(names)), vals, color=["C0", "C1", "C2", "C3"][: len(names)])
+        ax.bar(range(len(names)), vals, color=[f"C{i}" for i in range(len(names))])
         ax.set_xticks(range(len(names)), [n.split("-")[0] for n in names])
         ax.set_xlabel("leg")
         ax.set_ylabel(label)
@@ -134,7 +134,11 @@ def figure10(metrics: dict, path: str | Path) -> Path:
         if label == "maximum height (m)" and vals:
             ax.set_ylim(min(vals) * 0.95, max(vals) * 1.02)
     axes[2].axhline(1.0, color="k", ls=":", lw=0.8)
-    return _save(fig, path, "legs: 1 linear, 2 growing rest length, 3 falling stiffness, 4 both")
+    return _save(
+        fig,
+        path,
+        "legs: 1 linear, 2 growing rest length, 3 falling stiffness, 4 both, 5 PRBM C-leg",
+    )
 
 
 def trend_maps(rows: list[dict], path: str | Path) -> Path:
