@@ -335,7 +335,9 @@ The study's gait as given (k = 1400 N/m, b = 5 N s/m) does not run:
 
 {_table(rows, FIG10_COLUMNS)}
 Speed is the mean forward speed over a stride; max height the apex of the periodic gait;
-cost of transport the net motor work per stride over M g times the stride length.
+cost of transport the actuator work per stride (the hip motor's, plus the work of the leg's
+rest-length and stiffness laws, which the turning hip also supplies) over M g times the stride
+length.
 
 ## The study's trends across damping b and decay C2
 Share of the grid points with stable gaits for all four legs ({len(complete)} of
@@ -350,6 +352,8 @@ Stable at {stable_share:.0%} of the grid.
 ![readings](readings_map.png)
 
 ## Per-leg optimisation (touchdown angle 10-35 deg, sweep rate 2-10 rad/s)
+A grid and Nelder-Mead from its best points: the best gait found, not a proven optimum.
+
 {_table(opt_rows, OPT_COLUMNS)}
 ## Robustness at each leg's gait
 Largest step down / up survived over 30 strides (m; a step down of ten touchdown heights is the
