@@ -10,6 +10,9 @@ from springleg._kernels._jit import literally, njit
 from springleg._kernels.layout import (
     FAMILY_CLOCK,
     FAMILY_CONSERVATIVE,
+    LAW_PRBM,
+    LAW_SPRING,
+    LAW_SPRING_TOE,
     N_DENSE,
     N_FINAL,
     N_REC,
@@ -21,7 +24,7 @@ from springleg._kernels.stride import run_strides
 
 
 @njit
-def apex_map(family, Ps, S, states, n_strides, out, codes):
+def apex_map(family, law, Ps, S, states, n_strides, out, codes):
     """Apex (height, speed) -> apex after ``n_strides`` strides, for each row of ``states``.
 
     ``Ps`` holds one parameter vector per row of ``states``, or a single row used for all.
@@ -29,6 +32,7 @@ def apex_map(family, Ps, S, states, n_strides, out, codes):
     of each run to ``codes``.
     """
     literally(family)
+    literally(law)
     rec = np.empty((n_strides, N_REC))
     dense = np.empty((0, N_DENSE))
     final = np.empty(N_FINAL)
@@ -41,7 +45,9 @@ def apex_map(family, Ps, S, states, n_strides, out, codes):
         z0[3] = states[i, 1]
         z0[4] = 0.0
         P = Ps[0] if one else Ps[i]
-        code, n_done, _ = run_strides(family, P, S, SECTION_APEX, z0, n_strides, rec, dense, final)
+        code, n_done, _ = run_strides(
+            family, law, P, S, SECTION_APEX, z0, n_strides, rec, dense, final
+        )
         codes[i] = code
         if n_done == n_strides:
             out[i, 0] = rec[n_strides - 1, R_Y_APEX]
@@ -53,14 +59,45 @@ def apex_map(family, Ps, S, states, n_strides, out, codes):
 
 @njit
 def apex_map_conservative(Ps, S, states, n_strides, out, codes):
-    """:func:`apex_map` compiled for the conservative family."""
-    apex_map(FAMILY_CONSERVATIVE, Ps, S, states, n_strides, out, codes)
+    """:func:`apex_map` for the conservative family with a spring law."""
+    apex_map(FAMILY_CONSERVATIVE, LAW_SPRING, Ps, S, states, n_strides, out, codes)
 
 
 @njit
 def apex_map_clock(Ps, S, states, n_strides, out, codes):
-    """:func:`apex_map` compiled for the clock-driven family."""
-    apex_map(FAMILY_CLOCK, Ps, S, states, n_strides, out, codes)
+    """:func:`apex_map` for the clock-driven family with a spring law."""
+    apex_map(FAMILY_CLOCK, LAW_SPRING, Ps, S, states, n_strides, out, codes)
 
 
-APEX_MAPS = {FAMILY_CONSERVATIVE: apex_map_conservative, FAMILY_CLOCK: apex_map_clock}
+@njit
+def apex_map_conservative_prbm(Ps, S, states, n_strides, out, codes):
+    """:func:`apex_map` for the conservative family with the PRBM C-leg."""
+    apex_map(FAMILY_CONSERVATIVE, LAW_PRBM, Ps, S, states, n_strides, out, codes)
+
+
+@njit
+def apex_map_clock_prbm(Ps, S, states, n_strides, out, codes):
+    """:func:`apex_map` for the clock-driven family with the PRBM C-leg."""
+    apex_map(FAMILY_CLOCK, LAW_PRBM, Ps, S, states, n_strides, out, codes)
+
+
+@njit
+def apex_map_conservative_toe(Ps, S, states, n_strides, out, codes):
+    """:func:`apex_map`: conservative family, spring law, c-leg-toe rest length."""
+    apex_map(FAMILY_CONSERVATIVE, LAW_SPRING_TOE, Ps, S, states, n_strides, out, codes)
+
+
+@njit
+def apex_map_clock_toe(Ps, S, states, n_strides, out, codes):
+    """:func:`apex_map`: clock-driven family, spring law, c-leg-toe rest length."""
+    apex_map(FAMILY_CLOCK, LAW_SPRING_TOE, Ps, S, states, n_strides, out, codes)
+
+
+APEX_MAPS = {
+    (FAMILY_CONSERVATIVE, LAW_SPRING_TOE): apex_map_conservative_toe,
+    (FAMILY_CLOCK, LAW_SPRING_TOE): apex_map_clock_toe,
+    (FAMILY_CONSERVATIVE, LAW_SPRING): apex_map_conservative,
+    (FAMILY_CLOCK, LAW_SPRING): apex_map_clock,
+    (FAMILY_CONSERVATIVE, LAW_PRBM): apex_map_conservative_prbm,
+    (FAMILY_CLOCK, LAW_PRBM): apex_map_clock_prbm,
+}

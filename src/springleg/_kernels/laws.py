@@ -17,10 +17,10 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from springleg._kernels._jit import njit
 from springleg._kernels.layout import (
+    LAW_PRBM,
+    LAW_SPRING,
     N_P,
     P_BENDING,
     P_DECAY,
@@ -33,30 +33,28 @@ from springleg._kernels.layout import (
     P_TABLE_N,
     P_TD_ANGLE,
     REST_CLEG,
-    REST_CLEG_TOE,
     STIFF_COSINE,
-    STIFF_PRBM,
 )
 
 
 @njit
-def rest_length(P, phi):
+def rest_length(law, P, phi):
     """Rest length l0(phi) and dl0/dphi.
 
     Constant law: l0.  C-leg law, eq. (5): l0 = 2 r_l cos(phi), the chord of a rigid half circle
-    from the hip to its lowest point on flat ground.  C-leg-toe law: eq. (5) while phi < 0 (the
-    leg rolls towards its toe), 2 r_l once the chord is the diameter (it stands on its toe).
+    from the hip to its lowest point on flat ground.  C-leg-toe law (the kernels of kinds
+    LAW_SPRING_TOE and LAW_PRBM, compiled apart so that the plain laws stay lean): eq. (5)
+    while phi < 0 (the leg rolls towards its toe), 2 r_l once the chord is the diameter.
     """
-    law = int(P[P_REST_LAW])
-    if law == REST_CLEG_TOE:
-        two_r = 2.0 * P[P_RADIUS]
-        if phi < 0.0:
-            return two_r * math.cos(phi), -two_r * math.sin(phi)
-        return two_r, 0.0
-    if law == REST_CLEG:
-        two_r = 2.0 * P[P_RADIUS]
-        return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5)
-    return P[P_REST_LENGTH], 0.0
+    if law == LAW_SPRING:
+        if int(P[P_REST_LAW]) == REST_CLEG:
+            two_r = 2.0 * P[P_RADIUS]
+            return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5)
+        return P[P_REST_LENGTH], 0.0
+    two_r = 2.0 * P[P_RADIUS]
+    if phi > 0.0:
+        return two_r, 0.0  # on the toe
+    return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5) while rolling
 
 
 @njit
@@ -75,27 +73,27 @@ def stiffness(P, phi):
 
 
 @njit
-def touchdown_height(P, angle):
+def touchdown_height(law, P, angle):
     """Hip height when the leg touches down at ``angle`` (rad, >= 0) at rest length."""
-    l0, _ = rest_length(P, -angle)
+    l0, _ = rest_length(law, P, -angle)
     return l0 * math.cos(angle)
 
 
 @njit
-def angle_for_height(P, height, min_angle):
+def angle_for_height(law, P, height, min_angle):
     """Touchdown angle in [min_angle, pi/2) whose touchdown height is ``height`` (bisection).
 
     Touchdown height l0(-a) cos(a) falls monotonically with a on [0, pi/2) for every law here,
     so a hip lower than the nominal touchdown height meets the ground at a larger angle.
     Returns -1 when ``height`` is above the touchdown height at ``min_angle``.
     """
-    if height > touchdown_height(P, min_angle):
+    if height > touchdown_height(law, P, min_angle):
         return -1.0
     lo = min_angle
     hi = 0.5 * math.pi
     for _ in range(200):
         mid = 0.5 * (lo + hi)
-        if touchdown_height(P, mid) > height:
+        if touchdown_height(law, P, mid) > height:
             lo = mid
         else:
             hi = mid
@@ -130,15 +128,20 @@ def _prbm_table(P, curvature):
     cb = (b * b * b - b) * step * step / 6.0
     da = -(3.0 * a * a - 1.0) * step / 6.0
     db = (3.0 * b * b - 1.0) * step / 6.0
-    out = np.empty(4)
-    for c in range(2):
-        y0 = _node(P, i, 1 + c)
-        y1 = _node(P, i + 1, 1 + c)
-        m0 = _node(P, i, 3 + c)
-        m1 = _node(P, i + 1, 3 + c)
-        out[c] = a * y0 + b * y1 + ca * m0 + cb * m1
-        out[2 + c] = (y1 - y0) / step + da * m0 + db * m1
-    return out[0], out[1], out[2], out[3]
+    # no arrays here: an allocation would bring reference counting into every caller
+    r0 = _node(P, i, 1)
+    r1 = _node(P, i + 1, 1)
+    rm0 = _node(P, i, 3)
+    rm1 = _node(P, i + 1, 3)
+    k0 = _node(P, i, 2)
+    k1 = _node(P, i + 1, 2)
+    km0 = _node(P, i, 4)
+    km1 = _node(P, i + 1, 4)
+    rho = a * r0 + b * r1 + ca * rm0 + cb * rm1
+    k_theta = a * k0 + b * k1 + ca * km0 + cb * km1
+    drho = (r1 - r0) / step + da * rm0 + db * rm1
+    dk_theta = (k1 - k0) / step + da * km0 + db * km1
+    return rho, k_theta, drho, dk_theta
 
 
 @njit
@@ -192,25 +195,27 @@ def prbm_force(P, r, phi):
 
 
 @njit
-def spring_force(P, r, phi):
+def spring_force(law, P, r, phi):
     """Force along the virtual spring (pushing when positive), dF/dr and dF/dphi.
 
-    Constant and cosine laws: F = k(phi) (l0(phi) - r), eq. (6).  PRBM law: ``prbm_force``.
+    ``law`` (LAW_SPRING or LAW_PRBM) is a compile-time constant: each kind is compiled apart,
+    so the PRBM's code does not weigh on the plain spring.  Constant and cosine laws:
+    F = k(phi) (l0(phi) - r), eq. (6).  PRBM law: ``prbm_force``.
     """
-    if int(P[P_STIFF_LAW]) == STIFF_PRBM:
+    if law == LAW_PRBM:
         f, dfdr, dfdphi, _, _ = prbm_force(P, r, phi)
         return f, dfdr, dfdphi
-    l0, dl0 = rest_length(P, phi)
+    l0, dl0 = rest_length(law, P, phi)
     k, dk = stiffness(P, phi)
     return k * (l0 - r), -k, dk * (l0 - r) + k * dl0
 
 
 @njit
-def spring_energy(P, r, phi):
+def spring_energy(law, P, r, phi):
     """Energy stored in the leg (J): k (l0 - r)^2 / 2, or k_t alpha^2 / 2 for the PRBM."""
-    if int(P[P_STIFF_LAW]) == STIFF_PRBM:
+    if law == LAW_PRBM:
         _, _, _, k_t, alpha = prbm_force(P, r, phi)
         return 0.5 * k_t * alpha * alpha
-    l0, _ = rest_length(P, phi)
+    l0, _ = rest_length(law, P, phi)
     k, _ = stiffness(P, phi)
     return 0.5 * k * (l0 - r) ** 2

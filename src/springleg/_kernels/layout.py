@@ -9,6 +9,11 @@ place where a position in those vectors is given a meaning.
 FAMILY_CONSERVATIVE = 0  # eqs. (1)-(2): passive leg, free pivot, Cartesian stance
 FAMILY_CLOCK = 1  # eqs. (3)-(4): damped leg swept at a constant rate, polar stance
 
+# ---------------------------------------------------------------- leg-force kinds (compiled apart)
+LAW_SPRING = 0  # k(phi) (l0(phi) - r): the constant and cosine laws, eq. (6)
+LAW_PRBM = 1  # the pseudo-rigid-body C-leg, eqs. (6)-(10), (12)-(20) (rest length: c-leg-toe)
+LAW_SPRING_TOE = 2  # k(phi) (l0(phi) - r) with the c-leg-toe rest length
+
 # ---------------------------------------------------------------- parameter vector P
 P_FAMILY = 0
 P_MASS = 1  # M, kg

@@ -51,7 +51,7 @@ G_SWEEP = 2  # leg angle reaches the sweep limit
 
 
 @njit
-def conservative_rhs(P, y, out):
+def conservative_rhs(law, P, y, out):
     """Eq. (2) in the foot frame, with the spring and slide work as quadratures."""
     m = P[P_MASS]
     g = P[P_GRAVITY]
@@ -61,7 +61,7 @@ def conservative_rhs(P, y, out):
     v = y[3]
     r = math.sqrt(dx * dx + yy * yy)
     theta = math.atan2(dx, yy)
-    f, _, _ = spring_force(P, r, theta)  # eq. (6): force along the leg, pushing when positive
+    f, _, _ = spring_force(law, P, r, theta)  # eq. (6): force along the leg, pushing when positive
     s = dx / r
     c = yy / r
     rd = s * u + c * v
@@ -74,7 +74,7 @@ def conservative_rhs(P, y, out):
 
 
 @njit
-def clock_rhs(P, phi_td, t, y, out):
+def clock_rhs(law, P, phi_td, t, y, out):
     """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work."""
     m = P[P_MASS]
     g = P[P_GRAVITY]
@@ -85,7 +85,7 @@ def clock_rhs(P, phi_td, t, y, out):
     c = math.cos(phi)
     r = y[0]
     rd = y[1]
-    fs, _, _ = spring_force(P, r, phi)  # eq. (6)
+    fs, _, _ = spring_force(law, P, r, phi)  # eq. (6)
     fd_r = -b * rd  # eq. (3)/(4): damper along the leg
     if int(P[P_DAMPING_MODE]) == DAMP_VELOCITY:
         fd_t = -b * r * w  # eq. (3) read literally: damper opposes the whole velocity
@@ -114,12 +114,12 @@ def n_dynamic(family):
 
 
 @njit
-def rhs(family, P, phi_td, t, y, out):
+def rhs(family, law, P, phi_td, t, y, out):
     """Stance flow of ``family`` (a compile-time constant in compiled code)."""
     if family == FAMILY_CLOCK:
-        clock_rhs(P, phi_td, t, y, out)
+        clock_rhs(law, P, phi_td, t, y, out)
     else:
-        conservative_rhs(P, y, out)
+        conservative_rhs(law, P, y, out)
 
 
 @njit
@@ -137,23 +137,23 @@ def polar(family, P, phi_td, t, y):
 
 
 @njit
-def leg_force(family, P, r, rd, phi):
+def leg_force(family, law, P, r, rd, phi):
     """Axial leg force (spring plus radial damper), pushing when positive."""
-    f, _, _ = spring_force(P, r, phi)
+    f, _, _ = spring_force(law, P, r, phi)
     if family == FAMILY_CLOCK:
         f -= P[P_DAMPING] * rd
     return f
 
 
 @njit
-def guards(family, P, phi_td, t, y, f, gv, dgv):
+def guards(family, law, P, phi_td, t, y, f, gv, dgv):
     """All stance guards and their time derivatives along the flow; each fires on - to +.
 
     liftoff: r - l0(phi) (or minus the axial leg force, with the zero-force rule);
     ground: clearance - body height; sweep: phi - sweep limit.
     """
     r, rd, phi, phid = polar(family, P, phi_td, t, y)
-    l0, dl0 = rest_length(P, phi)
+    l0, dl0 = rest_length(law, P, phi)
     if family == FAMILY_CLOCK:
         rdd = f[1]
         height = r * math.cos(phi)
@@ -166,7 +166,7 @@ def guards(family, P, phi_td, t, y, f, gv, dgv):
         dheight = y[3]
         b = 0.0
     if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
-        fs, dfdr, dfdphi = spring_force(P, r, phi)
+        fs, dfdr, dfdphi = spring_force(law, P, r, phi)
         gv[G_LIFTOFF] = -(fs - b * rd)
         dgv[G_LIFTOFF] = -(dfdr * rd + dfdphi * phid - b * rdd)
     else:

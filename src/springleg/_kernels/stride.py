@@ -29,6 +29,9 @@ from springleg._kernels.layout import (
     F_Y,
     FAMILY_CLOCK,
     FAMILY_CONSERVATIVE,
+    LAW_PRBM,
+    LAW_SPRING,
+    LAW_SPRING_TOE,
     LIFTOFF_ZERO_FORCE,
     LOW_APEX_FAIL,
     N_STANCE,
@@ -47,7 +50,6 @@ from springleg._kernels.layout import (
     P_LIFTOFF_RULE,
     P_LOW_APEX,
     P_MASS,
-    P_REST_LAW,
     P_ROLL_SPEED,
     P_STIFFNESS,
     P_SWEEP_RATE,
@@ -86,7 +88,6 @@ from springleg._kernels.layout import (
     R_Y_APEX,
     R_Y_LO,
     R_Y_TD,
-    REST_CLEG_TOE,
     S_ATOL,
     S_EVENT_TOL,
     S_FIXED_STEP,
@@ -170,7 +171,7 @@ def _dense_flight(dense, nd, g, t0, x0, y0, vx, vy0, t1, dt):
 
 
 @njit
-def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
+def _locate(family, law, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
     """Root of guard ``i`` in a step from (t, y): safeguarded Newton on real sub-steps.
 
     Each trial time is reached by a Dormand-Prince step of that length from the step start, so
@@ -186,8 +187,8 @@ def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
     ft = W[_FT]
     K = W[_K0 : _K0 + 6]
     ye = W[_YE]
-    dp5_step(family, P, phi_td, t, y, f, hb, K, yt, ft, ye)
-    guards(family, P, phi_td, t + hb, yt, ft, gt, dgt)
+    dp5_step(family, law, P, phi_td, t, y, f, hb, K, yt, ft, ye)
+    guards(family, law, P, phi_td, t + hb, yt, ft, gt, dgt)
     gb = gt[i]
     if not gb >= 0.0:
         return -1.0
@@ -195,8 +196,8 @@ def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
     tol = S[S_EVENT_TOL] * max(abs(t_abs0 + t + hb), 1.0)
     h = h_guess if 0.0 < h_guess < hb else 0.5 * hb
     for _ in range(int(S[S_MAX_EVENT_ITER])):
-        dp5_step(family, P, phi_td, t, y, f, h, K, yt, ft, ye)
-        guards(family, P, phi_td, t + h, yt, ft, gt, dgt)
+        dp5_step(family, law, P, phi_td, t, y, f, h, K, yt, ft, ye)
+        guards(family, law, P, phi_td, t + h, yt, ft, gt, dgt)
         g = gt[i]
         if g >= 0.0:
             hb = h
@@ -217,10 +218,10 @@ def _locate(family, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
 
 
 @njit
-def kink_time(family, P, phi_td):
+def kink_time(family, law, P, phi_td):
     """Time after touchdown where the leg law has a kink (the C-leg reaches its toe at
     phi = 0), for the clock-driven family whose phi(t) is known; -1 if none."""
-    if family == FAMILY_CLOCK and int(P[P_REST_LAW]) == REST_CLEG_TOE:
+    if family == FAMILY_CLOCK and law != LAW_SPRING:
         w = P[P_SWEEP_RATE]
         if w > 0.0 and phi_td < 0.0:
             return -phi_td / w
@@ -228,7 +229,7 @@ def kink_time(family, P, phi_td):
 
 
 @njit
-def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
+def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     """Integrate one stance from the state in ``W[0]`` until a guard fires.
 
     Returns (status, end_event, t, steps, h, max_compression, nd): ``status`` is
@@ -259,9 +260,9 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     steps = 0
     attempts = 0
     maxcomp = 0.0
-    t_kink = kink_time(family, P, phi_td)
-    rhs(family, P, phi_td, t, y, f)
-    guards(family, P, phi_td, t, y, f, g0, d0)
+    t_kink = kink_time(family, law, P, phi_td)
+    rhs(family, law, P, phi_td, t, y, f)
+    guards(family, law, P, phi_td, t, y, f, g0, d0)
     if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
         return OUT_STRIDE_LIMIT, END_NOT_LOADED, t, steps, h, maxcomp, nd
     while True:
@@ -275,7 +276,7 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
         if t + hh >= t_max:
             hh = t_max - t
             last = True
-        dp5_step(family, P, phi_td, t, y, f, hh, K, yn, fn, ye)
+        dp5_step(family, law, P, phi_td, t, y, f, hh, K, yn, fn, ye)
         finite = True
         for j in range(n):
             if not math.isfinite(yn[j]):
@@ -291,22 +292,24 @@ def integrate_stance(family, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
                     return OUT_SOLVER_FAILURE, -1, t, steps, h, maxcomp, nd
                 continue
             h = hh * (5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2)))
-        guards(family, P, phi_td, t + hh, yn, fn, g1, d1)
+        guards(family, law, P, phi_td, t + hh, yn, fn, g1, d1)
         best = math.inf
         which = -1
         for i in range(N_GUARDS):
             s = crossing_fraction(g0[i], d0[i], g1[i], d1[i], hh)
             if s > 0.0:
                 guess = hermite_root(g0[i], d0[i], g1[i], d1[i], hh, s) * hh
-                he = _locate(family, P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, guess, gt, dgt)
+                he = _locate(
+                    family, law, P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, guess, gt, dgt
+                )
                 if he >= 0.0 and he < best:
                     best = he
                     which = i
         if which >= 0:
-            dp5_step(family, P, phi_td, t, y, f, best, K, yn, fn, ye)
+            dp5_step(family, law, P, phi_td, t, y, f, best, K, yn, fn, ye)
             hh = best
         r, rd, phi, _ = polar(family, P, phi_td, t + hh, yn)
-        l0, _ = rest_length(P, phi)
+        l0, _ = rest_length(law, P, phi)
         maxcomp = max(maxcomp, l0 - r)
         t += hh
         for j in range(n):
@@ -345,17 +348,18 @@ def _set_final(final, t, x, yb, vx, vy, phase):
 
 
 @njit
-def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
+def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
     """Simulate up to ``n_strides`` strides from ``z0 = [t, x, y, vx, vy]``.
 
-    ``family`` is the model family (``FAMILY_*``), compiled as a constant: one specialisation
-    per family.
+    ``family`` is the model family (``FAMILY_*``) and ``law`` the kind of leg force
+    (``LAW_*``), both compiled as constants: one specialisation per pair.
     ``section`` is SECTION_APEX (z0 is an apex, vy = 0) or SECTION_TOUCHDOWN (z0 is the state
     at touchdown height, descending).  Fills ``rec`` (one row per completed stride), ``dense``
     (samples, when it has rows) and ``final`` (the state where the run ended).
     Returns (outcome, strides_completed, dense_rows_needed).
     """
     literally(family)
+    literally(law)
     m = P[P_MASS]
     g = P[P_GRAVITY]
     vs = P[P_ROLL_SPEED]
@@ -373,7 +377,7 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
     vx = z0[3]
     vy = z0[4]
     at_apex = section == SECTION_APEX
-    y_td_nom = touchdown_height(P, phi0)
+    y_td_nom = touchdown_height(law, P, phi0)
     n_done = 0
     for i in range(n_strides):
         row = rec[i]
@@ -387,7 +391,7 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
                 if int(P[P_LOW_APEX]) == LOW_APEX_FAIL:
                     _set_final(final, t, x, yb, vx, 0.0, PHASE_FLIGHT)
                     return OUT_NO_TOUCHDOWN, n_done, nd
-                ang = angle_for_height(P, yb, phi0)
+                ang = angle_for_height(law, P, yb, phi0)
                 dt = 0.0
                 y_td = yb
             else:
@@ -405,7 +409,7 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
             t_td = t
             x_td = x
         # ---- touchdown reset: foot placed at angle ang ahead of the hip
-        L, _ = rest_length(P, -ang)
+        L, _ = rest_length(law, P, -ang)
         phi_td = -ang
         foot = x_td + L * math.sin(ang)
         e_minus = 0.5 * m * (vx * vx + vy_td * vy_td) + m * g * y_td
@@ -441,7 +445,7 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
         row[R_E_TD_MINUS] = e_minus
         row[R_E_TD_PLUS] = e_plus
         status, end, ts, steps, h, maxcomp, nd = integrate_stance(
-            family, P, S, phi_td, t_td, foot, W, G, h, dense, nd
+            family, law, P, S, phi_td, t_td, foot, W, G, h, dense, nd
         )
         xl, yl, vxl, vyl, foot_lo = to_ground(family, P, phi_td, ts, ys, foot)
         if status != OUT_STRIDE_LIMIT:
@@ -465,7 +469,7 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
             row[R_W_DAMPER] = 0.0
         row[R_W_SPRING] = ys[N_STANCE - 2]
         row[R_W_SLIDE] = ys[N_STANCE - 1]
-        row[R_U_LO] = spring_energy(P, r, phi_lo)
+        row[R_U_LO] = spring_energy(law, P, r, phi_lo)
         row[R_E_LO] = 0.5 * m * (vxl * vxl + vyl * vyl) + m * g * yl
         row[R_MAX_COMPRESSION] = maxcomp
         row[R_END_EVENT] = end
@@ -499,14 +503,53 @@ def run_strides(family, P, S, section, z0, n_strides, rec, dense, final):
 
 @njit
 def run_conservative(P, S, section, z0, n_strides, rec, dense, final):
-    """:func:`run_strides` compiled for the conservative family."""
-    return run_strides(FAMILY_CONSERVATIVE, P, S, section, z0, n_strides, rec, dense, final)
+    """:func:`run_strides` compiled for the conservative family with a spring law."""
+    return run_strides(
+        FAMILY_CONSERVATIVE, LAW_SPRING, P, S, section, z0, n_strides, rec, dense, final
+    )
 
 
 @njit
 def run_clock(P, S, section, z0, n_strides, rec, dense, final):
-    """:func:`run_strides` compiled for the clock-driven family."""
-    return run_strides(FAMILY_CLOCK, P, S, section, z0, n_strides, rec, dense, final)
+    """:func:`run_strides` compiled for the clock-driven family with a spring law."""
+    return run_strides(FAMILY_CLOCK, LAW_SPRING, P, S, section, z0, n_strides, rec, dense, final)
 
 
-ENTRY_POINTS = {FAMILY_CONSERVATIVE: run_conservative, FAMILY_CLOCK: run_clock}
+@njit
+def run_conservative_prbm(P, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides` compiled for the conservative family with the PRBM C-leg."""
+    return run_strides(
+        FAMILY_CONSERVATIVE, LAW_PRBM, P, S, section, z0, n_strides, rec, dense, final
+    )
+
+
+@njit
+def run_clock_prbm(P, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides` compiled for the clock-driven family with the PRBM C-leg."""
+    return run_strides(FAMILY_CLOCK, LAW_PRBM, P, S, section, z0, n_strides, rec, dense, final)
+
+
+@njit
+def run_conservative_toe(P, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides`: conservative family, spring law, c-leg-toe rest length."""
+    return run_strides(
+        FAMILY_CONSERVATIVE, LAW_SPRING_TOE, P, S, section, z0, n_strides, rec, dense, final
+    )
+
+
+@njit
+def run_clock_toe(P, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides`: clock-driven family, spring law, c-leg-toe rest length."""
+    return run_strides(
+        FAMILY_CLOCK, LAW_SPRING_TOE, P, S, section, z0, n_strides, rec, dense, final
+    )
+
+
+ENTRY_POINTS = {
+    (FAMILY_CONSERVATIVE, LAW_SPRING_TOE): run_conservative_toe,
+    (FAMILY_CLOCK, LAW_SPRING_TOE): run_clock_toe,
+    (FAMILY_CONSERVATIVE, LAW_SPRING): run_conservative,
+    (FAMILY_CLOCK, LAW_SPRING): run_clock,
+    (FAMILY_CONSERVATIVE, LAW_PRBM): run_conservative_prbm,
+    (FAMILY_CLOCK, LAW_PRBM): run_clock_prbm,
+}

@@ -66,7 +66,7 @@ def simulate(
     buf = np.empty((0, L.N_DENSE))
     if dense:
         buf = np.empty((int(strides) * 400 + 16, L.N_DENSE))
-    run = ENTRY_POINTS[model.FAMILY]
+    run = ENTRY_POINTS[(model.FAMILY, model.leg.law_kind)]
     code, n_done, nd = run(P, S, initial.section_code, z0, int(strides), rec, buf, final)
     if dense and nd > buf.shape[0]:
         buf = np.empty((nd + 1, L.N_DENSE))

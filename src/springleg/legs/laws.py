@@ -167,6 +167,14 @@ class LegParameters:
             )
 
     @property
+    def law_kind(self) -> int:
+        """Which compiled leg kernel serves this leg (``LAW_SPRING``, ``LAW_SPRING_TOE``,
+        ``LAW_PRBM``)."""
+        if self.stiffness_law == "prbm":
+            return L.LAW_PRBM
+        return L.LAW_SPRING_TOE if self.rest_length_law == "c-leg-toe" else L.LAW_SPRING
+
+    @property
     def bending_stiffness(self) -> float | None:
         """E I (N m^2) of a PRBM leg."""
         if self.stiffness_law != "prbm":
@@ -221,7 +229,7 @@ class LegParameters:
 
     def rest_length_at(self, phi: float) -> float:
         """Rest length (m) at leg angle ``phi`` (rad)."""
-        return float(_k.rest_length(self._packed(), float(phi))[0])
+        return float(_k.rest_length(self.law_kind, self._packed(), float(phi))[0])
 
     def stiffness_at(self, phi: float) -> float:
         """Radial stiffness (N/m) at leg angle ``phi`` (rad); effective, for the PRBM law."""
@@ -236,4 +244,4 @@ class LegParameters:
     @property
     def touchdown_height(self) -> float:
         """Hip height (m) at touchdown: l0(-phi0) cos(phi0)."""
-        return float(_k.touchdown_height(self._packed(), self.touchdown_angle))
+        return float(_k.touchdown_height(self.law_kind, self._packed(), self.touchdown_angle))
