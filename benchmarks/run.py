@@ -195,14 +195,24 @@ def law_benchmark(batch=2000):
         deflection_point=0.07,
     )
     states = np.tile([H0, V0], (batch, 1))
-    times = {}
+    times, steps = {}, {}
     for name, leg in (("cosine", cosine), ("prbm", prbm)):
         m = sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
         times[name] = timed(lambda m=m: apex_map_batch(m, states)) / batch
+        steps[name] = float(
+            sl.simulate(m, sl.InitialState(height=H0, speed=V0), 1).strides["steps"][0]
+        )
     print("\n4. one stride, C-leg-toe rest length, batched kernel, default tolerance")
     for name, t in times.items():
-        print(f"   {name:7s} stiffness law: {1 / t:10.1f} strides/s")
-    print(f"   PRBM / cosine cost ratio: {times['prbm'] / times['cosine']:.2f}")
+        print(
+            f"   {name:7s} stiffness law: {1 / t:10.1f} strides/s, {steps[name]:.0f} steps "
+            f"in the stance, {t / steps[name] * 1e9:.0f} ns per step"
+        )
+    per_step = (times["prbm"] / steps["prbm"]) / (times["cosine"] / steps["cosine"])
+    print(
+        f"   PRBM / cosine cost: {times['prbm'] / times['cosine']:.2f} per stride, "
+        f"{per_step:.2f} per integration step"
+    )
     return times
 
 

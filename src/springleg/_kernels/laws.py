@@ -145,8 +145,9 @@ def _prbm_table(P, curvature):
 
 
 @njit
-def prbm_force(P, r, phi):
-    """F_r of the PRBM C-leg, eqs. (6)-(10), (12)-(20), with dF/dr, dF/dphi, k_t and alpha.
+def prbm_force(P, r, phi, slopes=True):
+    """F_r of the PRBM C-leg, eqs. (6)-(10), (12)-(20), with dF/dr, dF/dphi (zero unless
+    ``slopes``), k_t and alpha.
 
     gamma = -phi while the leg rolls (phi < 0), 0 on the toe (see ``springleg.legs.cleg``,
     which differentiates the same geometry).
@@ -161,7 +162,8 @@ def prbm_force(P, r, phi):
     rho, k_theta, drho, dkth = _prbm_table(P, h / rl)
     p = (1.0 - rho) * h  # eq. (16)
     kappa = (d + p) / rl  # eq. (15)
-    j = 2.0 * rl * math.sin(0.5 * kappa)  # eq. (14)
+    half = math.sin(0.5 * kappa)
+    j = 2.0 * rl * half  # eq. (14)
     mu = (S - p - d) / (2.0 * rl)  # eq. (19)
     n = 2.0 * rl * math.sin(mu)  # eq. (18)
     num = j * j + n * n - r * r
@@ -169,10 +171,12 @@ def prbm_force(P, r, phi):
     cs = min(1.0, max(-1.0, num / den))  # eq. (13)
     sig = math.acos(cs)
     alpha = 0.5 * math.pi + gam - sig  # eq. (12)
-    beta = mu + gam  # eq. (20)
+    beta = mu + gam  # eq. (20), = pi/2 - kappa/2 by eqs. (15)-(19)
     k_t = rho * k_theta * ei / h  # eq. (10)
-    cb = math.cos(beta)
+    cb = half  # cos(beta) = sin(kappa / 2)
     force = k_t * alpha / (n * cb)  # eqs. (7)-(8)
+    if not slopes:
+        return force, 0.0, 0.0, k_t, alpha
     ssig = math.sin(sig)
     dfdr = -k_t * r / (j * n * n * ssig * cb)
     dfdphi = 0.0
@@ -211,10 +215,21 @@ def spring_force(law, P, r, phi):
 
 
 @njit
+def spring_force_value(law, P, r, phi):
+    """The force alone (N): what the flows need, without the slopes' extra work."""
+    if law == LAW_PRBM:
+        f, _, _, _, _ = prbm_force(P, r, phi, False)
+        return f
+    l0, _ = rest_length(law, P, phi)
+    k, _ = stiffness(P, phi)
+    return k * (l0 - r)
+
+
+@njit
 def spring_energy(law, P, r, phi):
     """Energy stored in the leg (J): k (l0 - r)^2 / 2, or k_t alpha^2 / 2 for the PRBM."""
     if law == LAW_PRBM:
-        _, _, _, k_t, alpha = prbm_force(P, r, phi)
+        _, _, _, k_t, alpha = prbm_force(P, r, phi, False)
         return 0.5 * k_t * alpha * alpha
     l0, _ = rest_length(law, P, phi)
     k, _ = stiffness(P, phi)

@@ -27,7 +27,7 @@ from __future__ import annotations
 import math
 
 from springleg._kernels._jit import njit
-from springleg._kernels.laws import rest_length, spring_force
+from springleg._kernels.laws import rest_length, spring_force, spring_force_value
 from springleg._kernels.layout import (
     DAMP_VELOCITY,
     FAMILY_CLOCK,
@@ -61,7 +61,7 @@ def conservative_rhs(law, P, y, out):
     v = y[3]
     r = math.sqrt(dx * dx + yy * yy)
     theta = math.atan2(dx, yy)
-    f, _, _ = spring_force(law, P, r, theta)  # eq. (6): force along the leg, pushing when positive
+    f = spring_force_value(law, P, r, theta)  # eq. (6): force along the leg, pushing when positive
     s = dx / r
     c = yy / r
     rd = s * u + c * v
@@ -85,7 +85,7 @@ def clock_rhs(law, P, phi_td, t, y, out):
     c = math.cos(phi)
     r = y[0]
     rd = y[1]
-    fs, _, _ = spring_force(law, P, r, phi)  # eq. (6)
+    fs = spring_force_value(law, P, r, phi)  # eq. (6)
     fd_r = -b * rd  # eq. (3)/(4): damper along the leg
     if int(P[P_DAMPING_MODE]) == DAMP_VELOCITY:
         fd_t = -b * r * w  # eq. (3) read literally: damper opposes the whole velocity
@@ -139,7 +139,7 @@ def polar(family, P, phi_td, t, y):
 @njit
 def leg_force(family, law, P, r, rd, phi):
     """Axial leg force (spring plus radial damper), pushing when positive."""
-    f, _, _ = spring_force(law, P, r, phi)
+    f = spring_force_value(law, P, r, phi)
     if family == FAMILY_CLOCK:
         f -= P[P_DAMPING] * rd
     return f
