@@ -308,13 +308,21 @@ def _elastica(args) -> int:
 
 
 def _prbm(args) -> int:
+    import numpy as np
+
     from springleg.legs.prbm import fit_prbm
 
     if args.table is not None:
-        from springleg.sweeps.grid import parse_axis
-
-        axis = parse_axis(f"curvature={args.table}")
-        values = axis.values
+        parts = args.table.split(":")
+        try:
+            lo, hi, num = float(parts[0]), float(parts[1]), int(parts[2])
+        except (ValueError, IndexError):
+            raise SpringlegError(f"--table {args.table!r} must read START:STOP:NUM") from None
+        if len(parts) != 3 or not lo < hi or num < 2:
+            raise SpringlegError(
+                f"--table {args.table!r}: give START < STOP and NUM >= 2 (START:STOP:NUM)"
+            )
+        values = np.linspace(lo, hi, num)
     else:
         values = [args.curvature]
     rows = [
@@ -583,7 +591,7 @@ def _stability_map(args) -> int:
 
 
 COMMANDS = {
-    "simulate": lambda a: _simulate(a),
+    "simulate": _simulate,
     "fixed-point": _fixed_point,
     "fixed-points": _fixed_points,
     "continue": _continue,

@@ -128,9 +128,10 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
 
     # ---- Figure 10 on periodic gaits
     say("figure 10: periodic gaits of the four legs")
-    metrics, rows, summary_legs = {}, [], {}
+    metrics, rows, summary_legs, gaits = {}, [], {}, {}
     for name, model in legs.items():
         fp, met = _gait(model)
+        gaits[name] = (fp, met)
         if met is None:
             rows.append({"leg": name, "converged": False})
             continue
@@ -244,7 +245,7 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
     rob_rows = []
     g = 6 if quick else 15
     for name, model in legs.items():
-        fp, met = _gait(model)
+        fp, met = gaits[name]
         if met is None:
             continue
         share, _ = basin_share(

@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from springleg._kernels.batch import APEX_MAPS
-from springleg.engine.outcomes import Outcome
 from springleg.engine.settings import SolverSettings
 
 
@@ -47,6 +46,3 @@ def apex_map_batch(
     codes = np.empty(states.shape[0], dtype=np.int64)
     APEX_MAPS[(model.FAMILY, model.leg.law_kind)](Ps, S, states, int(strides), out, codes)
     return out, codes
-
-
-__all__ = ["Outcome", "apex_map_batch"]

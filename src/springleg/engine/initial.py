@@ -90,7 +90,3 @@ class InitialState:
         y = self.height if self.section == "apex" else model.touchdown_height
         vy = 0.0 if self.section == "apex" else self.vertical_speed
         return model.energy(self.x, y, self.speed, vy)
-
-
-def apex_state(height: float, speed: float) -> InitialState:
-    return InitialState(section="apex", height=height, speed=speed)

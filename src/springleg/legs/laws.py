@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -11,6 +12,13 @@ from springleg import _validate as v
 from springleg._kernels import laws as _k
 from springleg._kernels import layout as L
 from springleg.errors import SpringlegError
+
+
+def _spline_rows() -> np.ndarray:
+    from springleg.legs.prbm_table import spline_rows
+
+    return spline_rows()
+
 
 REST_LENGTH_LAWS = {"constant": L.REST_CONSTANT, "c-leg": L.REST_CLEG, "c-leg-toe": L.REST_CLEG_TOE}
 STIFFNESS_LAWS = {"constant": L.STIFF_CONSTANT, "cosine": L.STIFF_COSINE, "prbm": L.STIFF_PRBM}
@@ -184,7 +192,7 @@ class LegParameters:
             inertia = self.width * self.thickness**3 / 12.0
         return self.youngs_modulus * inertia
 
-    @property
+    @functools.cached_property
     def nominal_stiffness(self) -> float:
         """k (N/m); for the PRBM law, the effective radial stiffness at touchdown."""
         if self.stiffness_law != "prbm":
@@ -201,12 +209,11 @@ class LegParameters:
         rho, K_Theta, rho'', K_Theta'') of the natural cubic spline through the table."""
         if self.stiffness_law != "prbm":
             return np.zeros(0)
-        from springleg.legs.prbm_table import spline_rows
-
-        return np.ascontiguousarray(spline_rows()).ravel()
+        return np.ascontiguousarray(_spline_rows()).ravel()
 
     def pack_into(self, P: np.ndarray) -> None:
-        """Write the leg's fields into a kernel parameter vector (table from P[N_P] on)."""
+        """Write the leg's fields into a kernel parameter vector (table from P[N_P] on;
+        size P with ``packed_size``)."""
         P[L.P_TD_ANGLE] = self.touchdown_angle
         P[L.P_REST_LENGTH] = self.rest_length if self.rest_length is not None else 0.0
         P[L.P_STIFFNESS] = self.nominal_stiffness
@@ -222,8 +229,13 @@ class LegParameters:
         P[L.P_REST_LAW] = REST_LENGTH_LAWS[self.rest_length_law]
         P[L.P_STIFF_LAW] = STIFFNESS_LAWS[self.stiffness_law]
 
+    @property
+    def packed_size(self) -> int:
+        """Length of the kernel parameter vector for this leg."""
+        return L.N_P + (5 * len(_spline_rows()) if self.stiffness_law == "prbm" else 0)
+
     def _packed(self) -> np.ndarray:
-        P = np.zeros(L.N_P + self.table().size)
+        P = np.zeros(self.packed_size)
         self.pack_into(P)
         return P
 

@@ -172,7 +172,7 @@ class ModelBase:
 
     def pack(self) -> np.ndarray:
         """Float vector read by the compiled kernels (layout in ``_kernels.layout``)."""
-        P = np.zeros(L.N_P + self.leg.table().size)
+        P = np.zeros(self.leg.packed_size)
         P[L.P_FAMILY] = self.FAMILY
         P[L.P_MASS] = self.mass
         P[L.P_GRAVITY] = self.gravity

@@ -21,8 +21,7 @@ class Axis:
     num: int
 
     def __post_init__(self) -> None:
-        if self.name != "curvature":
-            canonical(self.name)
+        canonical(self.name)
         for v in (self.start, self.stop):
             if not math.isfinite(v):
                 raise SpringlegError(f"axis {self.name}: values must be finite, got {v!r}")
