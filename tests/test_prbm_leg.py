@@ -173,7 +173,7 @@ def test_leg_stiffness_cli(tmp_path, capsys):
     )
     assert code == 0
     lines = (out / "slider.csv").read_text().splitlines()
-    assert lines[0] == "slider,deflection_point,k" and len(lines) == 12
+    assert lines[0] == "slider,deflection_point,k,k_elastica" and len(lines) == 12
     assert (out / "stance.csv").exists() and (out / "fit.json").exists()
     capsys.readouterr()
     bad = tmp_path / "bad.csv"

@@ -212,22 +212,49 @@ def _leg_stiffness(args) -> int:
     k_slider = ls.stiffness_vs_deflection(leg, d, phi)
     phis = np.linspace(-leg.touchdown_angle, cfg.model.sweep_limit, 41)
     k_stance = ls.stiffness_vs_angle(leg, phis)
+    # the same leg as an elastica, held by the slider at the same point (beyond the study)
+    k_slider_el = ls.elastica_stiffness_vs_deflection(leg, d, phi)
+    k_stance_el = ls.elastica_stiffness_vs_deflection(leg, leg.deflection_point, phis)
+    el = ls.elastica_stance(
+        leg, phis, np.linspace(0.0, 0.2 * leg.radius, 5), clamp=leg.deflection_point
+    )
     _mkdir(args.out)
     with (args.out / "slider.csv").open("w", newline="") as fh:
         w = _csv.writer(fh)
-        w.writerow(["slider", "deflection_point", "k"])
+        w.writerow(["slider", "deflection_point", "k", "k_elastica"])
         w.writerows(
             [
-                [int(p), repr(float(x)), repr(float(k))]
-                for p, x, k in zip(pos, d, k_slider, strict=True)
+                [int(p), repr(float(x)), repr(float(k)), repr(float(ke))]
+                for p, x, k, ke in zip(pos, d, k_slider, k_slider_el, strict=True)
             ]
         )
     with (args.out / "stance.csv").open("w", newline="") as fh:
         w = _csv.writer(fh)
-        w.writerow(["leg_angle_deg", "k"])
+        w.writerow(["leg_angle_deg", "k", "k_elastica"])
         w.writerows(
-            [[repr(math.degrees(p)), repr(float(k))] for p, k in zip(phis, k_stance, strict=True)]
+            [
+                [repr(math.degrees(p)), repr(float(k)), repr(float(ke))]
+                for p, k, ke in zip(phis, k_stance, k_stance_el, strict=True)
+            ]
         )
+    with (args.out / "elastica-stance.csv").open("w", newline="") as fh:
+        w = _csv.writer(fh)
+        cols = (
+            "force",
+            "tangential_force",
+            "k_rr",
+            "k_tt",
+            "k_rt",
+            "k_free",
+            "contact",
+            "bending_peak",
+        )
+        w.writerow(["leg_angle_deg", "compression", *cols])
+        for i, j in np.ndindex(el.force.shape):
+            w.writerow(
+                [repr(math.degrees(el.leg_angle[i, j])), repr(float(el.compression[i, j]))]
+                + [repr(float(getattr(el, c)[i, j])) for c in cols]
+            )
     fit = measured = None
     if args.measured is not None:
         mpos, mk = _read_measured(args.measured)
@@ -243,8 +270,10 @@ def _leg_stiffness(args) -> int:
         args.out / "leg-stiffness.png",
         measured=measured,
         scale=None if fit is None else fit.scale,
+        k_slider_elastica=k_slider_el,
+        k_stance_elastica=k_stance_el,
     )
-    print(f"wrote {args.out}/slider.csv, stance.csv, leg-stiffness.png")
+    print(f"wrote {args.out}/slider.csv, stance.csv, elastica-stance.csv, leg-stiffness.png")
     if fit is not None:
         print(
             f"fitted E I = {fit.bending_stiffness:.6g} N m^2 (E = {fit.youngs_modulus:.6g} Pa), "

@@ -10,6 +10,7 @@ from springleg._kernels._jit import literally, njit
 from springleg._kernels.layout import (
     FAMILY_CLOCK,
     FAMILY_CONSERVATIVE,
+    LAW_ELASTICA,
     LAW_PRBM,
     LAW_SPRING,
     LAW_SPRING_TOE,
@@ -24,7 +25,7 @@ from springleg._kernels.stride import run_strides
 
 
 @njit
-def apex_map(family, law, Ps, S, states, n_strides, out, codes):
+def apex_map(family, law, Ps, T, S, states, n_strides, out, codes):
     """Apex (height, speed) -> apex after ``n_strides`` strides, for each row of ``states``.
 
     ``Ps`` holds one parameter vector per row of ``states``, or a single row used for all.
@@ -46,7 +47,7 @@ def apex_map(family, law, Ps, S, states, n_strides, out, codes):
         z0[4] = 0.0
         P = Ps[0] if one else Ps[i]
         code, n_done, _ = run_strides(
-            family, law, P, S, SECTION_APEX, z0, n_strides, rec, dense, final
+            family, law, P, T, S, SECTION_APEX, z0, n_strides, rec, dense, final
         )
         codes[i] = code
         if n_done == n_strides:
@@ -58,42 +59,49 @@ def apex_map(family, law, Ps, S, states, n_strides, out, codes):
 
 
 @njit
-def apex_map_conservative(Ps, S, states, n_strides, out, codes):
+def apex_map_conservative(Ps, T, S, states, n_strides, out, codes):
     """:func:`apex_map` for the conservative family with a spring law."""
-    apex_map(FAMILY_CONSERVATIVE, LAW_SPRING, Ps, S, states, n_strides, out, codes)
+    apex_map(FAMILY_CONSERVATIVE, LAW_SPRING, Ps, T, S, states, n_strides, out, codes)
 
 
 @njit
-def apex_map_clock(Ps, S, states, n_strides, out, codes):
+def apex_map_clock(Ps, T, S, states, n_strides, out, codes):
     """:func:`apex_map` for the clock-driven family with a spring law."""
-    apex_map(FAMILY_CLOCK, LAW_SPRING, Ps, S, states, n_strides, out, codes)
+    apex_map(FAMILY_CLOCK, LAW_SPRING, Ps, T, S, states, n_strides, out, codes)
 
 
 @njit
-def apex_map_conservative_prbm(Ps, S, states, n_strides, out, codes):
+def apex_map_conservative_prbm(Ps, T, S, states, n_strides, out, codes):
     """:func:`apex_map` for the conservative family with the PRBM C-leg."""
-    apex_map(FAMILY_CONSERVATIVE, LAW_PRBM, Ps, S, states, n_strides, out, codes)
+    apex_map(FAMILY_CONSERVATIVE, LAW_PRBM, Ps, T, S, states, n_strides, out, codes)
 
 
 @njit
-def apex_map_clock_prbm(Ps, S, states, n_strides, out, codes):
+def apex_map_clock_prbm(Ps, T, S, states, n_strides, out, codes):
     """:func:`apex_map` for the clock-driven family with the PRBM C-leg."""
-    apex_map(FAMILY_CLOCK, LAW_PRBM, Ps, S, states, n_strides, out, codes)
+    apex_map(FAMILY_CLOCK, LAW_PRBM, Ps, T, S, states, n_strides, out, codes)
 
 
 @njit
-def apex_map_conservative_toe(Ps, S, states, n_strides, out, codes):
+def apex_map_conservative_toe(Ps, T, S, states, n_strides, out, codes):
     """:func:`apex_map`: conservative family, spring law, c-leg-toe rest length."""
-    apex_map(FAMILY_CONSERVATIVE, LAW_SPRING_TOE, Ps, S, states, n_strides, out, codes)
+    apex_map(FAMILY_CONSERVATIVE, LAW_SPRING_TOE, Ps, T, S, states, n_strides, out, codes)
 
 
 @njit
-def apex_map_clock_toe(Ps, S, states, n_strides, out, codes):
+def apex_map_clock_toe(Ps, T, S, states, n_strides, out, codes):
     """:func:`apex_map`: clock-driven family, spring law, c-leg-toe rest length."""
-    apex_map(FAMILY_CLOCK, LAW_SPRING_TOE, Ps, S, states, n_strides, out, codes)
+    apex_map(FAMILY_CLOCK, LAW_SPRING_TOE, Ps, T, S, states, n_strides, out, codes)
+
+
+@njit
+def apex_map_clock_elastica(Ps, T, S, states, n_strides, out, codes):
+    """:func:`apex_map`: clock-driven family, the elastica C-leg."""
+    apex_map(FAMILY_CLOCK, LAW_ELASTICA, Ps, T, S, states, n_strides, out, codes)
 
 
 APEX_MAPS = {
+    (FAMILY_CLOCK, LAW_ELASTICA): apex_map_clock_elastica,
     (FAMILY_CONSERVATIVE, LAW_SPRING_TOE): apex_map_conservative_toe,
     (FAMILY_CLOCK, LAW_SPRING_TOE): apex_map_clock_toe,
     (FAMILY_CONSERVATIVE, LAW_SPRING): apex_map_conservative,

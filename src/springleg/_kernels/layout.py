@@ -13,6 +13,7 @@ FAMILY_CLOCK = 1  # eqs. (3)-(4): damped leg swept at a constant rate, polar sta
 LAW_SPRING = 0  # k(phi) (l0(phi) - r): the constant and cosine laws, eq. (6)
 LAW_PRBM = 1  # the pseudo-rigid-body C-leg, eqs. (6)-(10), (12)-(20) (rest length: c-leg-toe)
 LAW_SPRING_TOE = 2  # k(phi) (l0(phi) - r) with the c-leg-toe rest length
+LAW_ELASTICA = 3  # the elastica C-leg in rolling contact: a table, two compliant directions
 
 # ---------------------------------------------------------------- parameter vector P
 P_FAMILY = 0
@@ -38,7 +39,8 @@ P_GROUND_CLEARANCE = 19  # body height counted as reaching the ground, m
 P_BENDING = 20  # E I of a PRBM C-leg, N m^2
 P_DEFLECT = 21  # d: arc length hip -> point of deflection, m
 P_TABLE_N = 22  # rows of the PRBM spline stored from P[N_P] on: (k, rho, K_Theta, rho'', K'')
-N_P = 23
+P_EL_GRID = 23  # 9 floats: start, step, count of the elastica table's psi, d_r, d_t axes
+N_P = 32
 
 DAMP_RADIAL = 0
 DAMP_VELOCITY = 1
@@ -48,6 +50,7 @@ REST_CLEG_TOE = 2  # rolls towards the toe until phi = 0, then stands on it
 STIFF_CONSTANT = 0
 STIFF_COSINE = 1
 STIFF_PRBM = 2
+STIFF_ELASTICA = 3
 LIFTOFF_REST_LENGTH = 0
 LIFTOFF_ZERO_FORCE = 1
 AT_LIMIT_LIFTOFF = 0
@@ -70,6 +73,7 @@ N_S = 9
 # ---------------------------------------------------------------- stance state (kernel view)
 # conservative: [x - x_foot, y, vx - v_slide, vy, W_spring, W_slide]
 # clock-driven: [r, r', W_motor, W_damper, W_spring, W_slide]
+# elastica C-leg (clock-driven): [X - O, Y, VX, VY, W_motor, W_damper]
 N_STANCE = 6
 
 # ---------------------------------------------------------------- sections and phases
@@ -94,6 +98,7 @@ OUT_NO_FLIGHT = 5
 OUT_NO_TOUCHDOWN = 6
 OUT_CHATTER = 7
 OUT_SOLVER_FAILURE = 8
+OUT_OVERLOADED = 9
 
 # ---------------------------------------------------------------- per-stride record
 R_T_START = 0  # time the stride starts (apex, or touchdown for a touchdown section)

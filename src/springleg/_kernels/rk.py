@@ -34,7 +34,7 @@ E7 = -1.0 / 40.0
 
 
 @njit
-def dp5_step(family, law, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
+def dp5_step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     """One Dormand-Prince step of size h from (t, y) with f0 = f(t, y).
 
     Writes the 5th-order solution to ``ynew``, f at it to ``fnew`` (FSAL) and the embedded
@@ -43,7 +43,7 @@ def dp5_step(family, law, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     their intermediate stage values are never formed: only their final combination.
     """
     n = y.shape[0]
-    nd = n_dynamic(family)
+    nd = n_dynamic(family, law)
     k2 = K[0]
     k3 = K[1]
     k4 = K[2]
@@ -52,22 +52,22 @@ def dp5_step(family, law, P, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     tmp = K[5]
     for i in range(nd):
         tmp[i] = y[i] + h * A21 * f0[i]
-    rhs(family, law, P, phi_td, t + C2 * h, tmp, k2)
+    rhs(family, law, P, T, phi_td, t + C2 * h, tmp, k2)
     for i in range(nd):
         tmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
-    rhs(family, law, P, phi_td, t + C3 * h, tmp, k3)
+    rhs(family, law, P, T, phi_td, t + C3 * h, tmp, k3)
     for i in range(nd):
         tmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
-    rhs(family, law, P, phi_td, t + C4 * h, tmp, k4)
+    rhs(family, law, P, T, phi_td, t + C4 * h, tmp, k4)
     for i in range(nd):
         tmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-    rhs(family, law, P, phi_td, t + C5 * h, tmp, k5)
+    rhs(family, law, P, T, phi_td, t + C5 * h, tmp, k5)
     for i in range(nd):
         tmp[i] = y[i] + h * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-    rhs(family, law, P, phi_td, t + h, tmp, k6)
+    rhs(family, law, P, T, phi_td, t + h, tmp, k6)
     for i in range(n):
         ynew[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i])
-    rhs(family, law, P, phi_td, t + h, ynew, fnew)
+    rhs(family, law, P, T, phi_td, t + h, ynew, fnew)
     for i in range(nd):
         yerr[i] = h * (
             E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fnew[i]

@@ -27,10 +27,12 @@ from __future__ import annotations
 import math
 
 from springleg._kernels._jit import njit
+from springleg._kernels.elastic import elastic_guards, elastic_polar, elastic_rhs
 from springleg._kernels.laws import rest_length, spring_force, spring_force_value
 from springleg._kernels.layout import (
     DAMP_VELOCITY,
     FAMILY_CLOCK,
+    LAW_ELASTICA,
     LIFTOFF_ZERO_FORCE,
     P_CENTRIPETAL,
     P_DAMPING,
@@ -108,23 +110,32 @@ def clock_rhs(law, P, phi_td, t, y, out):
 
 
 @njit
-def n_dynamic(family):
+def n_dynamic(family, law):
     """Number of leading state components that the flow reads (the rest are quadratures)."""
+    if law == LAW_ELASTICA:
+        return 4
     return 2 if family == FAMILY_CLOCK else 4
 
 
 @njit
-def rhs(family, law, P, phi_td, t, y, out):
+def rhs(family, law, P, T, phi_td, t, y, out):
     """Stance flow of ``family`` (a compile-time constant in compiled code)."""
-    if family == FAMILY_CLOCK:
+    if law == LAW_ELASTICA:
+        elastic_rhs(P, T, phi_td, t, y, out)
+    elif family == FAMILY_CLOCK:
         clock_rhs(law, P, phi_td, t, y, out)
     else:
         conservative_rhs(law, P, y, out)
 
 
 @njit
-def polar(family, P, phi_td, t, y):
-    """Leg length, its rate, leg angle and its rate: (r, r', phi, phi')."""
+def polar(family, law, P, T, phi_td, t, y):
+    """Leg length, its rate, leg angle and its rate: (r, r', phi, phi').
+
+    For the elastica C-leg: of the hip relative to the contact point, whose rate is taken as
+    the unloaded leg's (rates only for records)."""
+    if law == LAW_ELASTICA:
+        return elastic_polar(P, T, phi_td, t, y)
     if family == FAMILY_CLOCK:
         w = P[P_SWEEP_RATE]
         return y[0], y[1], phi_td + w * t, w
@@ -146,13 +157,17 @@ def leg_force(family, law, P, r, rd, phi):
 
 
 @njit
-def guards(family, law, P, phi_td, t, y, f, gv, dgv):
+def guards(family, law, P, T, phi_td, t, y, f, gv, dgv):
     """All stance guards and their time derivatives along the flow; each fires on - to +.
 
     liftoff: r - l0(phi) (or minus the axial leg force, with the zero-force rule);
     ground: clearance - body height; sweep: phi - sweep limit.
+    The elastica C-leg has its own (``elastic_guards``): liftoff when the normal force is zero.
     """
-    r, rd, phi, phid = polar(family, P, phi_td, t, y)
+    if law == LAW_ELASTICA:
+        elastic_guards(P, T, phi_td, t, y, f, gv, dgv)
+        return
+    r, rd, phi, phid = polar(family, law, P, T, phi_td, t, y)
     l0, dl0 = rest_length(law, P, phi)
     if family == FAMILY_CLOCK:
         rdd = f[1]

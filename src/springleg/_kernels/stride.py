@@ -7,6 +7,7 @@ import math
 import numpy as np
 
 from springleg._kernels._jit import literally, njit
+from springleg._kernels.elastic import contact_and_energy, in_range
 from springleg._kernels.laws import angle_for_height, rest_length, spring_energy, touchdown_height
 from springleg._kernels.layout import (
     AT_LIMIT_FAIL,
@@ -29,6 +30,7 @@ from springleg._kernels.layout import (
     F_Y,
     FAMILY_CLOCK,
     FAMILY_CONSERVATIVE,
+    LAW_ELASTICA,
     LAW_PRBM,
     LAW_SPRING,
     LAW_SPRING_TOE,
@@ -42,6 +44,7 @@ from springleg._kernels.layout import (
     OUT_NO_LIFTOFF,
     OUT_NO_TOUCHDOWN,
     OUT_OVER_ROTATED,
+    OUT_OVERLOADED,
     OUT_SOLVER_FAILURE,
     OUT_STRIDE_LIMIT,
     P_AT_LIMIT,
@@ -50,6 +53,7 @@ from springleg._kernels.layout import (
     P_LIFTOFF_RULE,
     P_LOW_APEX,
     P_MASS,
+    P_RADIUS,
     P_ROLL_SPEED,
     P_STIFFNESS,
     P_SWEEP_RATE,
@@ -117,8 +121,12 @@ N_WORK = _K0 + 6
 
 
 @njit
-def to_ground(family, P, phi_td, t, y, foot0):
-    """Body position and velocity in the ground frame from the stance state at time t."""
+def to_ground(family, law, P, T, phi_td, t, y, foot0):
+    """Body position and velocity in the ground frame from the stance state at time t, and
+    the foot's (contact point's) place."""
+    if law == LAW_ELASTICA:
+        xc, _, _ = contact_and_energy(P, T, phi_td, t, y)
+        return foot0 + y[0], y[1], y[2], y[3], foot0 + xc
     vs = P[P_ROLL_SPEED]
     foot = foot0 + vs * t
     if family == FAMILY_CLOCK:
@@ -171,7 +179,7 @@ def _dense_flight(dense, nd, g, t0, x0, y0, vx, vy0, t1, dt):
 
 
 @njit
-def _locate(family, law, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
+def _locate(family, law, P, T, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt):
     """Root of guard ``i`` in a step from (t, y): safeguarded Newton on real sub-steps.
 
     Each trial time is reached by a Dormand-Prince step of that length from the step start, so
@@ -187,8 +195,8 @@ def _locate(family, law, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt
     ft = W[_FT]
     K = W[_K0 : _K0 + 6]
     ye = W[_YE]
-    dp5_step(family, law, P, phi_td, t, y, f, hb, K, yt, ft, ye)
-    guards(family, law, P, phi_td, t + hb, yt, ft, gt, dgt)
+    dp5_step(family, law, P, T, phi_td, t, y, f, hb, K, yt, ft, ye)
+    guards(family, law, P, T, phi_td, t + hb, yt, ft, gt, dgt)
     gb = gt[i]
     if not gb >= 0.0:
         return -1.0
@@ -196,8 +204,8 @@ def _locate(family, law, P, S, phi_td, t_abs0, t, W, i, ga, hb, h_guess, gt, dgt
     tol = S[S_EVENT_TOL] * max(abs(t_abs0 + t + hb), 1.0)
     h = h_guess if 0.0 < h_guess < hb else 0.5 * hb
     for _ in range(int(S[S_MAX_EVENT_ITER])):
-        dp5_step(family, law, P, phi_td, t, y, f, h, K, yt, ft, ye)
-        guards(family, law, P, phi_td, t + h, yt, ft, gt, dgt)
+        dp5_step(family, law, P, T, phi_td, t, y, f, h, K, yt, ft, ye)
+        guards(family, law, P, T, phi_td, t + h, yt, ft, gt, dgt)
         g = gt[i]
         if g >= 0.0:
             hb = h
@@ -224,12 +232,14 @@ def kink_time(family, law, P, phi_td):
     if family == FAMILY_CLOCK and law != LAW_SPRING:
         w = P[P_SWEEP_RATE]
         if w > 0.0 and phi_td < 0.0:
+            if law == LAW_ELASTICA:
+                return -2.0 * phi_td / w  # the leg turns at C1, its chord at C1 / 2
             return -phi_td / w
     return -1.0
 
 
 @njit
-def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
+def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     """Integrate one stance from the state in ``W[0]`` until a guard fires.
 
     Returns (status, end_event, t, steps, h, max_compression, nd): ``status`` is
@@ -249,7 +259,7 @@ def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, n
     gt = G[4]
     dgt = G[5]
     n = y.shape[0]
-    n_err = n_dynamic(family)
+    n_err = n_dynamic(family, law)
     rtol = S[S_RTOL]
     atol = S[S_ATOL]
     max_step = S[S_MAX_STEP]
@@ -261,8 +271,8 @@ def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, n
     attempts = 0
     maxcomp = 0.0
     t_kink = kink_time(family, law, P, phi_td)
-    rhs(family, law, P, phi_td, t, y, f)
-    guards(family, law, P, phi_td, t, y, f, g0, d0)
+    rhs(family, law, P, T, phi_td, t, y, f)
+    guards(family, law, P, T, phi_td, t, y, f, g0, d0)
     if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
         return OUT_STRIDE_LIMIT, END_NOT_LOADED, t, steps, h, maxcomp, nd
     while True:
@@ -276,7 +286,7 @@ def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, n
         if t + hh >= t_max:
             hh = t_max - t
             last = True
-        dp5_step(family, law, P, phi_td, t, y, f, hh, K, yn, fn, ye)
+        dp5_step(family, law, P, T, phi_td, t, y, f, hh, K, yn, fn, ye)
         finite = True
         for j in range(n):
             if not math.isfinite(yn[j]):
@@ -292,7 +302,7 @@ def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, n
                     return OUT_SOLVER_FAILURE, -1, t, steps, h, maxcomp, nd
                 continue
             h = hh * (5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err**-0.2)))
-        guards(family, law, P, phi_td, t + hh, yn, fn, g1, d1)
+        guards(family, law, P, T, phi_td, t + hh, yn, fn, g1, d1)
         best = math.inf
         which = -1
         for i in range(N_GUARDS):
@@ -300,17 +310,23 @@ def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, n
             if s > 0.0:
                 guess = hermite_root(g0[i], d0[i], g1[i], d1[i], hh, s) * hh
                 he = _locate(
-                    family, law, P, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, guess, gt, dgt
+                    family, law, P, T, S, phi_td, t_abs0, t, W, i, g0[i], s * hh, guess, gt, dgt
                 )
                 if he >= 0.0 and he < best:
                     best = he
                     which = i
         if which >= 0:
-            dp5_step(family, law, P, phi_td, t, y, f, best, K, yn, fn, ye)
+            dp5_step(family, law, P, T, phi_td, t, y, f, best, K, yn, fn, ye)
             hh = best
-        r, rd, phi, _ = polar(family, P, phi_td, t + hh, yn)
-        l0, _ = rest_length(law, P, phi)
-        maxcomp = max(maxcomp, l0 - r)
+        if law == LAW_ELASTICA:
+            if not in_range(P, T, phi_td, t + hh, yn):
+                return OUT_OVERLOADED, -1, t, steps, h, maxcomp, nd
+            _, _, comp = contact_and_energy(P, T, phi_td, t + hh, yn)
+            maxcomp = max(maxcomp, comp)
+        else:
+            r, rd, phi, _ = polar(family, law, P, T, phi_td, t + hh, yn)
+            l0, _ = rest_length(law, P, phi)
+            maxcomp = max(maxcomp, l0 - r)
         t += hh
         for j in range(n):
             y[j] = yn[j]
@@ -320,7 +336,7 @@ def integrate_stance(family, law, P, S, phi_td, t_abs0, foot0, W, G, h, dense, n
             d0[j] = d1[j]
         steps += 1
         if dense.shape[0] > 0:
-            xg, yg, vxg, vyg, foot = to_ground(family, P, phi_td, t, y, foot0)
+            xg, yg, vxg, vyg, foot = to_ground(family, law, P, T, phi_td, t, y, foot0)
             nd = _dense_row(dense, nd, t_abs0 + t, xg, yg, vxg, vyg, PHASE_STANCE, foot)
         if which == G_LIFTOFF:
             end = (
@@ -348,7 +364,7 @@ def _set_final(final, t, x, yb, vx, vy, phase):
 
 
 @njit
-def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
+def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final):
     """Simulate up to ``n_strides`` strides from ``z0 = [t, x, y, vx, vy]``.
 
     ``family`` is the model family (``FAMILY_*``) and ``law`` the kind of leg force
@@ -415,7 +431,15 @@ def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
         e_minus = 0.5 * m * (vx * vx + vy_td * vy_td) + m * g * y_td
         ys = W[_Y]
         u = vx - vs
-        if clock:
+        if law == LAW_ELASTICA:
+            # no reset: the leg is compliant in both directions; O is the rolling origin
+            foot = foot - P[P_RADIUS] * (math.pi + 2.0 * phi_td)
+            ys[0] = x_td - foot
+            ys[1] = y_td
+            ys[2] = vx
+            ys[3] = vy_td
+            e_plus = e_minus
+        elif clock:
             s = math.sin(phi_td)
             c = math.cos(phi_td)
             rd0 = u * s + vy_td * c  # radial rate kept; tangential rate set to L C1
@@ -432,7 +456,7 @@ def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
             e_plus = e_minus
         ys[N_STANCE - 2] = 0.0
         ys[N_STANCE - 1] = 0.0
-        if clock:
+        if clock and law != LAW_ELASTICA:
             ys[2] = 0.0
             ys[3] = 0.0
         row[R_T_TD] = t_td
@@ -440,18 +464,20 @@ def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
         row[R_Y_TD] = y_td
         row[R_VX_TD] = vx
         row[R_VY_TD] = vy_td
-        row[R_FOOT_X] = foot
+        row[R_FOOT_X] = foot + (
+            P[P_RADIUS] * (math.pi + 2.0 * phi_td) if law == LAW_ELASTICA else 0.0
+        )
         row[R_PHI_TD] = phi_td
         row[R_E_TD_MINUS] = e_minus
         row[R_E_TD_PLUS] = e_plus
         status, end, ts, steps, h, maxcomp, nd = integrate_stance(
-            family, law, P, S, phi_td, t_td, foot, W, G, h, dense, nd
+            family, law, P, T, S, phi_td, t_td, foot, W, G, h, dense, nd
         )
-        xl, yl, vxl, vyl, foot_lo = to_ground(family, P, phi_td, ts, ys, foot)
+        xl, yl, vxl, vyl, foot_lo = to_ground(family, law, P, T, phi_td, ts, ys, foot)
         if status != OUT_STRIDE_LIMIT:
             _set_final(final, t_td + ts, xl, yl, vxl, vyl, PHASE_STANCE)
             return status, n_done, nd
-        r, _, phi_lo, _ = polar(family, P, phi_td, ts, ys)
+        r, _, phi_lo, _ = polar(family, law, P, T, phi_td, ts, ys)
         t_lo = t_td + ts
         row[R_T_LO] = t_lo
         row[R_X_LO] = xl
@@ -461,15 +487,23 @@ def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
         row[R_PHI_LO] = phi_lo
         row[R_R_LO] = r
         row[R_X_FOOT_LO] = foot_lo
-        if clock:
-            row[R_W_MOTOR] = ys[2]
-            row[R_W_DAMPER] = ys[3]
+        if law == LAW_ELASTICA:
+            _, u_lo, _ = contact_and_energy(P, T, phi_td, ts, ys)
+            row[R_W_MOTOR] = ys[4]
+            row[R_W_DAMPER] = ys[5]
+            row[R_W_SPRING] = -u_lo  # the leg's net work on the body beside the motor's
+            row[R_W_SLIDE] = 0.0
+            row[R_U_LO] = u_lo
         else:
-            row[R_W_MOTOR] = 0.0
-            row[R_W_DAMPER] = 0.0
-        row[R_W_SPRING] = ys[N_STANCE - 2]
-        row[R_W_SLIDE] = ys[N_STANCE - 1]
-        row[R_U_LO] = spring_energy(law, P, r, phi_lo)
+            if clock:
+                row[R_W_MOTOR] = ys[2]
+                row[R_W_DAMPER] = ys[3]
+            else:
+                row[R_W_MOTOR] = 0.0
+                row[R_W_DAMPER] = 0.0
+            row[R_W_SPRING] = ys[N_STANCE - 2]
+            row[R_W_SLIDE] = ys[N_STANCE - 1]
+            row[R_U_LO] = spring_energy(law, P, r, phi_lo)
         row[R_E_LO] = 0.5 * m * (vxl * vxl + vyl * vyl) + m * g * yl
         row[R_MAX_COMPRESSION] = maxcomp
         row[R_END_EVENT] = end
@@ -502,50 +536,59 @@ def run_strides(family, law, P, S, section, z0, n_strides, rec, dense, final):
 
 
 @njit
-def run_conservative(P, S, section, z0, n_strides, rec, dense, final):
+def run_conservative(P, T, S, section, z0, n_strides, rec, dense, final):
     """:func:`run_strides` compiled for the conservative family with a spring law."""
     return run_strides(
-        FAMILY_CONSERVATIVE, LAW_SPRING, P, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CONSERVATIVE, LAW_SPRING, P, T, S, section, z0, n_strides, rec, dense, final
     )
 
 
 @njit
-def run_clock(P, S, section, z0, n_strides, rec, dense, final):
+def run_clock(P, T, S, section, z0, n_strides, rec, dense, final):
     """:func:`run_strides` compiled for the clock-driven family with a spring law."""
-    return run_strides(FAMILY_CLOCK, LAW_SPRING, P, S, section, z0, n_strides, rec, dense, final)
+    return run_strides(FAMILY_CLOCK, LAW_SPRING, P, T, S, section, z0, n_strides, rec, dense, final)
 
 
 @njit
-def run_conservative_prbm(P, S, section, z0, n_strides, rec, dense, final):
+def run_conservative_prbm(P, T, S, section, z0, n_strides, rec, dense, final):
     """:func:`run_strides` compiled for the conservative family with the PRBM C-leg."""
     return run_strides(
-        FAMILY_CONSERVATIVE, LAW_PRBM, P, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CONSERVATIVE, LAW_PRBM, P, T, S, section, z0, n_strides, rec, dense, final
     )
 
 
 @njit
-def run_clock_prbm(P, S, section, z0, n_strides, rec, dense, final):
+def run_clock_prbm(P, T, S, section, z0, n_strides, rec, dense, final):
     """:func:`run_strides` compiled for the clock-driven family with the PRBM C-leg."""
-    return run_strides(FAMILY_CLOCK, LAW_PRBM, P, S, section, z0, n_strides, rec, dense, final)
+    return run_strides(FAMILY_CLOCK, LAW_PRBM, P, T, S, section, z0, n_strides, rec, dense, final)
 
 
 @njit
-def run_conservative_toe(P, S, section, z0, n_strides, rec, dense, final):
+def run_conservative_toe(P, T, S, section, z0, n_strides, rec, dense, final):
     """:func:`run_strides`: conservative family, spring law, c-leg-toe rest length."""
     return run_strides(
-        FAMILY_CONSERVATIVE, LAW_SPRING_TOE, P, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CONSERVATIVE, LAW_SPRING_TOE, P, T, S, section, z0, n_strides, rec, dense, final
     )
 
 
 @njit
-def run_clock_toe(P, S, section, z0, n_strides, rec, dense, final):
+def run_clock_toe(P, T, S, section, z0, n_strides, rec, dense, final):
     """:func:`run_strides`: clock-driven family, spring law, c-leg-toe rest length."""
     return run_strides(
-        FAMILY_CLOCK, LAW_SPRING_TOE, P, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CLOCK, LAW_SPRING_TOE, P, T, S, section, z0, n_strides, rec, dense, final
+    )
+
+
+@njit
+def run_clock_elastica(P, T, S, section, z0, n_strides, rec, dense, final):
+    """:func:`run_strides`: clock-driven family, the elastica C-leg."""
+    return run_strides(
+        FAMILY_CLOCK, LAW_ELASTICA, P, T, S, section, z0, n_strides, rec, dense, final
     )
 
 
 ENTRY_POINTS = {
+    (FAMILY_CLOCK, LAW_ELASTICA): run_clock_elastica,
     (FAMILY_CONSERVATIVE, LAW_SPRING_TOE): run_conservative_toe,
     (FAMILY_CLOCK, LAW_SPRING_TOE): run_clock_toe,
     (FAMILY_CONSERVATIVE, LAW_SPRING): run_conservative,

@@ -85,3 +85,83 @@ def fit_bending_stiffness(
     ei = scale * leg.bending_stiffness
     inertia = leg.bending_stiffness / leg.youngs_modulus
     return StiffnessFit(ei, ei / inertia, scale, rms, rms / float(np.sqrt(np.mean(k_measured**2))))
+
+
+# ---------------------------------------------------------------- the elastica C-leg
+def _scale(leg: LegParameters) -> float:
+    return leg.bending_stiffness / leg.radius**3
+
+
+def elastica_stiffness_vs_deflection(
+    leg: LegParameters, d: np.ndarray, phi: float = 0.0, *, held: bool = False
+) -> np.ndarray:
+    """Radial stiffness (N/m) of the elastica C-leg held by the slider at arc lengths ``d``
+    (m), unloaded, at the leg angle ``phi``: the elastica's curve of Figure 8.
+
+    Default: with no force across the chord, k_rr - k_rt^2 / k_tt, the stiffness a radial
+    spring on a free pivot would need (what the PRBM law models); ``held=True``: k_rr, with
+    the hip held on the chord."""
+    from springleg.legs.elastica_cleg import leg_rotation, stiffness_matrices
+
+    K = stiffness_matrices(leg_rotation(phi), 0.0, 0.0, np.asarray(d, float) / leg.radius)
+    if held:
+        return K[..., 0, 0] * _scale(leg)
+    return (K[..., 0, 0] - K[..., 0, 1] * K[..., 1, 0] / K[..., 1, 1]) * _scale(leg)
+
+
+@dataclass(frozen=True)
+class ElasticaStance:
+    """The elastica C-leg through stance (leg angle x chord-wise load), SI units.
+
+    ``k_rr``, ``k_tt``, ``k_rt``: radial and tangential stiffness and their coupling (N/m);
+    ``k_free``: the radial stiffness with no force across the chord, k_rr - k_rt^2 / k_tt;
+    ``force``: the chord-wise force at that compression (N); ``tangential_force``: the force
+    across the chord that holding the hip on the chord takes (N); ``contact``: arc length hip
+    -> contact (m); ``bending_peak``: arc length where the bending moment is largest (m).
+    Arrays of shape (n_angles, n_compressions).
+    """
+
+    leg_angle: np.ndarray
+    compression: np.ndarray
+    force: np.ndarray
+    tangential_force: np.ndarray
+    k_rr: np.ndarray
+    k_tt: np.ndarray
+    k_rt: np.ndarray
+    k_free: np.ndarray
+    contact: np.ndarray
+    bending_peak: np.ndarray
+
+
+def elastica_stance(
+    leg: LegParameters, phis: np.ndarray, compressions: np.ndarray, clamp: float = 0.0
+) -> ElasticaStance:
+    """Stiffness, coupling and where the bending concentrates, over leg angles ``phis``
+    (rad) and chord-wise compressions (m, >= 0) of the hip, from the elastica directly."""
+    from springleg.legs.elastica_cleg import (
+        chord_forces,
+        leg_rotation,
+        solve_displaced,
+        stiffness_matrices,
+    )
+
+    rl = leg.radius
+    ph, cm = np.meshgrid(np.asarray(phis, float), np.asarray(compressions, float), indexing="ij")
+    psi = leg_rotation(ph)
+    d_r = -cm / rl
+    sol = solve_displaced(psi.ravel(), d_r.ravel(), 0.0 * d_r.ravel(), clamp=clamp / rl)
+    f_r, f_t = chord_forces(sol)
+    K = stiffness_matrices(psi, d_r, 0.0, clamp / rl) * _scale(leg)
+    fs = leg.bending_stiffness / rl**2
+    return ElasticaStance(
+        leg_angle=ph,
+        compression=cm,
+        force=f_r.reshape(ph.shape) * fs,
+        tangential_force=f_t.reshape(ph.shape) * fs,
+        k_rr=K[..., 0, 0],
+        k_tt=K[..., 1, 1],
+        k_rt=0.5 * (K[..., 0, 1] + K[..., 1, 0]),
+        k_free=K[..., 0, 0] - K[..., 0, 1] * K[..., 1, 0] / K[..., 1, 1],
+        contact=sol.s_c.reshape(ph.shape) * rl,
+        bending_peak=sol.s_peak.reshape(ph.shape) * rl,
+    )

@@ -44,5 +44,7 @@ def apex_map_batch(
     S = settings.pack(model.mass, model.leg.nominal_stiffness)
     out = np.empty_like(states)
     codes = np.empty(states.shape[0], dtype=np.int64)
-    APEX_MAPS[(model.FAMILY, model.leg.law_kind)](Ps, S, states, int(strides), out, codes)
+    APEX_MAPS[(model.FAMILY, model.leg.law_kind)](
+        Ps, model.leg.kernel_table(), S, states, int(strides), out, codes
+    )
     return out, codes

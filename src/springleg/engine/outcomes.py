@@ -22,6 +22,11 @@ class Outcome(enum.Enum):
     )
     CHATTER = (L.OUT_CHATTER, "too many integration steps or events in one stride (chatter)")
     SOLVER_FAILURE = (L.OUT_SOLVER_FAILURE, "the integrator failed (step underflow or NaN)")
+    OVERLOADED = (
+        L.OUT_OVERLOADED,
+        "the elastica leg was deflected past its precomputed table (a stiffer leg, or a "
+        "larger table)",
+    )
 
     def __init__(self, code: int, message: str) -> None:
         self.code = code

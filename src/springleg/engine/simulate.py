@@ -59,6 +59,7 @@ def simulate(
     settings = settings or SolverSettings()
     initial.check_against(model)
     P = model.pack()
+    T = model.leg.kernel_table()
     S = settings.pack(model.mass, model.leg.nominal_stiffness)
     z0 = initial.vector(model)
     rec = np.empty((int(strides), L.N_REC))
@@ -67,10 +68,10 @@ def simulate(
     if dense:
         buf = np.empty((int(strides) * 400 + 16, L.N_DENSE))
     run = ENTRY_POINTS[(model.FAMILY, model.leg.law_kind)]
-    code, n_done, nd = run(P, S, initial.section_code, z0, int(strides), rec, buf, final)
+    code, n_done, nd = run(P, T, S, initial.section_code, z0, int(strides), rec, buf, final)
     if dense and nd > buf.shape[0]:
         buf = np.empty((nd + 1, L.N_DENSE))
-        code, n_done, nd = run(P, S, initial.section_code, z0, int(strides), rec, buf, final)
+        code, n_done, nd = run(P, T, S, initial.section_code, z0, int(strides), rec, buf, final)
     samples = None
     if dense:
         d = buf[:nd]

@@ -6,7 +6,8 @@ Schema (SI units; angles in degrees only where the key ends in ``_deg``)::
                clock-driven only: damping, sweep_rate, centripetal, damping_mode
     [leg]      touchdown_angle_deg, stiffness, rest_length, radius, rest_length_law,
                stiffness_law, stiffness_decay, roll_speed; for stiffness_law "prbm":
-               youngs_modulus, second_moment (or width and thickness), deflection_point
+               youngs_modulus, second_moment (or width and thickness), deflection_point;
+               for "elastica": youngs_modulus and the section
     [initial]  section ("apex" | "touchdown"), height (apex), vertical_speed (touchdown),
                speed, x
     [rules]    liftoff, sweep_limit_deg, at_sweep_limit, low_apex, ground_clearance
@@ -155,7 +156,7 @@ def _build(t: dict) -> Config:
         raise ConfigError(
             f"[leg] touchdown_angle_deg must lie in [0, 90) degrees, got {angle_deg!r}"
         )
-    if t["leg"].get("stiffness_law") != "prbm":
+    if t["leg"].get("stiffness_law") not in ("prbm", "elastica"):
         _require(t, "leg", "stiffness", "set stiffness = the leg stiffness in N/m")
     _require(t, "initial", "speed", "set speed = the initial horizontal velocity in m/s")
 
@@ -256,7 +257,7 @@ def dump_config(model, initial, *, comment: str = "") -> str:
             f"damping_mode = {val(model.damping_mode)}",
         ]
     lines += ["", "[leg]", f"touchdown_angle_deg = {val(_m.degrees(leg.touchdown_angle))}"]
-    if leg.stiffness_law != "prbm":
+    if leg.stiffness_law not in ("prbm", "elastica"):
         lines.append(f"stiffness = {val(leg.stiffness)}")
     for key in ("youngs_modulus", "second_moment", "width", "thickness", "deflection_point"):
         if getattr(leg, key) is not None:

@@ -21,7 +21,16 @@ def _spline_rows() -> np.ndarray:
 
 
 REST_LENGTH_LAWS = {"constant": L.REST_CONSTANT, "c-leg": L.REST_CLEG, "c-leg-toe": L.REST_CLEG_TOE}
-STIFFNESS_LAWS = {"constant": L.STIFF_CONSTANT, "cosine": L.STIFF_COSINE, "prbm": L.STIFF_PRBM}
+STIFFNESS_LAWS = {
+    "constant": L.STIFF_CONSTANT,
+    "cosine": L.STIFF_COSINE,
+    "prbm": L.STIFF_PRBM,
+    "elastica": L.STIFF_ELASTICA,
+}
+BEAM_LAWS = ("prbm", "elastica")  # laws built from the material and section
+
+
+_NO_TABLE = np.zeros((1, 1, 1, 5))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -43,9 +52,12 @@ class LegParameters:
     rest_length_law : {"constant", "c-leg", "c-leg-toe"}
         "c-leg": eq. (5) over the whole stance; "c-leg-toe": eq. (5) while the leg rolls
         towards its toe (phi < 0), then 2 r_l on the toe (``springleg.legs.cleg``).
-    stiffness_law : {"constant", "cosine", "prbm"}
+    stiffness_law : {"constant", "cosine", "prbm", "elastica"}
         "prbm": the pseudo-rigid-body C-leg of eqs. (6)-(10), (12)-(20), from
         ``youngs_modulus``, the section and ``deflection_point``; needs "c-leg-toe".
+        "elastica": the whole half circle as an elastica clamped at the hip, in rolling
+        contact, compliant along and across the chord (``springleg.legs.elastica_cleg``),
+        from ``youngs_modulus`` and the section; needs "c-leg-toe" and the clock-driven model.
     stiffness_decay : float
         C2 of eq. (11), >= 0; the study gives no value.
     roll_speed : float
@@ -86,17 +98,22 @@ class LegParameters:
             )
         v.choice("rest_length_law", self.rest_length_law, REST_LENGTH_LAWS)
         v.choice("stiffness_law", self.stiffness_law, STIFFNESS_LAWS)
-        if self.stiffness_law == "prbm":
+        if self.stiffness_law in BEAM_LAWS:
             self._check_prbm()
         elif self.stiffness is None:
             raise SpringlegError("the leg needs stiffness (N/m)")
         else:
             v.positive("stiffness", self.stiffness, "N/m")
-        for name in ("youngs_modulus", "second_moment", "width", "thickness", "deflection_point"):
-            if self.stiffness_law != "prbm" and getattr(self, name) is not None:
+        for name in ("youngs_modulus", "second_moment", "width", "thickness"):
+            if self.stiffness_law not in BEAM_LAWS and getattr(self, name) is not None:
                 raise SpringlegError(
-                    f"{name} applies to stiffness_law 'prbm' only: remove it or set the law"
+                    f"{name} applies to stiffness_law 'prbm' or 'elastica' only: remove it or "
+                    "set the law"
                 )
+        if self.stiffness_law != "prbm" and self.deflection_point is not None:
+            raise SpringlegError(
+                "deflection_point applies to stiffness_law 'prbm' only: remove it or set the law"
+            )
         v.nonnegative("stiffness_decay", self.stiffness_decay)
         v.finite("roll_speed", self.roll_speed)
         if self.radius is not None:
@@ -126,21 +143,23 @@ class LegParameters:
     def _check_prbm(self) -> None:
         import math as _m
 
+        law = self.stiffness_law
         if self.stiffness is not None:
             raise SpringlegError(
-                "stiffness is set by the PRBM law: remove it (give youngs_modulus, the section "
-                "and deflection_point)"
+                f"stiffness is set by the {'PRBM' if law == 'prbm' else law} law: remove it (give "
+                "youngs_modulus and the "
+                "section" + (" and deflection_point)" if law == "prbm" else ")")
             )
         if self.radius is None:
-            raise SpringlegError("stiffness_law 'prbm' needs the C-leg radius: set radius")
+            raise SpringlegError(f"stiffness_law '{law}' needs the C-leg radius: set radius")
         r = v.positive("radius", self.radius, "m")
         if self.rest_length_law != "c-leg-toe":
             raise SpringlegError(
-                "stiffness_law 'prbm' needs rest_length_law 'c-leg-toe' (its geometry: the leg "
-                "rolls to its toe, then stands on it)"
+                f"stiffness_law '{law}' needs rest_length_law 'c-leg-toe' (its geometry: the "
+                "leg rolls to its toe, then stands on it)"
             )
         if self.youngs_modulus is None:
-            raise SpringlegError("stiffness_law 'prbm' needs youngs_modulus (Pa)")
+            raise SpringlegError(f"stiffness_law '{law}' needs youngs_modulus (Pa)")
         v.positive("youngs_modulus", self.youngs_modulus, "Pa")
         if self.second_moment is not None:
             if self.width is not None or self.thickness is not None:
@@ -156,6 +175,9 @@ class LegParameters:
                     f"thickness {t!r} m must be smaller than the radius {r!r} m "
                     "(a thin curved beam)"
                 )
+        if law == "elastica":
+            self._check_elastica()
+            return
         if self.deflection_point is None:
             raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
         d = v.finite("deflection_point", self.deflection_point)
@@ -174,18 +196,34 @@ class LegParameters:
                 f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
             )
 
+    def _check_elastica(self) -> None:
+        from springleg.legs.elastica_table import PSI
+
+        if self.roll_speed != 0.0:
+            raise SpringlegError(
+                "the elastica leg rolls by itself: remove roll_speed (it must be 0)"
+            )
+        top = -PSI[0] / 2.0
+        if self.touchdown_angle > top + 1e-12:
+            raise SpringlegError(
+                f"touchdown_angle {math.degrees(self.touchdown_angle):.6g} degrees is beyond the "
+                f"elastica table (up to {math.degrees(top):.4g} degrees): use a smaller angle"
+            )
+
     @property
     def law_kind(self) -> int:
         """Which compiled leg kernel serves this leg (``LAW_SPRING``, ``LAW_SPRING_TOE``,
-        ``LAW_PRBM``)."""
+        ``LAW_PRBM``, ``LAW_ELASTICA``)."""
+        if self.stiffness_law == "elastica":
+            return L.LAW_ELASTICA
         if self.stiffness_law == "prbm":
             return L.LAW_PRBM
         return L.LAW_SPRING_TOE if self.rest_length_law == "c-leg-toe" else L.LAW_SPRING
 
     @property
     def bending_stiffness(self) -> float | None:
-        """E I (N m^2) of a PRBM leg."""
-        if self.stiffness_law != "prbm":
+        """E I (N m^2) of a PRBM or elastica leg."""
+        if self.stiffness_law not in BEAM_LAWS:
             return None
         inertia = self.second_moment
         if inertia is None:
@@ -194,7 +232,13 @@ class LegParameters:
 
     @functools.cached_property
     def nominal_stiffness(self) -> float:
-        """k (N/m); for the PRBM law, the effective radial stiffness at touchdown."""
+        """k (N/m); for the PRBM law, the effective radial stiffness at touchdown; for the
+        elastica, the chord-wise stiffness of the unloaded leg at touchdown."""
+        if self.stiffness_law == "elastica":
+            from springleg.legs.elastica_cleg import stiffness_matrix
+
+            k = stiffness_matrix(-2.0 * self.touchdown_angle)
+            return float(k[0, 0]) * self.bending_stiffness / self.radius**3
         if self.stiffness_law != "prbm":
             return self.stiffness
         from springleg.legs.cleg import effective_stiffness
@@ -223,6 +267,11 @@ class LegParameters:
             P[L.P_DEFLECT] = self.deflection_point
             P[L.P_TABLE_N] = tab.size // 5
             P[L.N_P : L.N_P + tab.size] = tab
+        if self.stiffness_law == "elastica":
+            from springleg.legs.elastica_table import grid_spec
+
+            P[L.P_BENDING] = self.bending_stiffness
+            P[L.P_EL_GRID : L.P_EL_GRID + 9] = grid_spec()
         P[L.P_RADIUS] = self.radius if self.radius is not None else 0.0
         P[L.P_DECAY] = self.stiffness_decay
         P[L.P_ROLL_SPEED] = self.roll_speed
@@ -233,6 +282,15 @@ class LegParameters:
     def packed_size(self) -> int:
         """Length of the kernel parameter vector for this leg."""
         return L.N_P + (5 * len(_spline_rows()) if self.stiffness_law == "prbm" else 0)
+
+    def kernel_table(self) -> np.ndarray:
+        """The array the compiled engine reads beside ``P``: the elastica table for that law,
+        a one-node placeholder otherwise."""
+        if self.stiffness_law == "elastica":
+            from springleg.legs.elastica_table import kernel_table
+
+            return kernel_table()
+        return _NO_TABLE
 
     def _packed(self) -> np.ndarray:
         P = np.zeros(self.packed_size)

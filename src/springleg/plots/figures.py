@@ -159,10 +159,24 @@ def trend_maps(rows: list[dict], path: str | Path) -> Path:
     return _save(fig, path, "green: the trend holds; red: it does not; blank: not all legs stable")
 
 
-def leg_stiffness_figure(pos, k_slider, phis, k_stance, path, *, measured=None, scale=None):
-    """PRBM radial stiffness against slider position (the study's Fig. 8) and leg angle."""
+def leg_stiffness_figure(
+    pos,
+    k_slider,
+    phis,
+    k_stance,
+    path,
+    *,
+    measured=None,
+    scale=None,
+    k_slider_elastica=None,
+    k_stance_elastica=None,
+):
+    """Radial stiffness against slider position (the study's Fig. 8) and leg angle: the PRBM
+    law, and the elastica of the same leg when given."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
     ax1.plot(pos, k_slider, "o-", label="PRBM (eqs. 6-20)")
+    if k_slider_elastica is not None:
+        ax1.plot(pos, k_slider_elastica, "s-", label="elastica")
     if measured is not None:
         ax1.plot(measured[0], measured[1], "ks", label="measured")
         if scale is not None:
@@ -170,9 +184,12 @@ def leg_stiffness_figure(pos, k_slider, phis, k_stance, path, *, measured=None, 
     ax1.set_xlabel("slider position")
     ax1.set_ylabel("radial stiffness k (N/m)")
     ax1.legend(fontsize=8)
-    ax2.plot(np.degrees(phis), k_stance, "-")
+    ax2.plot(np.degrees(phis), k_stance, "-", label="PRBM")
+    if k_stance_elastica is not None:
+        ax2.plot(np.degrees(phis), k_stance_elastica, "--", label="elastica")
+        ax2.legend(fontsize=8)
     ax2.set_xlabel("leg angle phi (deg)")
     ax2.set_ylabel("radial stiffness k (N/m)")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
-    return _save(fig, path, "PRBM C-leg radial stiffness")
+    return _save(fig, path, "C-leg radial stiffness")

@@ -1,0 +1,99 @@
+"""The elastica C-leg's force table: what a simulation interpolates.
+
+``python -m springleg.legs.elastica_table`` regenerates ``data/elastica_cleg.csv`` from
+:func:`springleg.legs.elastica_cleg.solve_displaced` (about a minute); the tests recompute
+nodes of it.  A regular grid over the leg rotation psi and the hip's displacement (d_r, d_t)
+from its place on the unloaded leg, in the unloaded chord's frame, for a leg of unit radius
+and unit bending stiffness: the force components f_r (along the chord, pushing when > 0) and
+f_t (across it, along e_t), the hip moment m0, the elastic energy, the contact's arc length
+s_c, the toe's tilt and where |m| is largest.  Forces scale with E I / r_l^2, moments and
+energy with E I / r_l, lengths with r_l.
+
+psi = 0 (the leg reaching its toe, where the contact changes regime) is a grid node, so that
+no interpolation cell straddles the kink of the unloaded leg's kinematics.
+"""
+
+from __future__ import annotations
+
+import csv
+from functools import lru_cache
+from importlib import resources
+
+import numpy as np
+
+PSI = np.round(np.arange(-1.30, 0.70 + 1e-9, 0.05), 6)  # rad: touchdown up to 37 degrees
+D_R = np.round(np.arange(-0.45, 0.05 + 1e-9, 0.025), 6)  # compression up to 0.45 r_l
+D_T = np.round(np.arange(-0.25, 0.25 + 1e-9, 0.025), 6)
+COLUMNS = ("psi", "d_r", "d_t", "f_r", "f_t", "m0", "energy", "s_c", "toe_angle", "s_peak")
+FIELDS = ("f_r", "f_t", "m0", "energy", "s_c")  # what the compiled leg interpolates
+
+
+def compute_slice(psi: float, n_steps: int = 256) -> np.ndarray:
+    """Rows of the table at one leg rotation, in the order of ``COLUMNS``."""
+    from springleg.legs.elastica_cleg import chord_frame, solve_displaced
+
+    dr, dt = np.meshgrid(D_R, D_T, indexing="ij")
+    p = np.full(dr.size, psi)
+    sol = solve_displaced(p, dr.ravel(), dt.ravel(), n_steps=n_steps)
+    (erx, ery), (etx, ety) = chord_frame(p)
+    f_r = sol.fx * erx + sol.fy * ery
+    f_t = sol.fx * etx + sol.fy * ety
+    return np.column_stack(
+        [
+            p,
+            dr.ravel(),
+            dt.ravel(),
+            f_r,
+            f_t,
+            sol.m0,
+            sol.energy,
+            sol.s_c,
+            sol.toe_angle,
+            sol.s_peak,
+        ]
+    )
+
+
+@lru_cache(maxsize=1)
+def load_table() -> np.ndarray:
+    """The shipped table, shape (n_psi, n_r, n_t, len(COLUMNS))."""
+    text = resources.files("springleg.legs").joinpath("data/elastica_cleg.csv").read_text()
+    rows = np.array(
+        [[float(r[c]) for c in COLUMNS] for r in csv.DictReader(text.splitlines())], dtype=float
+    )
+    return rows.reshape(PSI.size, D_R.size, D_T.size, len(COLUMNS))
+
+
+@lru_cache(maxsize=1)
+def kernel_table() -> np.ndarray:
+    """The fields the compiled leg reads, as one contiguous array (n_psi, n_r, n_t, 5)."""
+    tab = load_table()
+    idx = [COLUMNS.index(f) for f in FIELDS]
+    return np.ascontiguousarray(tab[..., idx])
+
+
+def grid_spec() -> tuple[float, float, int, float, float, int, float, float, int]:
+    """(start, step, count) of each axis: psi, d_r, d_t."""
+    out = []
+    for ax in (PSI, D_R, D_T):
+        out += [float(ax[0]), float(ax[1] - ax[0]), int(ax.size)]
+    return tuple(out)
+
+
+def main() -> None:
+    from pathlib import Path
+
+    out = Path(__file__).parent / "data" / "elastica_cleg.csv"
+    with out.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(COLUMNS)
+        for i, psi in enumerate(PSI):
+            rows = compute_slice(float(psi))
+            bad = int(np.sum(~np.isfinite(rows[:, 3])))
+            for row in rows:
+                w.writerow([f"{x:.12g}" for x in row])
+            print(f"psi {psi:+.3f} ({i + 1}/{PSI.size}): {bad} unconverged", flush=True)
+
+
+if __name__ == "__main__":
+    main()
