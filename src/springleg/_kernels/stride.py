@@ -339,9 +339,8 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
             xg, yg, vxg, vyg, foot = to_ground(family, law, P, T, phi_td, t, y, foot0)
             nd = _dense_row(dense, nd, t_abs0 + t, xg, yg, vxg, vyg, PHASE_STANCE, foot)
         if which == G_LIFTOFF:
-            end = (
-                END_ZERO_FORCE if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE else END_REST_LENGTH
-            )
+            zero_force = law == LAW_ELASTICA or int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE
+            end = END_ZERO_FORCE if zero_force else END_REST_LENGTH
             return OUT_STRIDE_LIMIT, end, t, steps, h, maxcomp, nd
         if which == G_GROUND:
             return OUT_FELL, -1, t, steps, h, maxcomp, nd

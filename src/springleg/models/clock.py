@@ -37,6 +37,7 @@ import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
+from springleg.errors import SpringlegError
 from springleg.legs import LegParameters
 from springleg.models.base import GaitRules, Guard, ModelBase, StanceContext
 
@@ -83,6 +84,30 @@ class ClockDrivenSLIP(ModelBase):
         v.nonnegative("sweep_rate", self.sweep_rate, "rad/s")
         v.flag("centripetal", self.centripetal)
         v.choice("damping_mode", self.damping_mode, DAMPING_MODES)
+        if self.leg.stiffness_law == "elastica":
+            self._check_elastica()
+
+    def _check_elastica(self) -> None:
+        from springleg.legs.elastica_table import PSI
+
+        top = float(PSI[-1])  # the chord's angle on the toe is the leg rotation
+        if self.sweep_limit > top + 1e-12:
+            raise SpringlegError(
+                f"sweep limit {math.degrees(self.sweep_limit):.6g} degrees is beyond the "
+                f"elastica table (up to {math.degrees(top):.4g} degrees): set "
+                "[rules] sweep_limit_deg smaller"
+            )
+        if self.damping_mode != "radial":
+            raise SpringlegError(
+                "the elastica leg damps its chord-wise deflection rate: use damping_mode 'radial'"
+            )
+
+    def _no_reference(self) -> None:
+        if self.leg.stiffness_law == "elastica":
+            raise SpringlegError(
+                "the elastica leg runs in the compiled engine only (no reference path or exact "
+                "Jacobian): use simulate(), and finite-difference Jacobians"
+            )
 
     def _default_sweep_limit(self) -> float:
         return self.leg.touchdown_angle
@@ -99,6 +124,7 @@ class ClockDrivenSLIP(ModelBase):
 
     def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         """Eq. (4) and the work quadratures (motor, damper, spring, slide)."""
+        self._no_reference()
         m, g, b, w = self.mass, self.gravity, self.damping, self.sweep_rate
         r, rd = z[0], z[1]
         phi = self._phi(t, ctx)
@@ -148,6 +174,7 @@ class ClockDrivenSLIP(ModelBase):
     def touchdown(
         self, t: float, flight: np.ndarray, angle: float
     ) -> tuple[np.ndarray, StanceContext]:
+        self._no_reference()
         x, y, vx, vy = flight
         length = self._rest_length(-angle)
         foot = x + length * math.sin(angle)
@@ -177,6 +204,7 @@ class ClockDrivenSLIP(ModelBase):
     # dynamic stance state w = (r, r', tau), tau the time since touchdown (phi = phi_td + C1 tau);
     # flight state q = (y, vx, vy) (x drops out)
     def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        self._no_reference()
         return np.array([z[0], z[1], t - ctx.t_touchdown], dtype=float)
 
     def _ctx_phi(self, w: np.ndarray, ctx: StanceContext) -> float:

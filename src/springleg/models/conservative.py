@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from springleg._kernels import layout as L
+from springleg.errors import SpringlegError
 from springleg.legs import LegParameters
 from springleg.models.base import GaitRules, Guard, ModelBase, StanceContext
 
@@ -63,6 +64,11 @@ class ConservativeSLIP(ModelBase):
 
     def __post_init__(self) -> None:
         self._check_common()
+        if self.leg.stiffness_law == "elastica":
+            raise SpringlegError(
+                "the elastica leg is clamped to a driven hip: use the clock-driven model "
+                "(a free pivot would let the clamped leg turn freely)"
+            )
 
     # ------------------------------------------------------------------ protocol
     def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
