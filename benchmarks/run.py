@@ -176,7 +176,7 @@ def map_benchmark(n=100, subset=8):
 
 
 def law_benchmark(batch=2000):
-    """Cost of a stance with the PRBM C-leg law against the cosine law (same gait)."""
+    """Cost of a stance with the PRBM and elastica C-legs against the cosine law."""
     common = {"touchdown_angle": PHI0, "radius": RL}
     cosine = sl.LegParameters(
         **common,
@@ -194,13 +194,24 @@ def law_benchmark(batch=2000):
         thickness=0.004,
         deflection_point=0.07,
     )
-    states = np.tile([H0, V0], (batch, 1))
+    elastica = sl.LegParameters(
+        **common,
+        rest_length_law="c-leg-toe",
+        stiffness_law="elastica",
+        youngs_modulus=2.0e10,
+        width=0.02,
+        thickness=0.0093,
+    )
     times, steps = {}, {}
-    for name, leg in (("cosine", cosine), ("prbm", prbm)):
-        m = sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
-        times[name] = timed(lambda m=m: apex_map_batch(m, states)) / batch
+    # the elastica leg at its own gait (examples/edubot-elastica.toml): compare per step
+    cases = (("cosine", cosine, W, H0, V0), ("prbm", prbm, W, H0, V0))
+    cases += (("elastica", elastica, 9.0, 0.1215, 0.65),)
+    for name, leg, rate, h0, v0 in cases:
+        m = sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=rate, leg=leg)
+        states = np.tile([h0, v0], (batch, 1))
+        times[name] = timed(lambda m=m, states=states: apex_map_batch(m, states)) / batch
         steps[name] = float(
-            sl.simulate(m, sl.InitialState(height=H0, speed=V0), 1).strides["steps"][0]
+            sl.simulate(m, sl.InitialState(height=h0, speed=v0), 1).strides["steps"][0]
         )
     print("\n4. one stride, C-leg-toe rest length, batched kernel, default tolerance")
     for name, t in times.items():
@@ -208,11 +219,12 @@ def law_benchmark(batch=2000):
             f"   {name:7s} stiffness law: {1 / t:10.1f} strides/s, {steps[name]:.0f} steps "
             f"in the stance, {t / steps[name] * 1e9:.0f} ns per step"
         )
-    per_step = (times["prbm"] / steps["prbm"]) / (times["cosine"] / steps["cosine"])
-    print(
-        f"   PRBM / cosine cost: {times['prbm'] / times['cosine']:.2f} per stride, "
-        f"{per_step:.2f} per integration step"
-    )
+    for law in ("prbm", "elastica"):
+        per_step = (times[law] / steps[law]) / (times["cosine"] / steps["cosine"])
+        print(
+            f"   {law} / cosine cost: {times[law] / times['cosine']:.2f} per stride, "
+            f"{per_step:.2f} per integration step"
+        )
     return times
 
 

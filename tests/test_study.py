@@ -121,6 +121,7 @@ def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
         "3-falling-stiffness",
         "4-both",
         "5-prbm",
+        "6-elastica",
     }
     for f in (
         "report.md",
