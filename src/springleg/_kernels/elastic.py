@@ -194,15 +194,16 @@ def kinematics(P, phi_td, t):
 
 
 @njit
-def deflection(P, phi_td, t, y):
-    """(psi, d_r, d_t) of the stance state: the table's coordinates."""
+def frame(P, phi_td, t, y):
+    """Kinematics at the stance state: (psi, psi', a, a', sin a, cos a, d_r, d_t, and the
+    unloaded hip's first and second psi-derivatives hx1, hy1, hx2, hy2)."""
     rl = P[P_RADIUS]
     psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
     sa = math.sin(a)
     ca = math.cos(a)
     ex = y[0] / rl - hx
     ey = y[1] / rl - hy
-    return psi, ex * sa + ey * ca, ex * ca - ey * sa
+    return psi, w, a, da, sa, ca, ex * sa + ey * ca, ex * ca - ey * sa, hx1, hy1, hx2, hy2
 
 
 @njit
@@ -214,13 +215,7 @@ def elastic_rhs(P, T, phi_td, t, y, out):
     b = P[P_DAMPING]
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
-    psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
-    sa = math.sin(a)
-    ca = math.cos(a)
-    ex = y[0] / rl - hx
-    ey = y[1] / rl - hy
-    dr = ex * sa + ey * ca
-    dt = ex * ca - ey * sa
+    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
     val = work[36:41]
     interpolate(P, T, psi, dr, dt, 3, val, work[41:41].reshape(0, 3), work)
     fscale = ei / (rl * rl)
@@ -247,13 +242,7 @@ def elastic_guards(P, T, phi_td, t, y, f, gv, dgv):
     b = P[P_DAMPING]
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
-    psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
-    sa = math.sin(a)
-    ca = math.cos(a)
-    ex = y[0] / rl - hx
-    ey = y[1] / rl - hy
-    dr = ex * sa + ey * ca
-    dt = ex * ca - ey * sa
+    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
     # rates of the table coordinates; e_r' = a' e_t, e_t' = -a' e_r
     dex = y[2] / rl - hx1 * w
     dey = y[3] / rl - hy1 * w
@@ -290,31 +279,23 @@ def elastic_guards(P, T, phi_td, t, y, f, gv, dgv):
 
 
 @njit
-def in_range(P, T, phi_td, t, y):
-    """False once the hip has left the table's deflection range (the leg is overloaded)."""
-    work = np.empty(N_WORK)
-    psi, dr, dt = deflection(P, phi_td, t, y)
-    val = work[36:41]
-    return interpolate(P, T, psi, dr, dt, 1, val, work[41:41].reshape(0, 3), work)
-
-
-@njit
 def contact_and_energy(P, T, phi_td, t, y):
-    """(contact x relative to O, elastic energy U, chord-wise compression) at the state."""
+    """(contact x relative to O, elastic energy U, chord-wise compression, inside the table)
+    at the state; outside the table the leg is overloaded."""
     work = np.empty(N_WORK)
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
-    psi, dr, dt = deflection(P, phi_td, t, y)
+    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y)
     val = work[36:41]
-    interpolate(P, T, psi, dr, dt, N_EL, val, work[41:41].reshape(0, 3), work)
-    return rl * val[EL_SC], ei / rl * val[EL_ENERGY], -dr * rl
+    ok = interpolate(P, T, psi, dr, dt, N_EL, val, work[41:41].reshape(0, 3), work)
+    return rl * val[EL_SC], ei / rl * val[EL_ENERGY], -dr * rl, ok
 
 
 @njit
 def elastic_polar(P, T, phi_td, t, y):
     """(r, r', phi, phi') of the hip relative to the contact point; the contact's velocity is
     taken as the unloaded leg's (r_l psi' while rolling, 0 on the toe)."""
-    xc, _, _ = contact_and_energy(P, T, phi_td, t, y)
+    xc, _, _, _ = contact_and_energy(P, T, phi_td, t, y)
     psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
     vc = P[P_RADIUS] * w if psi < 0.0 else 0.0
     dx = y[0] - xc

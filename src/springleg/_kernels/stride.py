@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from springleg._kernels._jit import literally, njit
-from springleg._kernels.elastic import contact_and_energy, in_range
+from springleg._kernels.elastic import contact_and_energy
 from springleg._kernels.laws import angle_for_height, rest_length, spring_energy, touchdown_height
 from springleg._kernels.layout import (
     AT_LIMIT_FAIL,
@@ -125,7 +125,7 @@ def to_ground(family, law, P, T, phi_td, t, y, foot0):
     """Body position and velocity in the ground frame from the stance state at time t, and
     the foot's (contact point's) place."""
     if law == LAW_ELASTICA:
-        xc, _, _ = contact_and_energy(P, T, phi_td, t, y)
+        xc, _, _, _ = contact_and_energy(P, T, phi_td, t, y)
         return foot0 + y[0], y[1], y[2], y[3], foot0 + xc
     vs = P[P_ROLL_SPEED]
     foot = foot0 + vs * t
@@ -319,9 +319,9 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
             dp5_step(family, law, P, T, phi_td, t, y, f, best, K, yn, fn, ye)
             hh = best
         if law == LAW_ELASTICA:
-            if not in_range(P, T, phi_td, t + hh, yn):
+            _, _, comp, inside = contact_and_energy(P, T, phi_td, t + hh, yn)
+            if not inside:
                 return OUT_OVERLOADED, -1, t, steps, h, maxcomp, nd
-            _, _, comp = contact_and_energy(P, T, phi_td, t + hh, yn)
             maxcomp = max(maxcomp, comp)
         else:
             r, rd, phi, _ = polar(family, law, P, T, phi_td, t + hh, yn)
@@ -487,7 +487,7 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
         row[R_R_LO] = r
         row[R_X_FOOT_LO] = foot_lo
         if law == LAW_ELASTICA:
-            _, u_lo, _ = contact_and_energy(P, T, phi_td, ts, ys)
+            _, u_lo, _, _ = contact_and_energy(P, T, phi_td, ts, ys)
             row[R_W_MOTOR] = ys[4]
             row[R_W_DAMPER] = ys[5]
             row[R_W_SPRING] = -u_lo  # the leg's net work on the body beside the motor's
