@@ -126,20 +126,19 @@ def test_interpolated_leg_agrees_with_the_elastica():
     P = model.pack()
     T = model.leg.kernel_table()
     val = np.zeros(5)
-    work = np.zeros(50)
     tab = load_table()
     node = tab[10, 5, 7]
-    interpolate(P, T, node[0], node[1], node[2], 5, val, np.zeros((0, 3)), work)
+    interpolate(P, T, node[0], node[1], node[2], val)
     assert val[0] == pytest.approx(node[3], abs=1e-12)
     rng = np.random.default_rng(3)
     ps, dr, dt = rng.uniform(-1.2, 0.6, 40), rng.uniform(-0.4, 0, 40), rng.uniform(-0.2, 0.2, 40)
     s = solve_displaced(ps, dr, dt)
     f_r, f_t = chord_forces(s)
     for i in range(40):
-        assert interpolate(P, T, ps[i], dr[i], dt[i], 5, val, np.zeros((0, 3)), work)
+        assert interpolate(P, T, ps[i], dr[i], dt[i], val)
         assert val[0] == pytest.approx(f_r[i], abs=1e-3)
         assert val[1] == pytest.approx(f_t[i], abs=1e-3)
-    assert not interpolate(P, T, 0.0, -0.6, 0.0, 5, val, np.zeros((0, 3)), work)
+    assert not interpolate(P, T, 0.0, -0.6, 0.0, val)
 
 
 @pytest.mark.parametrize("damping", [0.0, 10.0])
@@ -207,3 +206,26 @@ def test_cli_rejects_a_bad_elastica_config(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text(text)
     assert main(["simulate", str(bad)]) == 2
+
+
+def test_compiled_force_slopes_match_differences():
+    """The slopes the liftoff guard uses are those of the interpolant the flow integrates."""
+    from springleg._kernels.elastic import interpolate, leg_forces, leg_forces_slopes
+
+    model, _ = _model()
+    P = model.pack()
+    T = model.leg.kernel_table()
+    val = np.zeros(5)
+    h = 1e-6
+    for x in [(-0.83, -0.13, 0.04), (-0.02, -0.31, -0.11), (0.37, -0.05, 0.2)]:
+        out = leg_forces_slopes(P, T, *x)
+        interpolate(P, T, *x, val)
+        assert leg_forces(P, T, *x) == pytest.approx(tuple(val[:3]), abs=1e-13)
+        assert (out[0], out[4]) == pytest.approx(tuple(val[:2]), abs=1e-13)
+        for axis in range(3):
+            e = np.zeros(3)
+            e[axis] = h
+            up = leg_forces(P, T, *(np.array(x) + e))
+            dn = leg_forces(P, T, *(np.array(x) - e))
+            assert out[1 + axis] == pytest.approx((up[0] - dn[0]) / (2 * h), abs=1e-6)
+            assert out[5 + axis] == pytest.approx((up[1] - dn[1]) / (2 * h), abs=1e-6)

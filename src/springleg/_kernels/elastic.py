@@ -1,11 +1,13 @@
 """The elastica C-leg in the compiled engine: a hip-foot vector with two compliant directions.
 
 The leg's force comes from the precomputed table of the elastica in rolling contact (see
-``springleg.legs.elastica_cleg``), interpolated by tricubic Catmull-Rom (Hermite) splines, C1
-and exact at the nodes, and never across psi = 0 where the unloaded leg's kinematics kink: on
-either side the stencil is completed by cubic ghost nodes.  The table ``T`` has shape
-(n_psi, n_r, n_t, 5) with fields f_r, f_t, m0, energy, s_c for a leg of unit radius and bending
-stiffness; the grid (start, step, count of psi, d_r, d_t) is in ``P[P_EL_GRID:]``.
+``springleg.legs.elastica_cleg``), interpolated by a triquadratic B-spline through the nodes:
+C1, exact at the nodes, third-order accurate, 27 coefficients a point (a tricubic stencil
+reads 64), and never across psi = 0 where the unloaded leg's kinematics kink.  ``T`` holds
+the spline's coefficients (``springleg.legs.elastica_table.kernel_table``), shape
+(n_psi + 5, n_r + 2, n_t + 2, 5), for the fields f_r, f_t, m0, energy, s_c of a leg of unit
+radius and bending stiffness; the grid (start, step, count of psi, d_r, d_t) of the nodes is in
+``P[P_EL_GRID:]``.
 
 Stance state ``[X, Y, VX, VY, W_motor, W_damper]``: the hip relative to the rolling origin O
 (the touchdown contact minus its arc length from the hip), in the ground frame.  The hip motor
@@ -26,8 +28,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
 from springleg._kernels._jit import njit
 from springleg._kernels.layout import (
     P_BENDING,
@@ -47,132 +47,186 @@ EL_M0 = 2
 EL_ENERGY = 3
 EL_SC = 4
 N_EL = 5
-N_WORK = 50
 PI = math.pi
 
 
 @njit
-def _axis(x0, dx, lo, hi, x, idx, w, dw):
-    """Catmull-Rom stencil on nodes lo..hi of a regular axis: 4 indices, value and slope
-    weights (slopes per unit of x).  Outside the nodes the end cell's cubic is extended.
-    Returns False when x is outside [x0 + lo dx, x0 + hi dx]."""
+def _node(x0, dx, lo, hi, x):
+    """Nearest node k in lo..hi of a regular axis to ``x``: (k, t, inside), t = (x - x_k) / dx
+    in [-1/2, 1/2] (beyond the end nodes the end piece is extended)."""
     u_abs = (x - x0) / dx
     inside = lo - 1e-9 <= u_abs <= hi + 1e-9
-    i = int(math.floor(u_abs))
-    if i < lo:
-        i = lo
-    if i > hi - 1:
-        i = hi - 1
-    u = u_abs - i
-    u2 = u * u
-    u3 = u2 * u
-    w0 = -0.5 * u3 + u2 - 0.5 * u
-    w1 = 1.5 * u3 - 2.5 * u2 + 1.0
-    w2 = -1.5 * u3 + 2.0 * u2 + 0.5 * u
-    w3 = 0.5 * u3 - 0.5 * u2
-    d0 = (-1.5 * u2 + 2.0 * u - 0.5) / dx
-    d1 = (4.5 * u2 - 5.0 * u) / dx
-    d2 = (-4.5 * u2 + 4.0 * u + 0.5) / dx
-    d3 = (1.5 * u2 - u) / dx
-    idx[0] = i - 1
-    idx[1] = i
-    idx[2] = i + 1
-    idx[3] = i + 2
-    if i - 1 < lo:  # ghost f[i-1] = 3 f[i] - 3 f[i+1] + f[i+2]
-        idx[0] = i
-        w1 += 3.0 * w0
-        w2 -= 3.0 * w0
-        w3 += w0
-        d1 += 3.0 * d0
-        d2 -= 3.0 * d0
-        d3 += d0
-        w0 = 0.0
-        d0 = 0.0
-    if i + 2 > hi:  # ghost f[i+2] = 3 f[i+1] - 3 f[i] + f[i-1]
-        idx[3] = i + 1
-        w2 += 3.0 * w3
-        w1 -= 3.0 * w3
-        w0 += w3
-        d2 += 3.0 * d3
-        d1 -= 3.0 * d3
-        d0 += d3
-        w3 = 0.0
-        d3 = 0.0
-    w[0] = w0
-    w[1] = w1
-    w[2] = w2
-    w[3] = w3
-    dw[0] = d0
-    dw[1] = d1
-    dw[2] = d2
-    dw[3] = d3
+    k = int(math.floor(u_abs + 0.5))
+    if k < lo:
+        k = lo
+    if k > hi:
+        k = hi
+    return k, u_abs - k, inside
+
+
+@njit
+def _weights(t):
+    """Quadratic B-spline weights of the coefficients k-1, k, k+1 at t in [-1/2, 1/2]."""
+    a = 0.5 - t
+    b = 0.5 + t
+    return 0.5 * a * a, 0.75 - t * t, 0.5 * b * b
+
+
+@njit
+def _slopes(t, dx):
+    """d/dx of the quadratic B-spline weights."""
+    return (t - 0.5) / dx, -2.0 * t / dx, (t + 0.5) / dx
+
+
+@njit
+def stencil(P, psi, dr, dt):
+    """Where (psi, d_r, d_t) falls among the spline coefficients: the first of the three
+    coefficients on each axis, the in-cell coordinates, and whether the point is inside the
+    table's nodes.
+
+    The psi < 0 and psi >= 0 blocks (both holding the node psi = 0) have coefficients of
+    their own, one beyond the nodes on either side; the d_r and d_t axes have one more on
+    either side (``springleg.legs.elastica_table.kernel_table``)."""
+    g = P_EL_GRID
+    n_psi = int(P[g + 2])
+    i_zero = int(round(-P[g] / P[g + 1]))  # psi = 0 is a node
+    if psi < 0.0:
+        k, ta, in_a = _node(P[g], P[g + 1], 0, i_zero, psi)
+        ia = k  # coefficient j of the first block sits at j + 1
+    else:
+        k, ta, in_a = _node(P[g], P[g + 1], i_zero, n_psi - 1, psi)
+        ia = k + 3  # coefficient j >= i_zero - 1 of the second block sits at j + 4
+    j, tb, in_b = _node(P[g + 3], P[g + 4], 0, int(P[g + 5]) - 1, dr)
+    i, tc, in_c = _node(P[g + 6], P[g + 7], 0, int(P[g + 8]) - 1, dt)
+    return ia, j, i, ta, tb, tc, in_a and in_b and in_c
+
+
+@njit
+def leg_forces(P, T, psi, dr, dt):
+    """(f_r, f_t, m0) of the table at (psi, d_r, d_t), for a leg of unit radius and E I."""
+    ia, ib, ic, ta, tb, tc, _ = stencil(P, psi, dr, dt)
+    wa = _weights(ta)
+    wb = _weights(tb)
+    c0, c1, c2 = _weights(tc)
+    fr = 0.0
+    ft = 0.0
+    m0 = 0.0
+    for a in range(3):
+        for b in range(3):
+            w = wa[a] * wb[b]
+            X = T[ia + a, ib + b]
+            fr += w * (c0 * X[ic, EL_FR] + c1 * X[ic + 1, EL_FR] + c2 * X[ic + 2, EL_FR])
+            ft += w * (c0 * X[ic, EL_FT] + c1 * X[ic + 1, EL_FT] + c2 * X[ic + 2, EL_FT])
+            m0 += w * (c0 * X[ic, EL_M0] + c1 * X[ic + 1, EL_M0] + c2 * X[ic + 2, EL_M0])
+    return fr, ft, m0
+
+
+@njit
+def leg_forces_slopes(P, T, psi, dr, dt):
+    """f_r, f_t and their slopes along psi, d_r, d_t: (f_r, f_r_psi, f_r_r, f_r_t, f_t, ...)."""
+    ia, ib, ic, ta, tb, tc, _ = stencil(P, psi, dr, dt)
+    g = P_EL_GRID
+    wa = _weights(ta)
+    wb = _weights(tb)
+    c0, c1, c2 = _weights(tc)
+    da = _slopes(ta, P[g + 1])
+    db = _slopes(tb, P[g + 4])
+    e0, e1, e2 = _slopes(tc, P[g + 7])
+    fr = 0.0
+    fr_a = 0.0
+    fr_b = 0.0
+    fr_c = 0.0
+    ft = 0.0
+    ft_a = 0.0
+    ft_b = 0.0
+    ft_c = 0.0
+    for a in range(3):
+        for b in range(3):
+            wab = wa[a] * wb[b]
+            dab = da[a] * wb[b]
+            adb = wa[a] * db[b]
+            X = T[ia + a, ib + b]
+            r0 = X[ic, EL_FR]
+            r1 = X[ic + 1, EL_FR]
+            r2 = X[ic + 2, EL_FR]
+            q0 = X[ic, EL_FT]
+            q1 = X[ic + 1, EL_FT]
+            q2 = X[ic + 2, EL_FT]
+            sr = c0 * r0 + c1 * r1 + c2 * r2
+            st = c0 * q0 + c1 * q1 + c2 * q2
+            fr += wab * sr
+            fr_a += dab * sr
+            fr_b += adb * sr
+            fr_c += wab * (e0 * r0 + e1 * r1 + e2 * r2)
+            ft += wab * st
+            ft_a += dab * st
+            ft_b += adb * st
+            ft_c += wab * (e0 * q0 + e1 * q1 + e2 * q2)
+    return fr, fr_a, fr_b, fr_c, ft, ft_a, ft_b, ft_c
+
+
+@njit
+def _sum(T, ia, ib, ic, wa, wb, wc, field):
+    """One field of the spline from its 27 coefficients."""
+    out = 0.0
+    for a in range(3):
+        for b in range(3):
+            wab = wa[a] * wb[b]
+            for c in range(3):
+                out += wab * wc[c] * T[ia + a, ib + b, ic + c, field]
+    return out
+
+
+@njit
+def interpolate(P, T, psi, dr, dt, val):
+    """All fields of the table at (psi, d_r, d_t) into ``val`` (N_EL,); returns False outside
+    the table's nodes (the leg overloaded)."""
+    ia, ib, ic, ta, tb, tc, inside = stencil(P, psi, dr, dt)
+    wa = _weights(ta)
+    wb = _weights(tb)
+    wc = _weights(tc)
+    for f in range(N_EL):
+        val[f] = _sum(T, ia, ib, ic, wa, wb, wc, f)
     return inside
 
 
 @njit
-def interpolate(P, T, psi, dr, dt, nf, val, grad, work):
-    """Fields 0..nf-1 of the table at (psi, d_r, d_t) into ``val``; with ``grad`` of shape
-    (nf, 3) non-empty, their slopes along psi, d_r, d_t.  ``work`` is an int array (12) and a
-    float array (24) packed as one (36,) float array.  Returns False outside the table."""
-    g = P_EL_GRID
-    n_psi = int(P[g + 2])
-    # nodes on the side of the kink at psi = 0 (a node)
-    i_zero = int(round(-P[g] / P[g + 1]))
-    if psi < 0.0:
-        lo, hi = 0, i_zero
-    else:
-        lo, hi = i_zero, n_psi - 1
-    ia = work[0:4]
-    ib = work[4:8]
-    ic = work[8:12]
-    wa = work[12:16]
-    wb = work[16:20]
-    wc = work[20:24]
-    da = work[24:28]
-    db = work[28:32]
-    dc = work[32:36]
-    ok = _axis(P[g], P[g + 1], lo, hi, psi, ia, wa, da)
-    n_r = int(P[g + 5])
-    ok &= _axis(P[g + 3], P[g + 4], 0, n_r - 1, dr, ib, wb, db)
-    n_t = int(P[g + 8])
-    ok &= _axis(P[g + 6], P[g + 7], 0, n_t - 1, dt, ic, wc, dc)
-    want_grad = grad.shape[0] > 0
-    for f in range(nf):
-        val[f] = 0.0
-        if want_grad:
-            grad[f, 0] = 0.0
-            grad[f, 1] = 0.0
-            grad[f, 2] = 0.0
-    for a in range(4):
-        for b in range(4):
-            wab = wa[a] * wb[b]
-            for c in range(4):
-                node = T[int(ia[a]), int(ib[b]), int(ic[c])]
-                w = wab * wc[c]
-                for f in range(nf):
-                    val[f] += w * node[f]
-                if want_grad:
-                    g0 = da[a] * wb[b] * wc[c]
-                    g1 = wa[a] * db[b] * wc[c]
-                    g2 = wab * dc[c]
-                    for f in range(nf):
-                        grad[f, 0] += g0 * node[f]
-                        grad[f, 1] += g1 * node[f]
-                        grad[f, 2] += g2 * node[f]
-    return ok
+def contact_and_energy(P, T, phi_td, t, y):
+    """(contact x relative to O, elastic energy U, chord-wise compression, inside the table)
+    at the state; outside the table the leg is overloaded."""
+    rl = P[P_RADIUS]
+    ei = P[P_BENDING]
+    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y)
+    ia, ib, ic, ta, tb, tc, inside = stencil(P, psi, dr, dt)
+    wa = _weights(ta)
+    wb = _weights(tb)
+    wc = _weights(tc)
+    sc = _sum(T, ia, ib, ic, wa, wb, wc, EL_SC)
+    u = _sum(T, ia, ib, ic, wa, wb, wc, EL_ENERGY)
+    return rl * sc, ei / rl * u, -dr * rl, inside
+
+
+@njit
+def compression(P, phi_td, t, y):
+    """(chord-wise compression in m, inside the table): the per-step record, no lookup."""
+    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y)
+    _, _, _, _, _, _, inside = stencil(P, psi, dr, dt)
+    return -dr * P[P_RADIUS], inside
 
 
 @njit
 def kinematics(P, phi_td, t):
-    """Leg rotation, its rate, the unloaded chord's angle and rate, the unloaded hip
-    (r_l = 1) and its first and second psi-derivatives."""
+    """Leg rotation psi and its rate, the unloaded chord's angle a and rate, sin a, cos a, the
+    unloaded hip (r_l = 1) and its first and second psi-derivatives."""
     w = P[P_SWEEP_RATE]
     psi = 2.0 * phi_td + w * t
     if psi < 0.0:
         a = 0.5 * psi
         da = 0.5 * w
-        s = math.sin(psi)
-        c = math.cos(psi)
+        sa = math.sin(a)
+        ca = math.cos(a)
+        s = 2.0 * sa * ca  # sin(psi)
+        c = 1.0 - 2.0 * sa * sa  # cos(psi)
         hx = PI + psi + s
         hy = 1.0 + c
         hx1 = 1.0 + c
@@ -182,15 +236,15 @@ def kinematics(P, phi_td, t):
     else:
         a = psi
         da = w
-        s = math.sin(psi)
-        c = math.cos(psi)
-        hx = PI + 2.0 * s
-        hy = 2.0 * c
-        hx1 = 2.0 * c
-        hy1 = -2.0 * s
-        hx2 = -2.0 * s
-        hy2 = -2.0 * c
-    return psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2
+        sa = math.sin(a)
+        ca = math.cos(a)
+        hx = PI + 2.0 * sa
+        hy = 2.0 * ca
+        hx1 = 2.0 * ca
+        hy1 = -2.0 * sa
+        hx2 = -2.0 * sa
+        hy2 = -2.0 * ca
+    return psi, w, a, da, sa, ca, hx, hy, hx1, hy1, hx2, hy2
 
 
 @njit
@@ -198,9 +252,7 @@ def frame(P, phi_td, t, y):
     """Kinematics at the stance state: (psi, psi', a, a', sin a, cos a, d_r, d_t, and the
     unloaded hip's first and second psi-derivatives hx1, hy1, hx2, hy2)."""
     rl = P[P_RADIUS]
-    psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
-    sa = math.sin(a)
-    ca = math.cos(a)
+    psi, w, a, da, sa, ca, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
     ex = y[0] / rl - hx
     ey = y[1] / rl - hy
     return psi, w, a, da, sa, ca, ex * sa + ey * ca, ex * ca - ey * sa, hx1, hy1, hx2, hy2
@@ -209,18 +261,16 @@ def frame(P, phi_td, t, y):
 @njit
 def elastic_rhs(P, T, phi_td, t, y, out):
     """Stance flow of the elastica C-leg (module docstring)."""
-    work = np.empty(N_WORK)
     m = P[P_MASS]
     g = P[P_GRAVITY]
     b = P[P_DAMPING]
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
     psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
-    val = work[36:41]
-    interpolate(P, T, psi, dr, dt, 3, val, work[41:41].reshape(0, 3), work)
+    vfr, vft, vm0 = leg_forces(P, T, psi, dr, dt)
     fscale = ei / (rl * rl)
-    fr = fscale * val[EL_FR]
-    ft = fscale * val[EL_FT]
+    fr = fscale * vfr
+    ft = fscale * vft
     vrx = rl * hx1 * w  # velocity of the hip on the unloaded leg
     vry = rl * hy1 * w
     ddr = (y[2] - vrx) * sa + (y[3] - vry) * ca  # chord-wise deflection rate
@@ -231,14 +281,13 @@ def elastic_rhs(P, T, phi_td, t, y, out):
     out[1] = y[3]
     out[2] = fx / m
     out[3] = fy / m - g
-    out[4] = ei / rl * val[EL_M0] * w - b * ddr * (vrx * sa + vry * ca)
+    out[4] = ei / rl * vm0 * w - b * ddr * (vrx * sa + vry * ca)
     out[5] = b * ddr * ddr
 
 
 @njit
 def elastic_guards(P, T, phi_td, t, y, f, gv, dgv):
     """Liftoff (normal force falls to zero), ground, sweep limit, and their rates."""
-    work = np.empty(N_WORK)
     b = P[P_DAMPING]
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
@@ -248,14 +297,12 @@ def elastic_guards(P, T, phi_td, t, y, f, gv, dgv):
     dey = y[3] / rl - hy1 * w
     ddr_ = dex * sa + dey * ca + da * dt
     ddt_ = dex * ca - dey * sa - da * dr
-    val = work[36:41]
-    grad = work[41:50].reshape(3, 3)
-    interpolate(P, T, psi, dr, dt, 3, val, grad, work)
+    vfr, fr_a, fr_b, fr_c, vft, ft_a, ft_b, ft_c = leg_forces_slopes(P, T, psi, dr, dt)
     fscale = ei / (rl * rl)
-    fr = fscale * val[EL_FR]
-    ft = fscale * val[EL_FT]
-    dfr = fscale * (grad[EL_FR, 0] * w + grad[EL_FR, 1] * ddr_ + grad[EL_FR, 2] * ddt_)
-    dft = fscale * (grad[EL_FT, 0] * w + grad[EL_FT, 1] * ddr_ + grad[EL_FT, 2] * ddt_)
+    fr = fscale * vfr
+    ft = fscale * vft
+    dfr = fscale * (fr_a * w + fr_b * ddr_ + fr_c * ddt_)
+    dft = fscale * (ft_a * w + ft_b * ddr_ + ft_c * ddt_)
     # damper: fd = -b q with q = (V - v_rigid) . e_r
     vrx = rl * hx1 * w
     vry = rl * hy1 * w
@@ -279,24 +326,11 @@ def elastic_guards(P, T, phi_td, t, y, f, gv, dgv):
 
 
 @njit
-def contact_and_energy(P, T, phi_td, t, y):
-    """(contact x relative to O, elastic energy U, chord-wise compression, inside the table)
-    at the state; outside the table the leg is overloaded."""
-    work = np.empty(N_WORK)
-    rl = P[P_RADIUS]
-    ei = P[P_BENDING]
-    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y)
-    val = work[36:41]
-    ok = interpolate(P, T, psi, dr, dt, N_EL, val, work[41:41].reshape(0, 3), work)
-    return rl * val[EL_SC], ei / rl * val[EL_ENERGY], -dr * rl, ok
-
-
-@njit
 def elastic_polar(P, T, phi_td, t, y):
     """(r, r', phi, phi') of the hip relative to the contact point; the contact's velocity is
     taken as the unloaded leg's (r_l psi' while rolling, 0 on the toe)."""
     xc, _, _, _ = contact_and_energy(P, T, phi_td, t, y)
-    psi, w, a, da, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
+    psi, w, _, _, _, _, _, _, _, _, _, _ = kinematics(P, phi_td, t)
     vc = P[P_RADIUS] * w if psi < 0.0 else 0.0
     dx = y[0] - xc
     yy = y[1]

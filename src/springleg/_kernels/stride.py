@@ -7,7 +7,7 @@ import math
 import numpy as np
 
 from springleg._kernels._jit import literally, njit
-from springleg._kernels.elastic import contact_and_energy
+from springleg._kernels.elastic import compression, contact_and_energy
 from springleg._kernels.laws import angle_for_height, rest_length, spring_energy, touchdown_height
 from springleg._kernels.layout import (
     AT_LIMIT_FAIL,
@@ -319,7 +319,7 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
             dp5_step(family, law, P, T, phi_td, t, y, f, best, K, yn, fn, ye)
             hh = best
         if law == LAW_ELASTICA:
-            _, _, comp, inside = contact_and_energy(P, T, phi_td, t + hh, yn)
+            comp, inside = compression(P, phi_td, t + hh, yn)
             if not inside:
                 return OUT_OVERLOADED, -1, t, steps, h, maxcomp, nd
             maxcomp = max(maxcomp, comp)

@@ -64,12 +64,36 @@ def load_table() -> np.ndarray:
     return rows.reshape(PSI.size, D_R.size, D_T.size, len(COLUMNS))
 
 
+def _prefilter(a: np.ndarray, axis: int) -> np.ndarray:
+    """Coefficients c_-1 .. c_n of the quadratic B-spline with knots halfway between the n
+    nodes of ``axis`` that passes through them: (c_(k-1) + 6 c_k + c_(k+1)) / 8 = f_k, closed
+    by a vanishing third difference of the coefficients at either end (the end pieces
+    continue the neighbouring ones' quadratic)."""
+    n = a.shape[axis]
+    A = np.zeros((n + 2, n + 2))
+    for k in range(n):
+        A[k, k : k + 3] = (1 / 8, 6 / 8, 1 / 8)
+    A[n, 0:4] = (1.0, -3.0, 3.0, -1.0)
+    A[n + 1, n - 2 : n + 2] = (1.0, -3.0, 3.0, -1.0)
+    to_coef = np.linalg.solve(A, np.eye(n + 2)[:, :n])  # (n + 2, n): data -> coefficients
+    return np.moveaxis(np.tensordot(to_coef, np.moveaxis(a, axis, 0), axes=(1, 0)), 0, axis)
+
+
 @lru_cache(maxsize=1)
 def kernel_table() -> np.ndarray:
-    """The fields the compiled leg reads, as one contiguous array (n_psi, n_r, n_t, 5)."""
+    """The triquadratic B-spline through the fields the compiled leg reads: its coefficients
+    as one contiguous array of shape (n_psi + 5, n_r + 2, n_t + 2, 5).
+
+    Along psi the blocks psi <= 0 and psi >= 0 (both holding the node psi = 0) have splines of
+    their own, so that none reaches across the kink: coefficient j of the first block
+    (j = -1 .. i_zero + 1) sits at j + 1, coefficient j of the second (j = i_zero - 1 .. n)
+    at j + 4 (``springleg._kernels.elastic``)."""
     tab = load_table()
     idx = [COLUMNS.index(f) for f in FIELDS]
-    return np.ascontiguousarray(tab[..., idx])
+    tab = tab[..., idx]
+    i_zero = int(np.flatnonzero(PSI == 0.0)[0])
+    coef = np.concatenate([_prefilter(tab[: i_zero + 1], 0), _prefilter(tab[i_zero:], 0)])
+    return np.ascontiguousarray(_prefilter(_prefilter(coef, 1), 2))
 
 
 def grid_spec() -> tuple[float, float, int, float, float, int, float, float, int]:
