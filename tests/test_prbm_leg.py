@@ -61,7 +61,27 @@ def test_compiled_law_matches_the_python_law():
         r = cleg.rest_length(R_L, phi) - rng.uniform(0, 0.01)
         got = laws.prbm_force(P, r, phi)[:3]
         want = cleg.radial_force_slopes(R_L, ei, D, r, phi)
-        np.testing.assert_allclose(got, want, rtol=1e-9, atol=1e-9)
+        # F and dF/dr to 1e-9 of the force of a 1 cm compression; dF/dphi is the slope of
+        # the leg-angle interpolant: 1e-6
+        f_cm = abs(want[1]) * 0.01
+        np.testing.assert_allclose(got[:2], want[:2], rtol=1e-9, atol=1e-9 * f_cm)
+        assert got[2] == pytest.approx(want[2], rel=1e-6, abs=1e-6)
+
+
+@pytest.mark.parametrize("d", [0.064, D, 0.1, 0.15])
+def test_leg_angle_interpolant_against_the_geometry(d):
+    """The compiled law's leg-angle interpolant against the PRBM geometry itself, from 80
+    degrees of roll (or the table's end) to the toe, over the points of deflection the table
+    allows (the shortest puts the toe at its curvature 2.2)."""
+    P = prbm_model(deflection_point=d).pack()
+    rng = np.random.default_rng(5)
+    for phi in np.concatenate([rng.uniform(-1.4, 0.2, 300), [-1e-9, 0.0]]):
+        r = cleg.rest_length(R_L, phi) - rng.uniform(0, 0.01)
+        got = laws.prbm_force(P, r, phi)
+        want = laws.prbm_force_exact(P, r, phi)
+        f_cm = abs(want[1]) * 0.01  # the force of a 1 cm compression
+        assert got[0] == pytest.approx(want[0], rel=1e-8, abs=1e-8 * f_cm)
+        assert got[3] == pytest.approx(want[3], rel=1e-8)
 
 
 def test_analytic_slopes_match_finite_differences():

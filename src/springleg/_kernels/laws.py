@@ -22,9 +22,13 @@ from springleg._kernels.layout import (
     LAW_PRBM,
     LAW_SPRING,
     N_P,
+    N_PHI_ROW,
     P_BENDING,
     P_DECAY,
     P_DEFLECT,
+    P_PHI_N,
+    P_PHI_START,
+    P_PHI_STEP,
     P_RADIUS,
     P_REST_LAW,
     P_REST_LENGTH,
@@ -145,9 +149,9 @@ def _prbm_table(P, curvature):
 
 
 @njit
-def prbm_force(P, r, phi, slopes=True):
+def prbm_force_exact(P, r, phi, slopes=True):
     """F_r of the PRBM C-leg, eqs. (6)-(10), (12)-(20), with dF/dr, dF/dphi (zero unless
-    ``slopes``), k_t and alpha.
+    ``slopes``), k_t and alpha, from the geometry itself (``prbm_force`` reads its spline).
 
     gamma = -phi while the leg rolls (phi < 0), 0 on the toe (see ``springleg.legs.cleg``,
     which differentiates the same geometry).
@@ -195,6 +199,113 @@ def prbm_force(P, r, phi, slopes=True):
         dkt = ei * (drho * k_theta + rho * dkth) * dk0 / h - rho * k_theta * ei * dS / (h * h)
         dfdg = (dkt * alpha + k_t * dal) / (n * cb) - force * dn / n + force * math.tan(beta) * dbe
         dfdphi = -dfdg
+    return force, dfdr, dfdphi, k_t, alpha
+
+
+@njit
+def prbm_coefficients(P, gam):
+    """The parts of the PRBM law that depend on the leg angle alone, at gamma (= -phi while
+    the leg rolls): (A, B, C, k_t) with A = j^2 + n^2 and B = 2 j n (eq. 13:
+    cos(sigma) = (A - r^2) / B) and C = k_t / (n cos beta) (eqs. 7-8: F = C alpha), then their
+    derivatives along gamma; exact (what ``prbm_force``'s interpolant is built from)."""
+    rl = P[P_RADIUS]
+    d = P[P_DEFLECT]
+    ei = P[P_BENDING]
+    S = rl * (math.pi - 2.0 * gam)  # eq. (17)
+    dS = -2.0 * rl
+    h = S - d
+    rho, k_theta, drho, dkth = _prbm_table(P, h / rl)
+    n_tab = int(P[P_TABLE_N])
+    if not _node(P, 0, 0) <= h / rl <= _node(P, n_tab - 1, 0):
+        drho = 0.0  # beyond the table its end values hold
+        dkth = 0.0
+    drho *= dS / rl
+    dkth *= dS / rl
+    p = (1.0 - rho) * h  # eq. (16)
+    dp = -drho * h + (1.0 - rho) * dS
+    kappa = (d + p) / rl  # eq. (15)
+    half = math.sin(0.5 * kappa)  # = cos(beta), eq. (20)
+    dhalf = 0.5 * math.cos(0.5 * kappa) * dp / rl
+    j = 2.0 * rl * half  # eq. (14)
+    dj = 2.0 * rl * dhalf
+    mu = (S - p - d) / (2.0 * rl)  # eq. (19)
+    n = 2.0 * rl * math.sin(mu)  # eq. (18)
+    dn = math.cos(mu) * (dS - dp)
+    k_t = rho * k_theta * ei / h  # eq. (10)
+    dkt = ei * (drho * k_theta + rho * dkth) / h - k_t * dS / h
+    C = k_t / (n * half)
+    dC = dkt / (n * half) - C * (dn / n + dhalf / half)
+    return (
+        j * j + n * n,
+        2.0 * j * n,
+        C,
+        k_t,
+        2.0 * (j * dj + n * dn),
+        2.0 * (dj * n + j * dn),
+        dC,
+        dkt,
+    )
+
+
+@njit
+def prbm_force(P, r, phi, slopes=True):
+    """F_r of the PRBM C-leg, eqs. (6)-(10), (12)-(20), with dF/dr, dF/dphi (zero unless
+    ``slopes``), k_t and alpha.
+
+    The leg-angle-only parts (``prbm_coefficients``) come from their cubic Hermite
+    interpolants over the leg angle, packed with the leg: exact values and slopes at nodes
+    every 0.08 degree or closer, among them every knot of the PRBM table's spline (where rho
+    and K_Theta change their third derivative), so that they agree with the geometry to
+    about 1e-9 relative; r enters exactly, through eq. (13).  On the toe (phi >= 0) they keep their
+    value at phi = 0.  Below the first node (a leg rolled past 90 degrees, or so far that
+    the loaded segment is shorter than 0.35 r_l): ``prbm_force_exact``."""
+    x0 = P[P_PHI_START]
+    if phi < x0:
+        return prbm_force_exact(P, r, phi, slopes)
+    step = P[P_PHI_STEP]
+    n = int(P[P_PHI_N])
+    rolling = phi < 0.0
+    pos = ((phi if rolling else 0.0) - x0) / step
+    i = min(int(pos), n - 2)
+    t = pos - i
+    u = N_P + 5 * int(P[P_TABLE_N]) + N_PHI_ROW * i  # node i's row; node i + 1's follows
+    v = u + N_PHI_ROW
+    t2 = t * t
+    t3 = t2 * t
+    h00 = 2.0 * t3 - 3.0 * t2 + 1.0
+    h10 = (t3 - 2.0 * t2 + t) * step
+    h01 = 3.0 * t2 - 2.0 * t3
+    h11 = (t3 - t2) * step
+    A = h00 * P[u] + h10 * P[u + 4]
+    A += h01 * P[v] + h11 * P[v + 4]
+    B = h00 * P[u + 1] + h10 * P[u + 5]
+    B += h01 * P[v + 1] + h11 * P[v + 5]
+    C = h00 * P[u + 2] + h10 * P[u + 6]
+    C += h01 * P[v + 2] + h11 * P[v + 6]
+    k_t = h00 * P[u + 3] + h10 * P[u + 7]
+    k_t += h01 * P[v + 3] + h11 * P[v + 7]
+    gam = -phi if rolling else 0.0
+    cs = min(1.0, max(-1.0, (A - r * r) / B))  # eq. (13)
+    sig = math.acos(cs)
+    alpha = 0.5 * math.pi + gam - sig  # eq. (12)
+    force = C * alpha  # eqs. (7)-(8)
+    if not slopes:
+        return force, 0.0, 0.0, k_t, alpha
+    ssig = math.sin(sig)
+    dfdr = -2.0 * C * r / (B * ssig)
+    dfdphi = 0.0
+    if rolling:
+        g00 = 6.0 * (t2 - t) / step
+        g10 = 3.0 * t2 - 4.0 * t + 1.0
+        g11 = 3.0 * t2 - 2.0 * t
+        dA = g00 * (P[u] - P[v])
+        dA += g10 * P[u + 4] + g11 * P[v + 4]
+        dB = g00 * (P[u + 1] - P[v + 1])
+        dB += g10 * P[u + 5] + g11 * P[v + 5]
+        dC = g00 * (P[u + 2] - P[v + 2])
+        dC += g10 * P[u + 6] + g11 * P[v + 6]
+        dcs = (dA - cs * dB) / B
+        dfdphi = dC * alpha + C * (-1.0 + dcs / ssig)
     return force, dfdr, dfdphi, k_t, alpha
 
 

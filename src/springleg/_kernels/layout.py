@@ -40,6 +40,12 @@ P_BENDING = 20  # E I of a PRBM C-leg, N m^2
 P_DEFLECT = 21  # d: arc length hip -> point of deflection, m
 P_TABLE_N = 22  # rows of the PRBM spline stored from P[N_P] on: (k, rho, K_Theta, rho'', K'')
 P_EL_GRID = 23  # 9 floats: start, step, count of the elastica table's psi, d_r, d_t axes
+# the PRBM law's leg-angle spline (the same slots: a leg has one law), rows after the table
+P_PHI_START = 23  # first node, rad
+P_PHI_STEP = 24  # node spacing, rad; the last node is phi = 0
+P_PHI_N = 25  # nodes; rows (A, B, C, k_t, A', B', C', k_t') follow the curvature table
+P_PHI_KNOT = 26  # every so many nodes from the first is a knot of the curvature table's spline
+N_PHI_ROW = 8
 N_P = 32
 
 DAMP_RADIAL = 0

@@ -53,6 +53,9 @@ from springleg._kernels.layout import (
     P_LIFTOFF_RULE,
     P_LOW_APEX,
     P_MASS,
+    P_PHI_KNOT,
+    P_PHI_START,
+    P_PHI_STEP,
     P_RADIUS,
     P_ROLL_SPEED,
     P_STIFFNESS,
@@ -239,6 +242,23 @@ def kink_time(family, law, P, phi_td):
 
 
 @njit
+def next_break(family, law, P, phi_td, t, t_kink):
+    """The first time after t at which no step may straddle: the kink, and for the PRBM law
+    of the clock-driven family the knots of its curvature table's spline (its third
+    derivative jumps there, which would cost the error control a rejected step each)."""
+    if law == LAW_PRBM and family == FAMILY_CLOCK and t < t_kink:
+        w = P[P_SWEEP_RATE]
+        x0 = P[P_PHI_START]
+        span = P[P_PHI_STEP] * P[P_PHI_KNOT]
+        phi = phi_td + w * t
+        k = math.floor((phi - x0) / span + 1e-9) + 1.0
+        tk = (x0 + k * span - phi_td) / w
+        if t < tk < t_kink:
+            return tk
+    return t_kink
+
+
+@njit
 def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense, nd):
     """Integrate one stance from the state in ``W[0]`` until a guard fires.
 
@@ -281,8 +301,9 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
             return OUT_CHATTER, -1, t, steps, h, maxcomp, nd
         hh = fixed if fixed > 0.0 else min(h, max_step)
         last = False
-        if t < t_kink < t + hh:
-            hh = t_kink - t  # no step straddles the kink of the leg law
+        t_break = next_break(family, law, P, phi_td, t, t_kink)
+        if t < t_break < t + hh:
+            hh = t_break - t  # no step straddles a kink of the leg law
         if t + hh >= t_max:
             hh = t_max - t
             last = True

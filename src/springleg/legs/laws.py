@@ -31,6 +31,42 @@ BEAM_LAWS = ("prbm", "elastica")  # laws built from the material and section
 
 
 _NO_TABLE = np.zeros((1, 1, 1, 5))
+H_FIRST = 0.35  # the interpolant's first node: h / r_l of the loaded segment
+PHI_SPACING = 0.0015  # rad, at most: the PRBM law's leg-angle interpolant
+
+
+def _phi_nodes(radius: float, deflection_point: float) -> tuple[float, float, int, int]:
+    """(first node, spacing, count, nodes per knot) of the PRBM law's leg-angle interpolant.
+
+    The nodes run from a steep roll (the segment past the point of deflection still
+    h = 0.35 r_l long, where k_t ~ 1 / h is still smooth on the nodes' scale; at most 90
+    degrees; steeper rolls take the exact law) to the first node past phi = 0, the toe.
+    The curvature h / r_l = pi - 2 gamma - d / r_l is linear in the roll gamma, so a spacing
+    that divides half the table's curvature step puts a node on every knot of the table's
+    spline (every m-th node, m the last number returned)."""
+    rows = _spline_rows()
+    c0, dc = float(rows[0, 0]), float(rows[-1, 0] - rows[0, 0]) / (len(rows) - 1)
+    c_first = c0 + math.ceil((H_FIRST - c0) / dc - 1e-9) * dc  # a knot
+    gamma_first = 0.5 * (math.pi - deflection_point / radius - c_first)
+    m = math.ceil(0.5 * dc / PHI_SPACING)
+    step = 0.5 * dc / m
+    g0 = gamma_first - max(0, math.ceil((gamma_first - 0.5 * math.pi) / step)) * step
+    n = math.floor(g0 / step) + 2  # the last node has gamma < 0
+    return -g0, step, n, m
+
+
+def _pack_phi_spline(P: np.ndarray, radius: float, deflection_point: float, at: int) -> None:
+    """Rows (A, B, C, k_t and their slopes along phi) of the cubic Hermite interpolants of the
+    PRBM law's leg-angle-only parts (``_kernels.laws.prbm_coefficients``), from P[at] on."""
+    x0, step, n, m = _phi_nodes(radius, deflection_point)
+    phi = x0 + step * np.arange(n)
+    rows = np.array([_k.prbm_coefficients(P, float(-x)) for x in phi])
+    rows[:, 4:] *= -1.0  # d/dphi = -d/dgamma
+    P[L.P_PHI_START] = x0
+    P[L.P_PHI_STEP] = step
+    P[L.P_PHI_N] = n
+    P[L.P_PHI_KNOT] = m
+    P[at : at + rows.size] = rows.ravel()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -277,11 +313,16 @@ class LegParameters:
         P[L.P_ROLL_SPEED] = self.roll_speed
         P[L.P_REST_LAW] = REST_LENGTH_LAWS[self.rest_length_law]
         P[L.P_STIFF_LAW] = STIFFNESS_LAWS[self.stiffness_law]
+        if self.stiffness_law == "prbm":
+            _pack_phi_spline(P, self.radius, self.deflection_point, L.N_P + self.table().size)
 
     @property
     def packed_size(self) -> int:
         """Length of the kernel parameter vector for this leg."""
-        return L.N_P + (5 * len(_spline_rows()) if self.stiffness_law == "prbm" else 0)
+        if self.stiffness_law != "prbm":
+            return L.N_P
+        n_phi = _phi_nodes(self.radius, self.deflection_point)[2]
+        return L.N_P + 5 * len(_spline_rows()) + L.N_PHI_ROW * n_phi
 
     def kernel_table(self) -> np.ndarray:
         """The array the compiled engine reads beside ``P``: the elastica table for that law,
