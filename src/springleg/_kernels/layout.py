@@ -46,7 +46,8 @@ P_PHI_STEP = 24  # node spacing, rad; the last node is phi = 0
 P_PHI_N = 25  # nodes; rows (A, B, C, k_t, A', B', C', k_t') follow the curvature table
 P_PHI_KNOT = 26  # every so many nodes from the first is a knot of the curvature table's spline
 N_PHI_ROW = 8
-N_P = 32
+P_FOOT_MOTION = 32  # FOOT_SLIDE (the study's constant slide speed) or FOOT_ROLL
+N_P = 33
 
 DAMP_RADIAL = 0
 DAMP_VELOCITY = 1
@@ -57,6 +58,8 @@ STIFF_CONSTANT = 0
 STIFF_COSINE = 1
 STIFF_PRBM = 2
 STIFF_ELASTICA = 3
+FOOT_SLIDE = 0  # the foot end slides at P_ROLL_SPEED, the chord turns at the sweep rate
+FOOT_ROLL = 1  # rigid half circle rolling: the leg turns at the sweep rate, its chord at half
 LIFTOFF_REST_LENGTH = 0
 LIFTOFF_ZERO_FORCE = 1
 AT_LIMIT_LIFTOFF = 0

@@ -3,6 +3,17 @@
 The foot slides at the constant speed ``v_s`` (Fig. 5), so the foot frame is inertial and the
 stance equations keep their form there; velocities are converted at touchdown and liftoff.
 
+Rolling contact (``P[P_FOOT_MOTION] = FOOT_ROLL``, clock-driven family, C-leg rest lengths):
+the hip motor turns the leg, a rigid half circle, at psi' = C1 (as it turns the elastica leg).
+While the leg rolls, its chord (the virtual leg from the contact to the hip) turns at C1 / 2
+(the inscribed angle) and the contact advances r_l per radian of leg rotation, at r_l C1: the
+foot frame is inertial between touchdown and the toe.  On the toe (phi >= 0, c-leg-toe law)
+the chord turns with the leg at C1 about a fixed foot.  ``sweep`` gives phi(t) piecewise.
+Where the chord's rate doubles at the toe the motor, holding the leg's angle, changes the
+body's velocity along e_phi by -C1 (2 r_l - r) / 2 (zero for an unloaded leg): its energy is
+counted as motor work.  The leg force's work through the moving contact is the motor's too
+(the ground does no work on a rolling contact), so there is no slide work.
+
 Conservative SLIP, eq. (2), state ``[dx, y, u, v, W_spring, W_slide]`` (dx = x - x_foot,
 u = vx - v_s)::
 
@@ -32,15 +43,19 @@ from springleg._kernels.laws import rest_length, spring_force, spring_force_valu
 from springleg._kernels.layout import (
     DAMP_VELOCITY,
     FAMILY_CLOCK,
+    FOOT_ROLL,
     LAW_ELASTICA,
+    LAW_SPRING,
     LIFTOFF_ZERO_FORCE,
     P_CENTRIPETAL,
     P_DAMPING,
     P_DAMPING_MODE,
+    P_FOOT_MOTION,
     P_GRAVITY,
     P_GROUND_CLEARANCE,
     P_LIFTOFF_RULE,
     P_MASS,
+    P_RADIUS,
     P_ROLL_SPEED,
     P_SWEEP_LIMIT,
     P_SWEEP_RATE,
@@ -76,13 +91,47 @@ def conservative_rhs(law, P, y, out):
 
 
 @njit
+def rolls(P):
+    """Whether the foot rolls (FOOT_ROLL) rather than slides."""
+    return int(P[P_FOOT_MOTION]) == FOOT_ROLL
+
+
+@njit
+def sweep(law, P, phi_td, t):
+    """Leg angle phi, its rate, the foot's speed and its travel since touchdown, at time t of
+    a clock-driven stance.  Sliding foot: phi = phi_td + C1 t, eq. (4), and the foot at v_s.
+    Rolling foot (module docstring): phi = phi_td + C1 t / 2 and the foot at r_l C1 while the
+    leg rolls, then (c-leg-toe, from t_k = -2 phi_td / C1 on) phi = C1 (t - t_k) on a fixed
+    toe; the engine never evaluates a step's stage across t_k."""
+    w = P[P_SWEEP_RATE]
+    if not rolls(P):
+        vs = P[P_ROLL_SPEED]
+        return phi_td + w * t, w, vs, vs * t
+    vc = P[P_RADIUS] * w  # eq. (5)'s rolling: r_l per radian of leg rotation
+    if law != LAW_SPRING and w > 0.0:  # rolls to its toe, then stands on it
+        t_k = -2.0 * phi_td / w
+        if t >= t_k:
+            return w * (t - t_k), w, 0.0, vc * t_k
+    return phi_td + 0.5 * w * t, 0.5 * w, vc, vc * t
+
+
+@njit
+def toe_impulse(law, P, r, rd):
+    """Energy the motor gives the body where the rolling chord reaches the toe and its rate
+    doubles: the body's velocity along e_phi goes from r_l C1 + r C1 / 2 to r C1."""
+    w = P[P_SWEEP_RATE]
+    before = P[P_RADIUS] * w + 0.5 * r * w
+    after = r * w
+    return 0.5 * P[P_MASS] * (after * after - before * before)
+
+
+@njit
 def clock_rhs(law, P, phi_td, t, y, out):
     """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work."""
     m = P[P_MASS]
     g = P[P_GRAVITY]
     b = P[P_DAMPING]
-    w = P[P_SWEEP_RATE]
-    phi = phi_td + w * t  # eq. (4): phi' = C1
+    phi, w, vf, _ = sweep(law, P, phi_td, t)  # eq. (4): phi' = C1 (or the rolling chord's)
     s = math.sin(phi)
     c = math.cos(phi)
     r = y[0]
@@ -101,12 +150,17 @@ def clock_rhs(law, P, phi_td, t, y, out):
     f_motor = m * (2.0 * rd * w - g * s) - fd_t  # holds phi'' = 0
     f_r = fs + fd_r
     f_t = f_motor + fd_t
+    contact = vf * (f_r * s + f_t * c)  # the leg force's power through the moving foot
     out[0] = rd
     out[1] = rdd
-    out[2] = f_motor * r * w
     out[3] = diss
     out[4] = fs * rd
-    out[5] = P[P_ROLL_SPEED] * (f_r * s + f_t * c)
+    if rolls(P):
+        out[2] = f_motor * r * w + contact
+        out[5] = 0.0
+    else:
+        out[2] = f_motor * r * w
+        out[5] = contact
 
 
 @njit
@@ -137,8 +191,8 @@ def polar(family, law, P, T, phi_td, t, y):
     if law == LAW_ELASTICA:
         return elastic_polar(P, T, phi_td, t, y)
     if family == FAMILY_CLOCK:
-        w = P[P_SWEEP_RATE]
-        return y[0], y[1], phi_td + w * t, w
+        phi, w, _, _ = sweep(law, P, phi_td, t)
+        return y[0], y[1], phi, w
     dx = y[0]
     yy = y[1]
     r2 = dx * dx + yy * yy

@@ -116,6 +116,9 @@ from springleg._kernels.stance import (
     n_dynamic,
     polar,
     rhs,
+    rolls,
+    sweep,
+    toe_impulse,
 )
 
 # rows of the work array
@@ -130,16 +133,16 @@ def to_ground(family, law, P, T, phi_td, t, y, foot0):
     if law == LAW_ELASTICA:
         xc, _, _, _ = contact_and_energy(P, T, phi_td, t, y)
         return foot0 + y[0], y[1], y[2], y[3], foot0 + xc
-    vs = P[P_ROLL_SPEED]
-    foot = foot0 + vs * t
     if family == FAMILY_CLOCK:
-        w = P[P_SWEEP_RATE]
-        phi = phi_td + w * t
+        phi, w, vf, travel = sweep(law, P, phi_td, t)
+        foot = foot0 + travel
         s = math.sin(phi)
         c = math.cos(phi)
         r = y[0]
         rd = y[1]
-        return foot + r * s, r * c, vs + rd * s + r * w * c, rd * c - r * w * s, foot
+        return foot + r * s, r * c, vf + rd * s + r * w * c, rd * c - r * w * s, foot
+    vs = P[P_ROLL_SPEED]
+    foot = foot0 + vs * t
     return foot + y[0], y[1], vs + y[2], y[3], foot
 
 
@@ -235,7 +238,7 @@ def kink_time(family, law, P, phi_td):
     if family == FAMILY_CLOCK and law != LAW_SPRING:
         w = P[P_SWEEP_RATE]
         if w > 0.0 and phi_td < 0.0:
-            if law == LAW_ELASTICA:
+            if law == LAW_ELASTICA or rolls(P):
                 return -2.0 * phi_td / w  # the leg turns at C1, its chord at C1 / 2
             return -phi_td / w
     return -1.0
@@ -247,7 +250,7 @@ def next_break(family, law, P, phi_td, t, t_kink):
     of the clock-driven family the knots of its curvature table's spline (its third
     derivative jumps there, which would cost the error control a rejected step each)."""
     if law == LAW_PRBM and family == FAMILY_CLOCK and t < t_kink:
-        w = P[P_SWEEP_RATE]
+        w = P[P_SWEEP_RATE] * (0.5 if rolls(P) else 1.0)  # the chord's rate while rolling
         x0 = P[P_PHI_START]
         span = P[P_PHI_STEP] * P[P_PHI_KNOT]
         phi = phi_td + w * t
@@ -291,6 +294,7 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
     attempts = 0
     maxcomp = 0.0
     t_kink = kink_time(family, law, P, phi_td)
+    roll = family == FAMILY_CLOCK and rolls(P)
     rhs(family, law, P, T, phi_td, t, y, f)
     guards(family, law, P, T, phi_td, t, y, f, g0, d0)
     if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
@@ -302,8 +306,14 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
         hh = fixed if fixed > 0.0 else min(h, max_step)
         last = False
         t_break = next_break(family, law, P, phi_td, t, t_kink)
+        to_toe = False
         if t < t_break < t + hh:
             hh = t_break - t  # no step straddles a kink of the leg law
+            if roll and t_break == t_kink:
+                # the flow jumps at the toe: this step's stages stay short of it
+                while t + hh >= t_kink:
+                    hh = np.nextafter(hh, 0.0)
+                to_toe = True
         if t + hh >= t_max:
             hh = t_max - t
             last = True
@@ -356,6 +366,12 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
             g0[j] = g1[j]
             d0[j] = d1[j]
         steps += 1
+        if to_toe and which < 0:
+            # on the toe from here: the motor's impulse, and the flow's new piece
+            t = np.nextafter(t_kink, math.inf)
+            y[2] += toe_impulse(law, P, y[0], y[1])
+            rhs(family, law, P, T, phi_td, t, y, f)
+            guards(family, law, P, T, phi_td, t, y, f, g0, d0)
         if dense.shape[0] > 0:
             xg, yg, vxg, vyg, foot = to_ground(family, law, P, T, phi_td, t, y, foot0)
             nd = _dense_row(dense, nd, t_abs0 + t, xg, yg, vxg, vyg, PHASE_STANCE, foot)
@@ -400,7 +416,6 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
     g = P[P_GRAVITY]
     vs = P[P_ROLL_SPEED]
     phi0 = P[P_TD_ANGLE]
-    w = P[P_SWEEP_RATE]
     clock = family == FAMILY_CLOCK
     W = np.empty((N_WORK, N_STANCE))
     G = np.empty((6, N_GUARDS))
@@ -460,13 +475,15 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
             ys[3] = vy_td
             e_plus = e_minus
         elif clock:
+            _, w0, vf0, _ = sweep(law, P, phi_td, 0.0)
+            u = vx - vf0
             s = math.sin(phi_td)
             c = math.cos(phi_td)
-            rd0 = u * s + vy_td * c  # radial rate kept; tangential rate set to L C1
+            rd0 = u * s + vy_td * c  # radial rate kept; tangential rate set to L phi'
             ys[0] = L
             ys[1] = rd0
-            vxp = vs + rd0 * s + L * w * c
-            vyp = rd0 * c - L * w * s
+            vxp = vf0 + rd0 * s + L * w0 * c
+            vyp = rd0 * c - L * w0 * s
             e_plus = 0.5 * m * (vxp * vxp + vyp * vyp) + m * g * y_td
         else:
             ys[0] = x_td - foot

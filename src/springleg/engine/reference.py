@@ -66,6 +66,32 @@ def solve_piecewise(fun, t0, t1, y0, events, breaks, **opts):
     return sol
 
 
+def _stance(model, ctx, t0, z0, max_time, opts):
+    """One stance, segment by segment: the flow restarts at each of the model's breaks with
+    the state and context ``stance_segment`` gives (a rolling leg reaching its toe)."""
+    t1 = t0 + max_time
+    z = np.asarray(z0, dtype=float)
+    a = t0
+    while True:
+        guards = model.stance_guards(ctx)
+        events = [armed_event(gd.function) for gd in guards]
+        breaks = sorted(b for b in model.stance_breaks(ctx) if a < b < t1)
+        b = breaks[0] if breaks else t1
+        sol = solve_piecewise(
+            lambda tt, zz, ctx=ctx: model.stance_flow(tt, zz, ctx),
+            a,
+            b,
+            z,
+            events,
+            breaks[1:],
+            **opts,
+        )
+        if any(te.size for te in sol.t_events) or sol.status != 0 or b == t1:
+            return sol, ctx, guards
+        z, ctx = model.stance_segment(b, sol.y[:, -1], ctx)
+        a = b
+
+
 def _flight(model, t0, z0, event_fn, direction, opts):
     ev = _event(event_fn, direction)
     sol = solve_ivp(
@@ -125,17 +151,7 @@ def simulate_reference(
         rec["energy_before_touchdown"] = model.energy(*z_td)
         zs, ctx = model.touchdown(t_td, z_td, angle)
         rec["energy_after_touchdown"] = model.energy(*model.liftoff(t_td, zs, ctx))
-        guards = model.stance_guards(ctx)
-        events = [armed_event(gd.function) for gd in guards]
-        sol = solve_piecewise(
-            lambda tt, z, ctx=ctx: model.stance_flow(tt, z, ctx),
-            t_td,
-            t_td + max_stance_time,
-            zs,
-            events,
-            model.stance_breaks(ctx),
-            **opts,
-        )
+        sol, ctx, guards = _stance(model, ctx, t_td, zs, max_stance_time, opts)
         fired = [(float(te[0]), i) for i, te in enumerate(sol.t_events) if te.size]
         if not fired:
             return ReferenceResult(Outcome.NO_LIFTOFF, tuple(records))

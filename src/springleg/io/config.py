@@ -5,7 +5,7 @@ Schema (SI units; angles in degrees only where the key ends in ``_deg``)::
     [model]    type ("conservative" | "clock-driven"), mass, gravity (magnitude, default 9.81)
                clock-driven only: damping, sweep_rate, centripetal, damping_mode
     [leg]      touchdown_angle_deg, stiffness, rest_length, radius, rest_length_law,
-               stiffness_law, stiffness_decay, roll_speed; for stiffness_law "prbm":
+               stiffness_law, stiffness_decay, roll_speed, foot_motion; for stiffness_law "prbm":
                youngs_modulus, second_moment (or width and thickness), deflection_point;
                for "elastica": youngs_modulus and the section
     [initial]  section ("apex" | "touchdown"), height (apex), vertical_speed (touchdown),
@@ -56,6 +56,7 @@ SCHEMA: dict[str, dict[str, str]] = {
         "stiffness_law": STRING,
         "stiffness_decay": NUMBER,
         "roll_speed": NUMBER,
+        "foot_motion": STRING,
         "youngs_modulus": NUMBER,
         "second_moment": NUMBER,
         "width": NUMBER,
@@ -271,6 +272,7 @@ def dump_config(model, initial, *, comment: str = "") -> str:
         f"stiffness_law = {val(leg.stiffness_law)}",
         f"stiffness_decay = {val(leg.stiffness_decay)}",
         f"roll_speed = {val(leg.roll_speed)}",
+        f"foot_motion = {val(leg.foot_motion)}",
         "",
         "[rules]",
         f"liftoff = {val(rules.liftoff)}",

@@ -27,6 +27,7 @@ STIFFNESS_LAWS = {
     "prbm": L.STIFF_PRBM,
     "elastica": L.STIFF_ELASTICA,
 }
+FOOT_MOTIONS = {"slide": L.FOOT_SLIDE, "roll": L.FOOT_ROLL}
 BEAM_LAWS = ("prbm", "elastica")  # laws built from the material and section
 
 
@@ -98,6 +99,15 @@ class LegParameters:
         C2 of eq. (11), >= 0; the study gives no value.
     roll_speed : float
         Foot slide speed in stance (m/s, Fig. 5); the study gives no value. Default 0.
+    foot_motion : {"slide", "roll"}, optional
+        "slide" (the default but for the elastica leg): the study's foot end, sliding at ``roll_speed``, while the hip
+        turns the chord at the sweep rate.  "roll": the exact kinematics of the rigid half
+        circle rolling without slip (``springleg._kernels.stance``): the hip turns the leg
+        at the sweep rate, the chord turns at half of it and the contact advances r_l per
+        radian while the leg rolls, then (c-leg-toe) the leg turns about its toe.  The same
+        kinematics as the elastica leg at zero load (which always rolls: "roll" is its
+        default and only value).  Needs a C-leg rest length and the clock-driven model, and
+        roll_speed 0.
     youngs_modulus : float, optional
         E of the leg material (Pa), for the PRBM law.
     second_moment : float, optional
@@ -120,6 +130,7 @@ class LegParameters:
     stiffness_law: str = "constant"
     stiffness_decay: float = 0.0
     roll_speed: float = 0.0
+    foot_motion: str | None = None
     youngs_modulus: float | None = None
     second_moment: float | None = None
     width: float | None = None
@@ -152,6 +163,25 @@ class LegParameters:
             )
         v.nonnegative("stiffness_decay", self.stiffness_decay)
         v.finite("roll_speed", self.roll_speed)
+        if self.foot_motion is None:
+            rolls = self.stiffness_law == "elastica"
+            object.__setattr__(self, "foot_motion", "roll" if rolls else "slide")
+        v.choice("foot_motion", self.foot_motion, FOOT_MOTIONS)
+        if self.stiffness_law == "elastica" and self.foot_motion != "roll":
+            raise SpringlegError(
+                "the elastica leg always rolls: remove foot_motion or set it to 'roll'"
+            )
+        if self.foot_motion == "roll" and self.stiffness_law != "elastica":
+            if self.rest_length_law == "constant":
+                raise SpringlegError(
+                    "foot_motion 'roll' needs a C-leg: set rest_length_law 'c-leg' or "
+                    "'c-leg-toe' (and radius)"
+                )
+            if self.roll_speed != 0.0:
+                raise SpringlegError(
+                    "a rolling foot moves at r_l times the leg's rate: remove roll_speed (it "
+                    "applies to foot_motion 'slide')"
+                )
         if self.radius is not None:
             v.positive("radius", self.radius, "m")
         if self.rest_length is not None:
@@ -311,6 +341,7 @@ class LegParameters:
         P[L.P_RADIUS] = self.radius if self.radius is not None else 0.0
         P[L.P_DECAY] = self.stiffness_decay
         P[L.P_ROLL_SPEED] = self.roll_speed
+        P[L.P_FOOT_MOTION] = FOOT_MOTIONS[self.foot_motion]
         P[L.P_REST_LAW] = REST_LENGTH_LAWS[self.rest_length_law]
         P[L.P_STIFF_LAW] = STIFFNESS_LAWS[self.stiffness_law]
         if self.stiffness_law == "prbm":

@@ -100,6 +100,7 @@ class StanceContext:
     t_touchdown: float
     foot_x: float
     phi_touchdown: float
+    on_toe: bool = False  # a rolling C-leg past its toe (``stance_segment``)
 
 
 class HybridModel(Protocol):
@@ -191,6 +192,12 @@ class ModelBase:
     def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
         """Times in stance where the flow has a kink (integrators stop there); none here."""
         return ()
+
+    def stance_segment(
+        self, t: float, z: np.ndarray, ctx: StanceContext
+    ) -> tuple[np.ndarray, StanceContext]:
+        """State and context to go on with past the break at ``t``; unchanged here."""
+        return z, ctx
 
     def energy(self, x: float, y: float, vx: float, vy: float) -> float:
         """Body mechanical energy (J), potential energy measured from the ground."""

@@ -30,6 +30,7 @@ Stance state ``STANCE_LAYOUT = (r, rdot, motor_work, damper_loss, spring_work, s
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -119,15 +120,37 @@ class ClockDrivenSLIP(ModelBase):
         P[L.P_DAMPING_MODE] = DAMPING_MODES[self.damping_mode]
 
     # ------------------------------------------------------------------ protocol
+    def _rolls(self) -> bool:
+        return self.leg.foot_motion == "roll"
+
+    def _has_toe(self) -> bool:
+        return self.leg.rest_length_law == "c-leg-toe"
+
+    def _sweep(self, t: float, ctx: StanceContext) -> tuple[float, float, float, float]:
+        """(phi, phi', foot speed, foot travel since touchdown) at time t.
+
+        Sliding foot: the chord turns at C1, the foot slides at roll_speed.  Rolling foot:
+        the leg turns at C1 about its rolling contact; the chord (the inscribed angle) at
+        C1 / 2, the contact advancing r_l C1; on the toe the chord turns with the leg."""
+        w, tau = self.sweep_rate, t - ctx.t_touchdown
+        if not self._rolls():
+            vs = self.leg.roll_speed
+            return ctx.phi_touchdown + w * tau, w, vs, vs * tau
+        vc = self.leg.radius * w
+        if ctx.on_toe:
+            t_toe = -2.0 * ctx.phi_touchdown / w  # psi = 2 phi_td + C1 tau reaches 0
+            return w * (tau - t_toe), w, 0.0, vc * t_toe
+        return ctx.phi_touchdown + 0.5 * w * tau, 0.5 * w, vc, vc * tau
+
     def _phi(self, t: float, ctx: StanceContext) -> float:
-        return ctx.phi_touchdown + self.sweep_rate * (t - ctx.t_touchdown)
+        return self._sweep(t, ctx)[0]
 
     def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         """Eq. (4) and the work quadratures (motor, damper, spring, slide)."""
         self._no_reference()
-        m, g, b, w = self.mass, self.gravity, self.damping, self.sweep_rate
+        m, g, b = self.mass, self.gravity, self.damping
         r, rd = z[0], z[1]
-        phi = self._phi(t, ctx)
+        phi, w, v_foot, _ = self._sweep(t, ctx)
         spring = self._spring_force(r, phi)  # eq. (6)
         # damper, eq. (3): along the leg, or against the velocity relative to the foot
         v_rel = np.array([rd, r * w]) if self.damping_mode == "velocity" else np.array([rd, 0.0])
@@ -138,22 +161,35 @@ class ClockDrivenSLIP(ModelBase):
         motor = m * (2.0 * rd * w - g * math.sin(phi)) - damper[1]
         radial, tangential = spring + damper[0], motor + damper[1]
         fx = radial * math.sin(phi) + tangential * math.cos(phi)
-        return np.array(
-            [rd, rdd, motor * r * w, -float(damper @ v_rel), spring * rd, self.leg.roll_speed * fx]
-        )
+        motor_power, slide_power = motor * r * w, v_foot * fx
+        if self._rolls():  # the motor moves the contact: the ground does no work
+            motor_power, slide_power = motor_power + slide_power, 0.0
+        return np.array([rd, rdd, motor_power, -float(damper @ v_rel), spring * rd, slide_power])
 
     def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
         return z[0], z[1], self._phi(t, ctx)
 
     def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
-        """The C-leg-toe law has a kink at phi = 0 (the leg reaches its toe)."""
-        if (
-            self.leg.rest_length_law == "c-leg-toe"
-            and self.sweep_rate > 0
-            and ctx.phi_touchdown < 0
-        ):
-            return (ctx.t_touchdown - ctx.phi_touchdown / self.sweep_rate,)
+        """The C-leg-toe law has a kink at phi = 0 (the leg reaches its toe); a rolling leg
+        gets there when its rotation 2 phi_td + C1 tau does."""
+        if self._has_toe() and self.sweep_rate > 0 and ctx.phi_touchdown < 0 and not ctx.on_toe:
+            scale = 2.0 if self._rolls() else 1.0
+            return (ctx.t_touchdown - scale * ctx.phi_touchdown / self.sweep_rate,)
         return ()
+
+    def stance_segment(
+        self, t: float, z: np.ndarray, ctx: StanceContext
+    ) -> tuple[np.ndarray, StanceContext]:
+        """A rolling leg reaching its toe: the chord's rate doubles, and the motor, which
+        holds the leg's angle, takes the body's velocity along e_phi (horizontal here) from
+        r_l C1 + r C1 / 2 to r C1; that energy is motor work."""
+        if not (self._rolls() and self._has_toe()) or ctx.on_toe:
+            return z, ctx
+        w, r = self.sweep_rate, z[0]
+        v_roll, v_toe = self.leg.radius * w + 0.5 * r * w, r * w
+        z = z.copy()
+        z[2] += 0.5 * self.mass * (v_toe**2 - v_roll**2)
+        return z, dataclasses.replace(ctx, on_toe=True)
 
     def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
         def liftoff(t: float, z: np.ndarray) -> float:
@@ -179,17 +215,20 @@ class ClockDrivenSLIP(ModelBase):
         length = self._rest_length(-angle)
         foot = x + length * math.sin(angle)
         phi = -angle
-        # radial rate of the body relative to the foot is kept; the motor sets phi' = C1
-        rd = (vx - self.leg.roll_speed) * math.sin(phi) + vy * math.cos(phi)
+        ctx = StanceContext(t_touchdown=t, foot_x=foot, phi_touchdown=phi)
+        if self._rolls() and self._has_toe() and phi >= 0.0:
+            ctx = dataclasses.replace(ctx, on_toe=True)
+        # radial rate of the body relative to the foot is kept; the motor sets phi'
+        v_foot = self._sweep(t, ctx)[2]
+        rd = (vx - v_foot) * math.sin(phi) + vy * math.cos(phi)
         z = np.array([length, rd, 0.0, 0.0, 0.0, 0.0])
-        return z, StanceContext(t_touchdown=t, foot_x=foot, phi_touchdown=phi)
+        return z, ctx
 
     def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        vs, w = self.leg.roll_speed, self.sweep_rate
-        phi = self._phi(t, ctx)
+        phi, w, vs, travel = self._sweep(t, ctx)
         s, c = math.sin(phi), math.cos(phi)
         r, rd = z[0], z[1]
-        foot = ctx.foot_x + vs * (t - ctx.t_touchdown)
+        foot = ctx.foot_x + travel
         return np.array([foot + r * s, r * c, vs + rd * s + r * w * c, rd * c - r * w * s])
 
     def stance_work(self, z: np.ndarray) -> dict[str, float]:
@@ -205,6 +244,11 @@ class ClockDrivenSLIP(ModelBase):
     # flight state q = (y, vx, vy) (x drops out)
     def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         self._no_reference()
+        if self._rolls():
+            raise SpringlegError(
+                "no saltation Jacobian for a rolling foot (its flow jumps at the toe): use "
+                "finite-difference Jacobians"
+            )
         return np.array([z[0], z[1], t - ctx.t_touchdown], dtype=float)
 
     def _ctx_phi(self, w: np.ndarray, ctx: StanceContext) -> float:

@@ -64,6 +64,11 @@ class ConservativeSLIP(ModelBase):
 
     def __post_init__(self) -> None:
         self._check_common()
+        if self.leg.foot_motion == "roll" and self.leg.stiffness_law != "elastica":
+            raise SpringlegError(
+                "foot_motion 'roll' needs the clock-driven model (the rolling leg is turned by "
+                "the hip motor): use foot_motion 'slide' here"
+            )
         if self.leg.stiffness_law == "elastica":
             raise SpringlegError(
                 "the elastica leg is clamped to a driven hip: use the clock-driven model "
