@@ -100,14 +100,14 @@ class LegParameters:
     roll_speed : float
         Foot slide speed in stance (m/s, Fig. 5); the study gives no value. Default 0.
     foot_motion : {"slide", "roll"}, optional
-        "slide" (the default but for the elastica leg): the study's foot end, sliding at ``roll_speed``, while the hip
-        turns the chord at the sweep rate.  "roll": the exact kinematics of the rigid half
-        circle rolling without slip (``springleg._kernels.stance``): the hip turns the leg
-        at the sweep rate, the chord turns at half of it and the contact advances r_l per
-        radian while the leg rolls, then (c-leg-toe) the leg turns about its toe.  The same
-        kinematics as the elastica leg at zero load (which always rolls: "roll" is its
-        default and only value).  Needs a C-leg rest length and the clock-driven model, and
-        roll_speed 0.
+        "slide" (the default but for the elastica leg): the study's foot end, sliding at
+        ``roll_speed``, while the hip turns the chord at the sweep rate.  "roll": the exact
+        kinematics of the rigid half circle rolling without slip
+        (``springleg._kernels.stance``): the hip turns the leg at the sweep rate, the chord
+        turns at half of it and the contact advances r_l per radian while the leg rolls,
+        then (c-leg-toe) the leg turns about its toe.  The same kinematics as the elastica
+        leg at zero load (which always rolls: "roll" is its default and only value).  Needs
+        a C-leg rest length and the clock-driven model, and roll_speed 0.
     youngs_modulus : float, optional
         E of the leg material (Pa), for the PRBM law.
     second_moment : float, optional
