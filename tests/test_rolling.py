@@ -105,9 +105,7 @@ def test_unloaded_leg_feels_no_impulse_at_the_toe():
     assert stance.toe_impulse(law, P, 2 * R_L, 0.3) == pytest.approx(0.0, abs=1e-15)
     r = 2 * R_L - 0.01
     before, after = R_L * 8.0 + r * 4.0, r * 8.0
-    assert stance.toe_impulse(law, P, r, 0.3) == pytest.approx(
-        0.5 * 2.69 * (after**2 - before**2)
-    )
+    assert stance.toe_impulse(law, P, r, 0.3) == pytest.approx(0.5 * 2.69 * (after**2 - before**2))
 
 
 def test_rolling_gait_is_the_fixed_point_the_simulation_settles_on():
@@ -155,7 +153,7 @@ def test_parameter_slots_do_not_collide():
         if name.startswith("P_PHI_"):
             assert i in grid, name
             continue
-        width = 9 if name == "P_EL_GRID" else 1
+        width = {"P_EL_GRID": 9, "P_EL_INV": 4}.get(name, 1)
         for j in range(i, i + width):
             assert j not in seen, f"{name} and {seen.get(j)} share slot {j}"
             seen[j] = name

@@ -21,8 +21,10 @@ DISABLED = os.environ.get("SPRINGLEG_DISABLE_JIT", "0").strip().lower() not in (
 
 if DISABLED:
 
-    def njit(func):
+    def njit(func=None, *, inline=False):
         """Return ``func`` unchanged: kernels run as plain Python."""
+        if func is None:
+            return lambda f: f
         return func
 
     def literally(value):
@@ -37,6 +39,12 @@ else:
 
     literally = numba.literally
 
-    def njit(func):
-        """Compile ``func`` in nopython mode, cached on disk."""
-        return numba.njit(cache=True, nogil=True, error_model="numpy")(func)
+    def njit(func=None, *, inline=False):
+        """Compile ``func`` in nopython mode, cached on disk; ``inline=True`` inlines it into
+        its callers (a hot path's small pieces, whose calls would cost more than they do)."""
+        opts = {"cache": True, "nogil": True, "error_model": "numpy"}
+        if inline:
+            opts["inline"] = "always"
+        if func is None:
+            return numba.njit(**opts)
+        return numba.njit(**opts)(func)

@@ -33,6 +33,7 @@ from springleg._kernels.layout import (
     P_BENDING,
     P_DAMPING,
     P_EL_GRID,
+    P_EL_INV,
     P_GRAVITY,
     P_GROUND_CLEARANCE,
     P_MASS,
@@ -50,11 +51,11 @@ N_EL = 5
 PI = math.pi
 
 
-@njit
-def _node(x0, dx, lo, hi, x):
+@njit(inline=True)
+def _node(x0, inv_dx, lo, hi, x):
     """Nearest node k in lo..hi of a regular axis to ``x``: (k, t, inside), t = (x - x_k) / dx
     in [-1/2, 1/2] (beyond the end nodes the end piece is extended)."""
-    u_abs = (x - x0) / dx
+    u_abs = (x - x0) * inv_dx
     inside = lo - 1e-9 <= u_abs <= hi + 1e-9
     k = int(math.floor(u_abs + 0.5))
     if k < lo:
@@ -64,7 +65,7 @@ def _node(x0, dx, lo, hi, x):
     return k, u_abs - k, inside
 
 
-@njit
+@njit(inline=True)
 def _weights(t):
     """Quadratic B-spline weights of the coefficients k-1, k, k+1 at t in [-1/2, 1/2]."""
     a = 0.5 - t
@@ -73,12 +74,12 @@ def _weights(t):
 
 
 @njit
-def _slopes(t, dx):
+def _slopes(t, inv_dx):
     """d/dx of the quadratic B-spline weights."""
-    return (t - 0.5) / dx, -2.0 * t / dx, (t + 0.5) / dx
+    return (t - 0.5) * inv_dx, -2.0 * t * inv_dx, (t + 0.5) * inv_dx
 
 
-@njit
+@njit(inline=True)
 def stencil(P, psi, dr, dt):
     """Where (psi, d_r, d_t) falls among the spline coefficients: the first of the three
     coefficients on each axis, the in-cell coordinates, and whether the point is inside the
@@ -88,20 +89,21 @@ def stencil(P, psi, dr, dt):
     their own, one beyond the nodes on either side; the d_r and d_t axes have one more on
     either side (``springleg.legs.elastica_table.kernel_table``)."""
     g = P_EL_GRID
+    v = P_EL_INV
     n_psi = int(P[g + 2])
-    i_zero = int(round(-P[g] / P[g + 1]))  # psi = 0 is a node
+    i_zero = int(P[v + 3])  # psi = 0 is a node
     if psi < 0.0:
-        k, ta, in_a = _node(P[g], P[g + 1], 0, i_zero, psi)
+        k, ta, in_a = _node(P[g], P[v], 0, i_zero, psi)
         ia = k  # coefficient j of the first block sits at j + 1
     else:
-        k, ta, in_a = _node(P[g], P[g + 1], i_zero, n_psi - 1, psi)
+        k, ta, in_a = _node(P[g], P[v], i_zero, n_psi - 1, psi)
         ia = k + 3  # coefficient j >= i_zero - 1 of the second block sits at j + 4
-    j, tb, in_b = _node(P[g + 3], P[g + 4], 0, int(P[g + 5]) - 1, dr)
-    i, tc, in_c = _node(P[g + 6], P[g + 7], 0, int(P[g + 8]) - 1, dt)
+    j, tb, in_b = _node(P[g + 3], P[v + 1], 0, int(P[g + 5]) - 1, dr)
+    i, tc, in_c = _node(P[g + 6], P[v + 2], 0, int(P[g + 8]) - 1, dt)
     return ia, j, i, ta, tb, tc, in_a and in_b and in_c
 
 
-@njit
+@njit(inline=True)
 def leg_forces(P, T, psi, dr, dt):
     """(f_r, f_t, m0) of the table at (psi, d_r, d_t), for a leg of unit radius and E I."""
     ia, ib, ic, ta, tb, tc, _ = stencil(P, psi, dr, dt)
@@ -125,13 +127,13 @@ def leg_forces(P, T, psi, dr, dt):
 def leg_forces_slopes(P, T, psi, dr, dt):
     """f_r, f_t and their slopes along psi, d_r, d_t: (f_r, f_r_psi, f_r_r, f_r_t, f_t, ...)."""
     ia, ib, ic, ta, tb, tc, _ = stencil(P, psi, dr, dt)
-    g = P_EL_GRID
+    v = P_EL_INV
     wa = _weights(ta)
     wb = _weights(tb)
     c0, c1, c2 = _weights(tc)
-    da = _slopes(ta, P[g + 1])
-    db = _slopes(tb, P[g + 4])
-    e0, e1, e2 = _slopes(tc, P[g + 7])
+    da = _slopes(ta, P[v])
+    db = _slopes(tb, P[v + 1])
+    e0, e1, e2 = _slopes(tc, P[v + 2])
     fr = 0.0
     fr_a = 0.0
     fr_b = 0.0
@@ -214,7 +216,7 @@ def compression(P, phi_td, t, y):
     return -dr * P[P_RADIUS], inside
 
 
-@njit
+@njit(inline=True)
 def kinematics(P, phi_td, t):
     """Leg rotation psi and its rate, the unloaded chord's angle a and rate, sin a, cos a, the
     unloaded hip (r_l = 1) and its first and second psi-derivatives."""
@@ -247,7 +249,7 @@ def kinematics(P, phi_td, t):
     return psi, w, a, da, sa, ca, hx, hy, hx1, hy1, hx2, hy2
 
 
-@njit
+@njit(inline=True)
 def frame(P, phi_td, t, y):
     """Kinematics at the stance state: (psi, psi', a, a', sin a, cos a, d_r, d_t, and the
     unloaded hip's first and second psi-derivatives hx1, hy1, hx2, hy2)."""

@@ -47,7 +47,8 @@ P_PHI_N = 25  # nodes; rows (A, B, C, k_t, A', B', C', k_t') follow the curvatur
 P_PHI_KNOT = 26  # every so many nodes from the first is a knot of the curvature table's spline
 N_PHI_ROW = 8
 P_FOOT_MOTION = 32  # FOOT_SLIDE (the study's constant slide speed) or FOOT_ROLL
-N_P = 33
+P_EL_INV = 33  # 4 floats: 1 / step of the elastica table's psi, d_r, d_t axes, the node psi = 0
+N_P = 37
 
 DAMP_RADIAL = 0
 DAMP_VELOCITY = 1

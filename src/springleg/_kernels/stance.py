@@ -90,13 +90,13 @@ def conservative_rhs(law, P, y, out):
     out[5] = P[P_ROLL_SPEED] * f * s
 
 
-@njit
+@njit(inline=True)
 def rolls(P):
     """Whether the foot rolls (FOOT_ROLL) rather than slides."""
     return int(P[P_FOOT_MOTION]) == FOOT_ROLL
 
 
-@njit
+@njit(inline=True)
 def sweep(law, P, phi_td, t):
     """Leg angle phi, its rate, the foot's speed and its travel since touchdown, at time t of
     a clock-driven stance.  Sliding foot: phi = phi_td + C1 t, eq. (4), and the foot at v_s.
@@ -125,13 +125,19 @@ def toe_impulse(law, P, r, rd):
     return 0.5 * P[P_MASS] * (after * after - before * before)
 
 
-@njit
+@njit(inline=True)
 def clock_rhs(law, P, phi_td, t, y, out):
     """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work."""
     m = P[P_MASS]
     g = P[P_GRAVITY]
     b = P[P_DAMPING]
-    phi, w, vf, _ = sweep(law, P, phi_td, t)  # eq. (4): phi' = C1 (or the rolling chord's)
+    roll = rolls(P)
+    if roll:
+        phi, w, vf, _ = sweep(law, P, phi_td, t)  # the rolling chord
+    else:
+        w = P[P_SWEEP_RATE]
+        phi = phi_td + w * t  # eq. (4): phi' = C1
+        vf = P[P_ROLL_SPEED]
     s = math.sin(phi)
     c = math.cos(phi)
     r = y[0]
@@ -155,7 +161,7 @@ def clock_rhs(law, P, phi_td, t, y, out):
     out[1] = rdd
     out[3] = diss
     out[4] = fs * rd
-    if rolls(P):
+    if roll:
         out[2] = f_motor * r * w + contact
         out[5] = 0.0
     else:
@@ -171,7 +177,7 @@ def n_dynamic(family, law):
     return 2 if family == FAMILY_CLOCK else 4
 
 
-@njit
+@njit(inline=True)
 def rhs(family, law, P, T, phi_td, t, y, out):
     """Stance flow of ``family`` (a compile-time constant in compiled code)."""
     if law == LAW_ELASTICA:

@@ -337,7 +337,10 @@ class LegParameters:
             from springleg.legs.elastica_table import grid_spec
 
             P[L.P_BENDING] = self.bending_stiffness
-            P[L.P_EL_GRID : L.P_EL_GRID + 9] = grid_spec()
+            grid = grid_spec()
+            P[L.P_EL_GRID : L.P_EL_GRID + 9] = grid
+            P[L.P_EL_INV : L.P_EL_INV + 3] = [1.0 / grid[1], 1.0 / grid[4], 1.0 / grid[7]]
+            P[L.P_EL_INV + 3] = round(-grid[0] / grid[1])
         P[L.P_RADIUS] = self.radius if self.radius is not None else 0.0
         P[L.P_DECAY] = self.stiffness_decay
         P[L.P_ROLL_SPEED] = self.roll_speed
