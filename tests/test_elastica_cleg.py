@@ -229,3 +229,14 @@ def test_compiled_force_slopes_match_differences():
             dn = leg_forces(P, T, *(np.array(x) - e))
             assert out[1 + axis] == pytest.approx((up[0] - dn[0]) / (2 * h), abs=1e-6)
             assert out[5 + axis] == pytest.approx((up[1] - dn[1]) / (2 * h), abs=1e-6)
+
+
+@pytest.mark.parametrize("deg", [10.0, 20.0, 30.0])
+def test_table_stiffness_matches_the_solver(deg):
+    """The leg's nominal stiffness comes from its table's spline: it matches the tangent
+    stiffness of the contact solver at the unloaded leg."""
+    from springleg.legs.elastica_cleg import stiffness_matrix
+    from springleg.legs.elastica_table import chord_stiffness
+
+    psi = -2.0 * math.radians(deg)
+    assert chord_stiffness(psi) == pytest.approx(stiffness_matrix(psi)[0, 0], rel=1e-4)

@@ -144,3 +144,25 @@ def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
         np.testing.assert_allclose(
             np.abs(doc["multipliers"]), np.abs(leg["multipliers"]), atol=1e-8
         )
+
+
+def test_readings_that_cannot_change_the_gait_do_not():
+    """Two readings with a known effect, through the readings study's own models: the damper
+    on the whole velocity only loads the motor (phi is held), so the gait is the base gait;
+    a foot sliding at v_s leaves the foot frame inertial, so the gait is the base gait moved
+    by v_s (Galilean invariance of the stance in the foot frame)."""
+    from springleg.reproduce import READINGS
+
+    base = leg_models(physical=False)["4-both"]
+    change = dict(READINGS)
+    fp0 = find_fixed_point(base, (0.14, 0.5))
+    fp_v = find_fixed_point(change["damper on the whole velocity (eq. 3)"](base), (0.14, 0.5))
+    fp_s = find_fixed_point(change["foot slides at 0.25 m/s"](base), (0.14, 0.75))
+    assert fp0.converged and fp_v.converged and fp_s.converged
+    assert fp_v.apex_height == pytest.approx(fp0.apex_height, abs=1e-10)
+    assert fp_v.apex_speed == pytest.approx(fp0.apex_speed, abs=1e-10)
+    assert fp_s.apex_height == pytest.approx(fp0.apex_height, abs=1e-8)
+    assert fp_s.apex_speed == pytest.approx(fp0.apex_speed + 0.25, abs=1e-8)
+    m0 = gait_metrics(base, fp0)
+    m_v = gait_metrics(change["damper on the whole velocity (eq. 3)"](base), fp_v)
+    assert m_v.damper_loss > m0.damper_loss  # the tangential damper dissipates too

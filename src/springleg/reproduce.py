@@ -30,7 +30,7 @@ import numpy as np
 
 from springleg.analysis.fixedpoints import find_fixed_point
 from springleg.analysis.metrics import gait_metrics
-from springleg.analysis.optimize import OBJECTIVES, optimise_gait
+from springleg.analysis.optimize import OBJECTIVES, optimise_gaits
 from springleg.analysis.robustness import basin_share, step_tolerance
 from springleg.engine.initial import InitialState
 from springleg.engine.simulate import simulate
@@ -98,6 +98,95 @@ def leg_models(
     return out
 
 
+def _with(model, **kw):
+    return dataclasses.replace(model, **kw)
+
+
+def _with_leg(model, **kw):
+    return dataclasses.replace(model, leg=dataclasses.replace(model.leg, **kw))
+
+
+def _constant_length(model) -> bool:
+    return model.leg.rest_length_law == "constant"
+
+
+# the study's open readings, one at a time from the base: (label, how a leg model changes, or
+# None where the reading does not apply to that leg)
+READINGS = (
+    ("base readings", lambda m: m),
+    ("k of one leg (1400 N/m)", lambda m: _with_leg(m, stiffness=1400.0)),
+    (
+        "eq. (4) as printed (no centripetal term)",
+        lambda m: dataclasses.replace(m, centripetal=False),
+    ),
+    (
+        "damper on the whole velocity (eq. 3)",
+        lambda m: dataclasses.replace(m, damping_mode="velocity"),
+    ),
+    (
+        "stance ends at zero leg force",
+        lambda m: _with(m, rules=dataclasses.replace(m.rules, liftoff="zero-force")),
+    ),
+    ("foot slides at 0.1 m/s", lambda m: _with_leg(m, roll_speed=0.1)),
+    ("foot slides at 0.25 m/s", lambda m: _with_leg(m, roll_speed=0.25)),
+    (
+        "straight leg l0 = 0.12 m",
+        lambda m: _with_leg(m, rest_length=0.12) if _constant_length(m) else None,
+    ),
+    (
+        "straight leg l0 = 0.15 m",
+        lambda m: _with_leg(m, rest_length=0.15) if _constant_length(m) else None,
+    ),
+    (
+        "C-leg rolls exactly (foot_motion roll, C1 the leg's rate)",
+        lambda m: None if _constant_length(m) else _with_leg(m, foot_motion="roll"),
+    ),
+)
+
+
+def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
+    """Each open reading changed alone: per leg of Figure 10 its periodic gait (from the base
+    start), whether it is stable, and the share of a grid of initial apex states (height x
+    speed) that settles on it; and whether the study's trends hold."""
+    rows = []
+    for label, change in READINGS:
+        row: dict = {"reading": label}
+        ms = {}
+        for name in ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both"):
+            model = change(legs[name])
+            if model is None:
+                model = legs[name]  # the reading does not apply: the leg as at base
+            fp, met = _gait(model)
+            if met is None:  # a second start: just above the touchdown height
+                fp, met = _gait(model, (model.touchdown_height + 0.02, START[1]))
+            stable = met is not None and met.stable
+            row[f"{name} stable"] = stable
+            row[f"{name} speed"] = met.speed if met is not None else float("nan")
+            row[f"{name} height"] = met.max_height if met is not None else float("nan")
+            share = float("nan")
+            if met is not None:
+                share, _ = basin_share(
+                    model,
+                    fp,
+                    np.linspace(model.touchdown_height + 0.002, 0.3, grid),
+                    np.linspace(0.1, 1.5, grid),
+                    strides=strides,
+                )
+            row[f"{name} basin"] = share
+            if stable:
+                ms[name] = met
+        row["all stable"] = len(ms) == 4
+        checks = _trend_checks(ms) if len(ms) == 4 else {}
+        for k in (
+            "2 slows and raises",
+            "3 speeds up and lowers",
+            "4 raises at about the same speed",
+        ):
+            row[k] = checks.get(k, "")
+        rows.append(row)
+    return rows
+
+
 def _gait(model, seed=START):
     fp = find_fixed_point(model, seed)
     return fp, (gait_metrics(model, fp) if fp.converged else None)
@@ -115,6 +204,9 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
             w.writerow(
                 {k: (json.dumps(v) if isinstance(v, (list, dict)) else v) for k, v in r.items()}
             )
+
+
+TRENDS = ("2 slows and raises", "3 speeds up and lowers", "4 raises at about the same speed")
 
 
 def _trend_checks(m: dict) -> dict[str, bool]:
@@ -221,24 +313,51 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
         ds, out / "readings_map.png", title="leg 1: periodic gait over damping and stiffness"
     )
     stable_share = float((ds["class"].values == 0).mean())
+    say("readings map: foot slide x straight-leg rest length")
+    foot = stability_map(
+        base,
+        START,
+        Axis("roll_speed", 0.0, 0.3, 4 if quick else 10),
+        Axis("rest_length", 0.11, 0.16, 4 if quick else 10),
+        executor="serial" if quick else "processes",
+    )
+    write_netcdf(foot, out / "readings_map_foot.nc")
+    figures.stability_map_figure(
+        foot,
+        out / "readings_map_foot.png",
+        title="leg 1: periodic gait over foot slide speed and rest length",
+    )
+    foot_share = float((foot["class"].values == 0).mean())
+    say("readings one at a time, with basins of initial states")
+    reading_rows = readings_study(legs, 5 if quick else 10, 50 if quick else 100)
+    _write_csv(out / "readings.csv", reading_rows)
 
     # ---- per-leg optimisation of what the robot controls
     say("optimisation of touchdown angle and sweep rate")
     bounds = {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}
     opt_rows = []
     for name, model in legs.items():
-        if quick and name == "6-elastica":
-            continue  # the elastica leg's optimisation runs in the full study only
-        for objective in OBJECTIVES:
-            o = optimise_gait(
+        common = {
+            "grid": 4 if quick else 8,
+            "maxiter": 10 if quick else 40,
+            "starts": 2 if quick else 3,
+        }
+        seed = SEEDS.get(name, START)
+        optima = optimise_gaits(model, seed, ("speed", "cost_of_transport"), bounds, **common)
+        # stability optima are narrow (deadbeat gaits between grid points): a global search
+        optima.update(
+            optimise_gaits(
                 model,
-                SEEDS.get(name, START),
-                objective,
+                seed,
+                ("stability",),
                 bounds,
-                grid=4 if quick else 8,
-                maxiter=10 if quick else 40,
-                starts=2 if quick else 3,
+                **common,
+                search="local" if quick else "global",
+                generations=15,
             )
+        )
+        for objective in OBJECTIVES:
+            o = optima[objective]
             if o is None:
                 opt_rows.append({"leg": name, "objective": objective, "found": False})
                 continue
@@ -300,11 +419,25 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
         "legs": summary_legs,
         "trend_share": trend_share,
         "readings_stable_share": stable_share,
+        "foot_map_stable_share": foot_share,
+        "readings_all_stable": {r["reading"]: bool(r["all stable"]) for r in reading_rows},
         "quick": quick,
         "readings": {"stiffness": 4200.0, "damping": 10.0, "stiffness_decay": DECAY},
     }
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
-    _report(out, rows, trend_share, complete, trend_rows, opt_rows, rob_rows, stable_share, quick)
+    _report(
+        out,
+        rows,
+        trend_share,
+        complete,
+        trend_rows,
+        opt_rows,
+        rob_rows,
+        stable_share,
+        quick,
+        reading_rows=reading_rows,
+        foot_share=foot_share,
+    )
     return summary
 
 
@@ -341,7 +474,50 @@ OPT_COLUMNS = [
 ]
 
 
-def _report(out, rows, share, complete, trend_rows, opt_rows, rob_rows, stable_share, quick):
+def _report(
+    out,
+    rows,
+    share,
+    complete,
+    trend_rows,
+    opt_rows,
+    rob_rows,
+    stable_share,
+    quick,
+    *,
+    reading_rows,
+    foot_share,
+):
+    legs4 = ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both")
+    search_text = (
+        "A grid and Nelder-Mead from its best points"
+        if quick
+        else "A grid and Nelder-Mead from its best points (for stability: differential "
+        "evolution seeded from the grid first)"
+    )
+    readings_table = _table(
+        [
+            {
+                "reading": r["reading"],
+                **{f"{n[0]} stable": r[f"{n} stable"] for n in legs4},
+                **{f"{n[0]} basin": r[f"{n} basin"] for n in legs4},
+                "trends 2/3/4": "/".join(
+                    "-" if r[k] == "" else ("yes" if r[k] else "no")
+                    for k in (
+                        "2 slows and raises",
+                        "3 speeds up and lowers",
+                        "4 raises at about the same speed",
+                    )
+                ),
+            }
+            for r in reading_rows
+        ],
+        ["reading"]
+        + [f"{n[0]} stable" for n in legs4]
+        + [f"{n[0]} basin" for n in legs4]
+        + ["trends 2/3/4"],
+        "{:.2f}",
+    )
     text = f"""# The effect of leg design on running gaits, redone
 
 Generated by `springleg reproduce{" --quick" if quick else ""}`.  Base gait: M = 2.69 kg,
@@ -380,8 +556,22 @@ Stable at {stable_share:.0%} of the grid.
 
 ![readings](readings_map.png)
 
+Leg 1 over the foot's slide speed (Fig. 5) and the straight leg's rest length: stable at
+{foot_share:.0%} of the grid.
+
+![foot readings](readings_map_foot.png)
+
+## The open readings one at a time
+Each reading changed alone from the base: whether each leg of Figure 10 has a stable periodic
+gait, the share of a grid of initial apex states (height from touchdown height to 0.3 m x speed
+0.1-1.5 m/s) that settles on it, and whether the study's trends hold (- where not all four
+legs are stable).  Rest lengths apply to the straight legs 1 and 3, rolling to the C-legs 2 and
+4; the other legs keep the base there.  All of it in `readings.csv`.
+
+{readings_table}
+
 ## Per-leg optimisation (touchdown angle 10-35 deg, sweep rate 2-10 rad/s)
-A grid and Nelder-Mead from its best points: the best gait found, not a proven optimum.
+{search_text}: the best gait found, not a proven optimum.
 
 {_table(opt_rows, OPT_COLUMNS)}
 ## Robustness at each leg's gait

@@ -96,6 +96,26 @@ def kernel_table() -> np.ndarray:
     return np.ascontiguousarray(_prefilter(_prefilter(coef, 1), 2))
 
 
+def grid_vector() -> np.ndarray:
+    """The grid as the compiled leg reads it: ``grid_spec``, the inverse steps and the index
+    of the node psi = 0 (``P[P_EL_GRID:]`` and ``P[P_EL_INV:]``, laid out from 0 here)."""
+    g = grid_spec()
+    return np.array([*g, 1.0 / g[1], 1.0 / g[4], 1.0 / g[7], round(-g[0] / g[1])], dtype=float)
+
+
+def chord_stiffness(psi: float) -> float:
+    """Chord-wise stiffness of the unloaded leg (E I / r_l^3) at leg rotation ``psi``, from
+    the table's spline: -d f_r / d d_r at zero displacement."""
+    from springleg._kernels import layout as L
+    from springleg._kernels.elastic import leg_forces_slopes
+
+    P = np.zeros(L.N_P)
+    vec = grid_vector()
+    P[L.P_EL_GRID : L.P_EL_GRID + 9] = vec[:9]
+    P[L.P_EL_INV : L.P_EL_INV + 4] = vec[9:]
+    return -float(leg_forces_slopes(P, kernel_table(), float(psi), 0.0, 0.0)[2])
+
+
 def grid_spec() -> tuple[float, float, int, float, float, int, float, float, int]:
     """(start, step, count) of each axis: psi, d_r, d_t."""
     out = []

@@ -299,12 +299,12 @@ class LegParameters:
     @functools.cached_property
     def nominal_stiffness(self) -> float:
         """k (N/m); for the PRBM law, the effective radial stiffness at touchdown; for the
-        elastica, the chord-wise stiffness of the unloaded leg at touchdown."""
+        elastica, the chord-wise stiffness of the unloaded leg at touchdown (from its table)."""
         if self.stiffness_law == "elastica":
-            from springleg.legs.elastica_cleg import stiffness_matrix
+            from springleg.legs.elastica_table import chord_stiffness
 
-            k = stiffness_matrix(-2.0 * self.touchdown_angle)
-            return float(k[0, 0]) * self.bending_stiffness / self.radius**3
+            k = chord_stiffness(-2.0 * self.touchdown_angle)
+            return k * self.bending_stiffness / self.radius**3
         if self.stiffness_law != "prbm":
             return self.stiffness
         from springleg.legs.cleg import effective_stiffness
@@ -334,13 +334,12 @@ class LegParameters:
             P[L.P_TABLE_N] = tab.size // 5
             P[L.N_P : L.N_P + tab.size] = tab
         if self.stiffness_law == "elastica":
-            from springleg.legs.elastica_table import grid_spec
+            from springleg.legs.elastica_table import grid_vector
 
             P[L.P_BENDING] = self.bending_stiffness
-            grid = grid_spec()
-            P[L.P_EL_GRID : L.P_EL_GRID + 9] = grid
-            P[L.P_EL_INV : L.P_EL_INV + 3] = [1.0 / grid[1], 1.0 / grid[4], 1.0 / grid[7]]
-            P[L.P_EL_INV + 3] = round(-grid[0] / grid[1])
+            vec = grid_vector()
+            P[L.P_EL_GRID : L.P_EL_GRID + 9] = vec[:9]
+            P[L.P_EL_INV : L.P_EL_INV + 4] = vec[9:]
         P[L.P_RADIUS] = self.radius if self.radius is not None else 0.0
         P[L.P_DECAY] = self.stiffness_decay
         P[L.P_ROLL_SPEED] = self.roll_speed
