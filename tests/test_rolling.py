@@ -101,11 +101,10 @@ def test_unloaded_leg_feels_no_impulse_at_the_toe():
     energy matches the velocity jump."""
     m = rolling_model()
     P = m.pack()
-    law = m.leg.law_kind
-    assert stance.toe_impulse(law, P, 2 * R_L, 0.3) == pytest.approx(0.0, abs=1e-15)
+    assert stance.toe_impulse(P, 2 * R_L) == pytest.approx(0.0, abs=1e-15)
     r = 2 * R_L - 0.01
     before, after = R_L * 8.0 + r * 4.0, r * 8.0
-    assert stance.toe_impulse(law, P, r, 0.3) == pytest.approx(0.5 * 2.69 * (after**2 - before**2))
+    assert stance.toe_impulse(P, r) == pytest.approx(0.5 * 2.69 * (after**2 - before**2))
 
 
 def test_rolling_gait_is_the_fixed_point_the_simulation_settles_on():

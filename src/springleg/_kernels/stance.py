@@ -116,7 +116,7 @@ def sweep(law, P, phi_td, t):
 
 
 @njit
-def toe_impulse(law, P, r, rd):
+def toe_impulse(P, r):
     """Energy the motor gives the body where the rolling chord reaches the toe and its rate
     doubles: the body's velocity along e_phi goes from r_l C1 + r C1 / 2 to r C1."""
     w = P[P_SWEEP_RATE]

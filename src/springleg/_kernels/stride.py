@@ -369,7 +369,7 @@ def integrate_stance(family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense
         if to_toe and which < 0:
             # on the toe from here: the motor's impulse, and the flow's new piece
             t = np.nextafter(t_kink, math.inf)
-            y[2] += toe_impulse(law, P, y[0], y[1])
+            y[2] += toe_impulse(P, y[0])
             rhs(family, law, P, T, phi_td, t, y, f)
             guards(family, law, P, T, phi_td, t, y, f, g0, d0)
         if dense.shape[0] > 0:
