@@ -144,11 +144,29 @@ READINGS = (
 )
 
 
+def _reading_gait(model, grid: int, strides: int):
+    """(stable, speed, height, basin share, metrics or None) of ``model``'s gait."""
+    fp, met = _gait(model)
+    if met is None:  # a second start: just above the touchdown height
+        fp, met = _gait(model, (model.touchdown_height + 0.02, START[1]))
+    if met is None:
+        return False, float("nan"), float("nan"), float("nan"), None
+    share, _ = basin_share(
+        model,
+        fp,
+        np.linspace(model.touchdown_height + 0.002, 0.3, grid),
+        np.linspace(0.1, 1.5, grid),
+        strides=strides,
+    )
+    return bool(met.stable), met.speed, met.max_height, share, met
+
+
 def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
     """Each open reading changed alone: per leg of Figure 10 its periodic gait (from the base
     start), whether it is stable, and the share of a grid of initial apex states (height x
     speed) that settles on it; and whether the study's trends hold."""
     rows = []
+    memo: dict[int, tuple] = {}  # a leg the reading leaves as at base: computed once
     for label, change in READINGS:
         row: dict = {"reading": label}
         ms = {}
@@ -156,32 +174,18 @@ def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
             model = change(legs[name])
             if model is None:
                 model = legs[name]  # the reading does not apply: the leg as at base
-            fp, met = _gait(model)
-            if met is None:  # a second start: just above the touchdown height
-                fp, met = _gait(model, (model.touchdown_height + 0.02, START[1]))
-            stable = met is not None and met.stable
+            if id(model) not in memo:  # the model is kept with its entry, so its id stays
+                memo[id(model)] = (model, _reading_gait(model, grid, strides))
+            stable, speed, height, share, met = memo[id(model)][1]
             row[f"{name} stable"] = stable
-            row[f"{name} speed"] = met.speed if met is not None else float("nan")
-            row[f"{name} height"] = met.max_height if met is not None else float("nan")
-            share = float("nan")
-            if met is not None:
-                share, _ = basin_share(
-                    model,
-                    fp,
-                    np.linspace(model.touchdown_height + 0.002, 0.3, grid),
-                    np.linspace(0.1, 1.5, grid),
-                    strides=strides,
-                )
+            row[f"{name} speed"] = speed
+            row[f"{name} height"] = height
             row[f"{name} basin"] = share
             if stable:
                 ms[name] = met
         row["all stable"] = len(ms) == 4
         checks = _trend_checks(ms) if len(ms) == 4 else {}
-        for k in (
-            "2 slows and raises",
-            "3 speeds up and lowers",
-            "4 raises at about the same speed",
-        ):
+        for k in TRENDS:
             row[k] = checks.get(k, "")
         rows.append(row)
     return rows
@@ -290,11 +294,7 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
     complete = [r for r in trend_rows if r["stable_legs"] == 4]
     trend_share = {
         k: (sum(r[k] for r in complete) / len(complete) if complete else float("nan"))
-        for k in (
-            "2 slows and raises",
-            "3 speeds up and lowers",
-            "4 raises at about the same speed",
-        )
+        for k in TRENDS
     }
     figures.trend_maps(trend_rows, out / "trends.png")
 
@@ -502,12 +502,7 @@ def _report(
                 **{f"{n[0]} stable": r[f"{n} stable"] for n in legs4},
                 **{f"{n[0]} basin": r[f"{n} basin"] for n in legs4},
                 "trends 2/3/4": "/".join(
-                    "-" if r[k] == "" else ("yes" if r[k] else "no")
-                    for k in (
-                        "2 slows and raises",
-                        "3 speeds up and lowers",
-                        "4 raises at about the same speed",
-                    )
+                    "-" if r[k] == "" else ("yes" if r[k] else "no") for k in TRENDS
                 ),
             }
             for r in reading_rows

@@ -56,18 +56,15 @@ def _phi_nodes(radius: float, deflection_point: float) -> tuple[float, float, in
     return -g0, step, n, m
 
 
-def _pack_phi_spline(P: np.ndarray, radius: float, deflection_point: float, at: int) -> None:
-    """Rows (A, B, C, k_t and their slopes along phi) of the cubic Hermite interpolants of the
-    PRBM law's leg-angle-only parts (``_kernels.laws.prbm_coefficients``), from P[at] on."""
+def _phi_spline(P: np.ndarray, radius: float, deflection_point: float):
+    """((first node, spacing, count, nodes per knot), rows) of the cubic Hermite interpolants
+    of the PRBM law's leg-angle-only parts (``_kernels.laws.prbm_coefficients``, which reads
+    the leg's fields and table from ``P``): rows (A, B, C, k_t and their slopes along phi)."""
     x0, step, n, m = _phi_nodes(radius, deflection_point)
     phi = x0 + step * np.arange(n)
     rows = np.array([_k.prbm_coefficients(P, float(-x)) for x in phi])
     rows[:, 4:] *= -1.0  # d/dphi = -d/dgamma
-    P[L.P_PHI_START] = x0
-    P[L.P_PHI_STEP] = step
-    P[L.P_PHI_N] = n
-    P[L.P_PHI_KNOT] = m
-    P[at : at + rows.size] = rows.ravel()
+    return (x0, step, n, m), rows.ravel()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -347,7 +344,25 @@ class LegParameters:
         P[L.P_REST_LAW] = REST_LENGTH_LAWS[self.rest_length_law]
         P[L.P_STIFF_LAW] = STIFFNESS_LAWS[self.stiffness_law]
         if self.stiffness_law == "prbm":
-            _pack_phi_spline(P, self.radius, self.deflection_point, L.N_P + self.table().size)
+            (x0, step, n, m), rows = self._prbm_phi_spline
+            P[L.P_PHI_START] = x0
+            P[L.P_PHI_STEP] = step
+            P[L.P_PHI_N] = n
+            P[L.P_PHI_KNOT] = m
+            at = L.N_P + self.table().size
+            P[at : at + rows.size] = rows
+
+    @functools.cached_property
+    def _prbm_phi_spline(self):
+        """The PRBM law's leg-angle interpolants, built once per leg (every model packs it)."""
+        tab = self.table()
+        P = np.zeros(L.N_P + tab.size)
+        P[L.P_RADIUS] = self.radius
+        P[L.P_BENDING] = self.bending_stiffness
+        P[L.P_DEFLECT] = self.deflection_point
+        P[L.P_TABLE_N] = tab.size // 5
+        P[L.N_P :] = tab
+        return _phi_spline(P, self.radius, self.deflection_point)
 
     @property
     def packed_size(self) -> int:
