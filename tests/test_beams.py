@@ -14,8 +14,10 @@ from springleg.legs.elastica import cantilever_closed_form, solve_elastica, unde
 from springleg.legs.prbm import fit_prbm
 
 
-@pytest.mark.parametrize("load", [0.05, 0.5, 2.0, 5.0, 10.0])
+@pytest.mark.parametrize("load", [0.05, 0.5, 2.0, 5.0, 10.0, 20.0, 40.0, 100.0])
 def test_straight_cantilever_against_elliptic_integrals(load):
+    """Bisshopp and Drucker (1945); above a load index of about 20 the load steps of version
+    0.1 jumped to an equilibrium not connected to the unloaded beam (tip angle past pi/2)."""
     sol = solve_elastica(0.0, 0.0, load)
     x, y, theta = cantilever_closed_form(load)
     assert sol.tip[0] == pytest.approx(x, abs=1e-8)
@@ -107,3 +109,11 @@ def test_prbm_cli(capsys):
 def test_beam_bad_input(capsys, argv):
     code, out, err = _run(capsys, *argv)
     assert code == 2 and err.count("\n") == 1 and "Traceback" not in err
+
+
+def test_elastica_load_above_its_limit_is_refused_before_any_work():
+    from springleg.errors import SpringlegError
+    from springleg.legs.elastica import MAX_LOAD_INDEX
+
+    with pytest.raises(SpringlegError, match="above the limit"):
+        solve_elastica(0.0, 0.0, 10 * MAX_LOAD_INDEX)

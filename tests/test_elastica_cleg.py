@@ -48,7 +48,17 @@ def test_loaded_segment_is_a_clamped_free_elastica(psi, d_r, d_t, clamp):
     y_clamp = s.hip[1][0] - math.cos(th_clamp) + math.cos(th_clamp - clamp)
     c, sn = math.cos(th_clamp), math.sin(th_clamp)
     fx, fy = s.fx[0], s.fy[0]
-    e = solve_elastica(length, (c * fx + sn * fy) * length**2, (-sn * fx + c * fy) * length**2)
+    # the same end force can hold the segment in more than one equilibrium (under a dead load
+    # the one reached from zero load may be another): the solver starts from the contact
+    # solution's moment at the clamp, and must land its tip on the contact point on its own
+    hx, hy = s.hip[0][0], s.hip[1][0]
+    m_clamp = s.m0[0] - ((x_clamp - hx) * fy - (y_clamp - hy) * fx)
+    e = solve_elastica(
+        length,
+        (c * fx + sn * fy) * length**2,
+        (-sn * fx + c * fy) * length**2,
+        guess=m_clamp * length,
+    )
     tx, ty = e.tip[0] * length, e.tip[1] * length
     assert x_clamp + c * tx - sn * ty == pytest.approx(s.s_c[0], abs=1e-8)
     assert y_clamp + sn * tx + c * ty == pytest.approx(0.0, abs=1e-8)

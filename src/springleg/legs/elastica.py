@@ -23,7 +23,51 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from springleg import _validate as v
+from springleg._solvers import CONVERGED, STAGNATED, ResidualTest
 from springleg.errors import SpringlegError
+
+# Newton on the root moment: the residual m(1) - M relative to the load, and the iterations
+# allowed per load step; the shooting integrates at rtol 1e-12, so 1e-11 is reachable
+RESIDUAL_RTOL = 1e-11
+MAX_NEWTON = 50
+# documented limits: the largest load index accepted, and the load steps one solve may take
+MAX_LOAD_INDEX = 100.0
+MAX_LOAD_STEPS = 2000
+MIN_LOAD_STEP = 1e-5
+
+
+def _continuation(curvature, fx, fy, moment, load, steps) -> float:
+    """Root moment at the full load, stepped from zero load along the connected branch."""
+    x0, y0 = undeformed_point(curvature, 1.0)
+    slope = moment + x0 * fy - y0 * fx  # linear theory: dm(0)/dlambda at zero load
+    lam, m = 0.0, 0.0
+    prev: tuple[float, float] | None = None
+    dlam = 1.0 / steps if steps else min(1.0, 2.0 / max(load, 1e-300))
+    for _ in range(MAX_LOAD_STEPS):
+        dlam = min(dlam, 1.0 - lam)
+        nxt = lam + dlam
+        rate = slope if prev is None else (m - prev[1]) / (lam - prev[0])
+        pred = m + rate * dlam
+        scale = max(1.0, nxt * load)
+        got, its = _newton(curvature, nxt * fx, nxt * fy, nxt * moment, pred, scale)
+        # a converged corrector far from the predictor has jumped to another branch
+        if got is None or abs(got - pred) > 0.25 * max(1.0, abs(rate * dlam)):
+            dlam *= 0.5
+            if dlam < MIN_LOAD_STEP:
+                raise SpringlegError(
+                    f"elastica: the load steps fail at {lam:.4g} of the load (a limit load "
+                    "or a snap-through): reduce the load"
+                )
+            continue
+        prev, lam, m = (lam, m), nxt, got
+        if lam >= 1.0:
+            return m
+        if its <= 4:
+            dlam *= 1.5
+    raise SpringlegError(
+        f"elastica: more than {MAX_LOAD_STEPS} load steps (reached {lam:.4g} of the load): "
+        "reduce the load"
+    )
 
 
 @dataclass(frozen=True)
@@ -81,6 +125,24 @@ def _shoot(curvature, fx, fy, m0, dense=False):
     return sol
 
 
+def _newton(curvature, fx, fy, moment, m0, scale) -> tuple[float | None, int]:
+    """Newton on the root moment at one load: (m(0), iterations), or (None, n) if it fails."""
+    test = ResidualTest(scale=scale, rtol=RESIDUAL_RTOL)
+    for it in range(1, MAX_NEWTON + 1):
+        sol = _shoot(curvature, fx, fy, m0)
+        res = sol.y[3, -1] - moment
+        dres = sol.y[5, -1]
+        if not (math.isfinite(res) and math.isfinite(dres)) or dres == 0.0:
+            return None, it
+        state = test.update(res)
+        if state == CONVERGED:
+            return m0 - res / dres, it  # one more step: free accuracy, noise-sized at the floor
+        if state == STAGNATED:
+            return None, it
+        m0 -= res / dres
+    return (m0, MAX_NEWTON) if test.acceptable else (None, MAX_NEWTON)
+
+
 def solve_elastica(
     curvature: float,
     fx: float,
@@ -93,39 +155,33 @@ def solve_elastica(
 ) -> ElasticaSolution:
     """Solve the loaded beam; see the module docstring for the conventions.
 
-    Raises ``SpringlegError`` for non-finite input or when Newton fails at some load step
-    (beyond a limit load or a snap-through).
+    The load is applied in steps from zero (the solution followed is the one connected to
+    the unloaded beam): a secant predictor on the root moment, Newton as the corrector, and
+    the step halved where Newton fails or jumps away from the predictor.  ``steps`` sets the
+    first step to 1/steps of the load (default: a load index of 2 per step); ``guess`` (the
+    root moment) solves the full load in one step from it.
+
+    Raises ``SpringlegError`` for non-finite input, a load index (|F| L^2 / EI + |M| L / EI)
+    above ``MAX_LOAD_INDEX``, or when the steps fail (beyond a limit load or a snap-through).
     """
     for name, val in (("curvature", curvature), ("fx", fx), ("fy", fy), ("moment", moment)):
         v.finite(name, val)
     load = math.hypot(fx, fy) + abs(moment)
-    n = steps or max(1, int(math.ceil(load / 2.0)))
+    if load > MAX_LOAD_INDEX:
+        raise SpringlegError(
+            f"elastica: load index {load:.6g} is above the limit {MAX_LOAD_INDEX:g} "
+            "(F L^2 / EI + |M| L / EI): give a smaller load"
+        )
+    if steps is not None and (isinstance(steps, bool) or not isinstance(steps, int) or steps < 1):
+        raise SpringlegError(f"steps must be a whole number >= 1, got {steps!r}")
     if guess is not None:
-        n = 1
-    m0 = 0.0
-    for i in range(1, n + 1):
-        lam = i / n
-        fxi, fyi, mi = lam * fx, lam * fy, lam * moment
-        # first guess from linear theory at this step: m(0) = moment + (xL fy - yL fx)
-        if i == 1 and guess is not None:
-            m0 = float(guess)
-        elif i == 1:
-            x0, y0 = undeformed_point(curvature, 1.0)
-            m0 = mi + x0 * fyi - y0 * fxi
-        for _ in range(50):
-            sol = _shoot(curvature, fxi, fyi, m0)
-            res = sol.y[3, -1] - mi
-            dres = sol.y[5, -1]
-            if not math.isfinite(res) or dres == 0.0:
-                raise SpringlegError("elastica: shooting failed (load too large?)")
-            step = -res / dres
-            m0 += step
-            if abs(step) < 1e-14 * max(1.0, abs(m0)):
-                break
-        else:
+        m0, _ = _newton(curvature, fx, fy, moment, float(guess), max(1.0, load))
+        if m0 is None:
             raise SpringlegError(
-                f"elastica: no convergence at load step {i}/{n}: reduce the load or add steps"
+                "elastica: no convergence from the given guess: drop the guess to step the load"
             )
+    else:
+        m0 = _continuation(curvature, fx, fy, moment, load, steps)
     sol = _shoot(curvature, fx, fy, m0, dense=shape_points > 0)
     s = shape = None
     if shape_points > 0:
