@@ -43,10 +43,10 @@ def test_touchdown_at_apex_runs_on_where_fail_stops(edubot_config):
     res = sl.simulate(model, edubot_config.initial, 10)
     assert res.n_strides > sl.simulate(edubot_config.model, edubot_config.initial, 10).n_strides
     s = res.strides
-    angles = s["touchdown_angle"]
-    assert angles[-1] > model.leg.touchdown_angle  # a lower hip meets the ground wider
+    angles = s["touchdown_angle"]  # signed leg angle: the foot ahead is negative
+    assert angles[-1] < -model.leg.touchdown_angle  # a lower hip meets the ground wider
     # the leg lands at rest length: hip height l0 cos(angle), at the apex (no fall, vy = 0)
-    low = angles > model.leg.touchdown_angle
+    low = angles < -model.leg.touchdown_angle
     assert low.sum() >= 2
     heights = model.leg.rest_length * np.cos(angles[low])
     np.testing.assert_allclose(s["touchdown_y"][low], heights, rtol=1e-12)

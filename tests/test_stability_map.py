@@ -20,7 +20,7 @@ def human():
 
 
 def test_map_classes_and_executors_agree(human, tmp_path):
-    x, y = Axis("touchdown_angle_deg", 18.0, 26.0, 5), Axis("stiffness", 15000.0, 25000.0, 4)
+    x, y = Axis("touchdown_angle_deg", 18.0, 26.0, 5), Axis("stiffness", 16000.0, 24000.0, 3)
     calls = []
     a = stability_map(
         human, (1.0, 5.0), x, y, executor="serial", mesh=30, progress=lambda: calls.append(1)
@@ -33,10 +33,18 @@ def test_map_classes_and_executors_agree(human, tmp_path):
     cls = a["class"].values
     names = set(np.array(CLASSES)[cls.ravel()])
     assert {"stable", "unstable"} <= names
-    # the point of the known self-stable gait (22 degrees, 20 kN/m) is stable
-    assert CLASSES[
-        int(a["class"].sel(touchdown_angle_deg=22.0, stiffness=20000.0 - 0.0, method="nearest"))
-    ] in ("stable", "unstable")
+    # the point of the known self-stable gait (22 degrees, 20 kN/m; Seyfarth et al. 2002) is
+    # a grid point, and it is stable
+    here = a.sel(touchdown_angle_deg=22.0, stiffness=20000.0)
+    assert CLASSES[int(here["class"])] == "stable"
+    # checked by simulation, a second method: a run started 1 mm above the reported gait on
+    # the same energy level returns to it
+    h = float(here["apex_height"])
+    energy = human.energy(0.0, 1.0, 5.0, 0.0)
+    v = math.sqrt(2 * (energy / human.mass - human.gravity * (h + 1e-3)))
+    run = sl.simulate(human, sl.InitialState(height=h + 1e-3, speed=v), 60)
+    assert run.outcome is sl.Outcome.STRIDE_LIMIT
+    assert run.strides["apex_height"][-1] == pytest.approx(h, abs=1e-7)
     stable = cls == CLASSES.index("stable")
     assert np.all(a["spectral_radius"].values[stable] < 1)
     assert np.all(a["spectral_radius"].values[cls == CLASSES.index("unstable")] >= 1)

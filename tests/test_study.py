@@ -63,8 +63,10 @@ def test_damped_hopper_does_not_survive_as_a_gait():
 def test_steps_and_basin(tripod_config):
     model = tripod_config.model
     fp = find_fixed_point(model, (0.14, 0.5))
-    up = step_tolerance(model, fp, "up")
-    assert 0 < up <= fp.apex_height - model.touchdown_height
+    tol_up = step_tolerance(model, fp, "up")
+    up = tol_up.height
+    assert tol_up.bound == pytest.approx(fp.apex_height - model.touchdown_height)
+    assert 0 < up < tol_up.bound and not tol_up.at_bound
     # just above the tolerance the run fails, just below it survives
     from springleg.analysis.returnmap import ReturnMap
 
@@ -135,15 +137,25 @@ def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
     ):
         assert (out / f).exists(), f
     for name, leg in summary["legs"].items():
-        for key in ("speed", "max_height", "multipliers", "stable", "cost_of_transport"):
+        for key in (
+            "mean_speed",
+            "apex_speed",
+            "max_height",
+            "multipliers",
+            "stable",
+            "cost_of_transport",
+            "step_down_at_bound",
+        ):
             assert key in leg
+        assert "speed" not in leg  # one meaning per name: mean_speed or apex_speed
         assert main(["fixed-point", str(out / "legs" / f"{name}.toml"), "--json"]) == 0
         doc = json.loads(capsys.readouterr().out)
         assert doc["apex_height"] == pytest.approx(leg["max_height"], rel=1e-9)
         assert doc["stable"] == leg["stable"]
-        np.testing.assert_allclose(
-            np.abs(doc["multipliers"]), np.abs(leg["multipliers"]), atol=1e-8
-        )
+        mu_cli = np.array(doc["multipliers"]) @ np.array([1.0, 1.0j])
+        mu_rep = np.array(leg["multipliers"]) @ np.array([1.0, 1.0j])
+        np.testing.assert_allclose(np.abs(mu_cli), np.abs(mu_rep), atol=1e-8)
+        assert doc["metrics"]["mean_speed"] == pytest.approx(leg["mean_speed"], rel=1e-8)
 
 
 def test_readings_that_cannot_change_the_gait_do_not():
@@ -166,3 +178,29 @@ def test_readings_that_cannot_change_the_gait_do_not():
     m0 = gait_metrics(base, fp0)
     m_v = gait_metrics(change["damper on the whole velocity (eq. 3)"](base), fp_v)
     assert m_v.damper_loss > m0.damper_loss  # the tangential damper dissipates too
+
+
+def test_a_step_down_beyond_the_search_range_is_flagged(tripod_config):
+    """With a search bound of 1 mm the gait survives the bound: the result says "at least"."""
+    model = tripod_config.model
+    fp = find_fixed_point(model, (0.14, 0.5))
+    t = step_tolerance(model, fp, "down", max_down=1e-3)
+    assert t.at_bound and t.height == t.bound == 1e-3
+    assert t.to_dict()["at_bound"] is True
+    with pytest.raises(ValueError, match="direction"):
+        step_tolerance(model, fp, "sideways")
+
+
+def test_an_optimum_at_the_edge_of_its_box_is_flagged(tripod_config):
+    """The mean speed grows with the sweep rate (the motor drives the body) over a narrow box:
+    its optimum sits on the box's upper sweep rate, and says so."""
+    o = optimise_gait(
+        tripod_config.model,
+        (0.18, 0.59),
+        "mean_speed",
+        {"sweep_rate": (4.0, 4.4)},
+        grid=3,
+        maxiter=10,
+    )
+    assert o is not None and o.at_bound == {"sweep_rate": "high"}
+    assert o.controls["sweep_rate"] == pytest.approx(4.4, abs=1e-4 * 0.4)

@@ -301,7 +301,8 @@ def _reproduce(args) -> int:
     print(f"wrote {args.out}/report.md in {time.perf_counter() - t0:.0f} s")
     for name, leg in summary["legs"].items():
         print(
-            f"  leg {name}: {leg['speed']:.4f} m/s, max height {leg['max_height']:.4f} m, "
+            f"  leg {name}: mean speed {leg['mean_speed']:.4f} m/s, "
+            f"max height {leg['max_height']:.4f} m, "
             f"{'stable' if leg['stable'] else 'unstable'}"
         )
     return 0
@@ -477,7 +478,15 @@ def _fixed_point(args) -> int:
     cfg = load_config(args.config)
     fp = find_fixed_point(cfg.model, _guess(cfg), section=args.section, jacobian=args.jacobian)
     if args.json:
-        print(json.dumps(_finite(fp.to_dict())))
+        doc = fp.to_dict()
+        if fp.converged:
+            from springleg.analysis.metrics import gait_metrics
+
+            # the report's metrics of the gait (mean speed, cost of transport, duty factor,
+            # stance and flight time, ...); its multipliers are the fixed point's, above
+            met = gait_metrics(cfg.model, fp).to_dict()
+            doc["metrics"] = {k: v for k, v in met.items() if k not in ("multipliers", "stable")}
+        print(json.dumps(_finite(doc)))
     elif fp.converged:
         print(
             f"periodic gait: apex height {fp.apex_height:.9g} m, apex speed "

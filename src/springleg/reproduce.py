@@ -145,7 +145,7 @@ READINGS = (
 
 
 def _reading_gait(model, grid: int, strides: int):
-    """(stable, speed, height, basin share, metrics or None) of ``model``'s gait."""
+    """(stable, mean speed, height, basin share, metrics or None) of ``model``'s gait."""
     fp, met = _gait(model)
     if met is None:  # a second start: just above the touchdown height
         fp, met = _gait(model, (model.touchdown_height + 0.02, START[1]))
@@ -158,7 +158,7 @@ def _reading_gait(model, grid: int, strides: int):
         np.linspace(0.1, 1.5, grid),
         strides=strides,
     )
-    return bool(met.stable), met.speed, met.max_height, share, met
+    return bool(met.stable), met.mean_speed, met.max_height, share, met
 
 
 def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
@@ -178,7 +178,7 @@ def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
                 memo[id(model)] = (model, _reading_gait(model, grid, strides))
             stable, speed, height, share, met = memo[id(model)][1]
             row[f"{name} stable"] = stable
-            row[f"{name} speed"] = speed
+            row[f"{name} mean_speed"] = speed
             row[f"{name} height"] = height
             row[f"{name} basin"] = share
             if stable:
@@ -215,14 +215,14 @@ TRENDS = ("2 slows and raises", "3 speeds up and lowers", "4 raises at about the
 
 def _trend_checks(m: dict) -> dict[str, bool]:
     """The study's trends, leg k against leg 1: speed and maximum height."""
-    s1, h1 = m["1-linear"].speed, m["1-linear"].max_height
+    s1, h1 = m["1-linear"].mean_speed, m["1-linear"].max_height
     return {
-        "2 slows and raises": m["2-growing-length"].speed < s1
+        "2 slows and raises": m["2-growing-length"].mean_speed < s1
         and m["2-growing-length"].max_height > h1,
-        "3 speeds up and lowers": m["3-falling-stiffness"].speed > s1
+        "3 speeds up and lowers": m["3-falling-stiffness"].mean_speed > s1
         and m["3-falling-stiffness"].max_height < h1,
         "4 raises at about the same speed": m["4-both"].max_height > h1
-        and abs(m["4-both"].speed - s1) <= 0.05 * s1,
+        and abs(m["4-both"].mean_speed - s1) <= 0.05 * s1,
     }
 
 
@@ -256,7 +256,8 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
         metrics[name] = met
         rows.append({"leg": name, "converged": True, **met.to_dict()})
         summary_legs[name] = {
-            "speed": met.speed,
+            "mean_speed": met.mean_speed,
+            "apex_speed": met.apex_speed,
             "max_height": met.max_height,
             "multipliers": met.to_dict()["multipliers"],
             "stable": bool(met.stable),
@@ -343,7 +344,7 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
             "starts": 2 if quick else 3,
         }
         seed = SEEDS.get(name, START)
-        optima = optimise_gaits(model, seed, ("speed", "cost_of_transport"), bounds, **common)
+        optima = optimise_gaits(model, seed, ("mean_speed", "cost_of_transport"), bounds, **common)
         # stability optima are narrow (deadbeat gaits between grid points): a global search
         optima.update(
             optimise_gaits(
@@ -367,11 +368,13 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
                     "objective": objective,
                     "found": True,
                     **o.controls,
-                    "speed": o.metrics.speed,
+                    "mean_speed": o.metrics.mean_speed,
                     "cost_of_transport": o.metrics.cost_of_transport,
                     "spectral_radius": o.metrics.spectral_radius,
                     "max_height": o.metrics.max_height,
                     "stable": o.metrics.stable,
+                    # a control at an edge of the box: the box's optimum, not the leg's
+                    "at_bound": "; ".join(f"{k}={v}" for k, v in o.at_bound.items()),
                 }
             )
             (out / "legs" / f"{name}-best-{objective}.toml").write_text(
@@ -398,18 +401,23 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
             np.linspace(0.1, 1.5, g),
             strides=60 if quick else 100,
         )
+        down, up = step_tolerance(model, fp, "down"), step_tolerance(model, fp, "up")
         rob_rows.append(
             {
                 "leg": name,
-                "step_down": step_tolerance(model, fp, "down"),
-                "step_up": step_tolerance(model, fp, "up"),
+                "step_down": down.height,
+                "step_down_at_bound": down.at_bound,
+                "step_up": up.height,
+                "step_up_at_bound": up.at_bound,
                 "basin_share": share,
             }
         )
         summary_legs[name].update(
             {
-                "step_down": rob_rows[-1]["step_down"],
-                "step_up": rob_rows[-1]["step_up"],
+                "step_down": down.height,
+                "step_down_at_bound": down.at_bound,
+                "step_up": up.height,
+                "step_up_at_bound": up.at_bound,
                 "basin_share": share,
             }
         )
@@ -421,6 +429,7 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
         "readings_stable_share": stable_share,
         "foot_map_stable_share": foot_share,
         "readings_all_stable": {r["reading"]: bool(r["all stable"]) for r in reading_rows},
+        "optimisation": opt_rows,
         "quick": quick,
         "readings": {"stiffness": 4200.0, "damping": 10.0, "stiffness_decay": DECAY},
     }
@@ -455,7 +464,7 @@ def _table(rows: list[dict], keys: list[str], fmt: str = "{:.4g}") -> str:
 
 FIG10_COLUMNS = [
     "leg",
-    "speed",
+    "mean_speed",
     "max_height",
     "spectral_radius",
     "stable",
@@ -468,10 +477,15 @@ OPT_COLUMNS = [
     "objective",
     "touchdown_angle_deg",
     "sweep_rate",
-    "speed",
+    "mean_speed",
     "cost_of_transport",
     "spectral_radius",
+    "at_bound",
 ]
+
+
+def _step_cell(height: float, at_bound: bool) -> str:
+    return f">= {height:.4g} (search bound)" if at_bound else f"{height:.4g}"
 
 
 def _report(
@@ -513,6 +527,14 @@ def _report(
         + ["trends 2/3/4"],
         "{:.2f}",
     )
+    rob_table = [
+        {
+            **r,
+            "step_down": _step_cell(r["step_down"], r["step_down_at_bound"]),
+            "step_up": _step_cell(r["step_up"], r["step_up_at_bound"]),
+        }
+        for r in rob_rows
+    ]
     text = f"""# The effect of leg design on running gaits, redone
 
 Generated by `springleg reproduce{" --quick" if quick else ""}`.  Base gait: M = 2.69 kg,
@@ -534,7 +556,8 @@ The study's gait as given (k = 1400 N/m, b = 5 N s/m) does not run:
 ![figure 10](figure10.png)
 
 {_table(rows, FIG10_COLUMNS)}
-Speed is the mean forward speed over a stride; max height the apex of the periodic gait;
+mean_speed is the mean forward speed over a stride (stride length over stride time; the
+apex speed is in `legs.csv`); max height the apex of the periodic gait;
 cost of transport the actuator work per stride (the hip motor's, plus the work of the leg's
 rest-length and stiffness laws, which the turning hip also supplies) over M g times the stride
 length.
@@ -566,13 +589,16 @@ legs are stable).  Rest lengths apply to the straight legs 1 and 3, rolling to t
 {readings_table}
 
 ## Per-leg optimisation (touchdown angle 10-35 deg, sweep rate 2-10 rad/s)
-{search_text}: the best gait found, not a proven optimum.
+{search_text}: the best gait found, not a proven optimum.  `at_bound` names a control
+that ends at an edge of its range (`low` or `high`): the optimum there is the box's.
 
 {_table(opt_rows, OPT_COLUMNS)}
 ## Robustness at each leg's gait
-Largest step down / up survived over 30 strides (m; a step down of ten touchdown heights is the
-search bound), and the share of a grid of apex states (height x speed) that converges to the gait.
+Largest step down / up survived over 30 strides (m; ">= ... (search bound)" where the gait
+survives the top of the search range: ten touchdown heights down, the apex height above the
+touchdown height up; `step_down_at_bound` and `step_up_at_bound` in `robustness.csv`), and
+the share of a grid of apex states (height x speed) that converges to the gait.
 
-{_table(rob_rows, ["leg", "step_down", "step_up", "basin_share"])}
+{_table(rob_table, ["leg", "step_down", "step_up", "basin_share"])}
 """
     (out / "report.md").write_text(text)

@@ -84,6 +84,16 @@ def _null(Gx, Gp):
     return vt[-1]
 
 
+def _range_message(name, P, folds, start, stop) -> str:
+    """Why a branch that left [start, stop] ended: at which end, and where it turned."""
+    turns = ", ".join(f"{name} = {P[i]:.6g}" for i in folds)
+    past_stop = (P[-1] - stop) * (stop - start) >= 0
+    if not folds:
+        return f"reached the end of the range ({name} = {stop:g})"
+    where = f"{name} = {stop:g}" if past_stop else f"back past the start, {name} = {start:g}"
+    return f"turned back at a fold at {turns}, then left the range at {where}"
+
+
 def continue_branch(
     model,
     guess,
@@ -148,7 +158,7 @@ def continue_branch(
     t, Gx = tangent(x, p)
     params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
     ds = step
-    message = "reached the end of the range"
+    message = ""  # set below once the folds are known, unless the loop says why it ended
     while len(params) < max_points:
         u = np.concatenate([x, [p]]) / scale
         up = u + ds * t
@@ -192,5 +202,7 @@ def continue_branch(
     folds = tuple(int(i) + 1 for i in range(len(dp) - 1) if dp[i] * dp[i + 1] < 0)
     detp = np.real(np.prod(Mu + 1.0, axis=1))
     flips = tuple(int(i) + 1 for i in range(len(detp) - 1) if detp[i] * detp[i + 1] < 0)
+    if not message:
+        message = _range_message(name, P, folds, start, stop)
     apex = np.array([fam.rmap(pp).to_apex(xx)[0] for pp, xx in zip(P, X, strict=True)])
     return Branch(name, P, X, apex[:, 0], apex[:, 1], Mu, folds, flips, message, r0.names)

@@ -23,6 +23,12 @@ from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
 
 
+def multiplier_pairs(multipliers) -> list[list[float]]:
+    """Multipliers as ``[re, im]`` pairs: the one form every JSON and CSV file uses, whether
+    the multipliers are real or complex (``np.array(pairs) @ (1, 1j)`` reads them back)."""
+    return [[float(complex(m).real), float(complex(m).imag)] for m in multipliers]
+
+
 @dataclass(frozen=True)
 class FixedPoint:
     """A periodic gait (or the failed attempt at one), read by name."""
@@ -50,16 +56,14 @@ class FixedPoint:
         return self.converged and bool(self.multipliers) and self.spectral_radius < 1.0
 
     def to_dict(self) -> dict:
-        def mult(m: complex):
-            return float(m.real) if m.imag == 0 else [float(m.real), float(m.imag)]
-
+        """JSON-ready: multipliers as ``[re, im]`` pairs (:func:`multiplier_pairs`)."""
         return {
             "converged": bool(self.converged),
             "section": self.section,
             "apex_height": self.apex_height,
             "apex_speed": self.apex_speed,
             "energy": self.energy,
-            "multipliers": [mult(m) for m in self.multipliers],
+            "multipliers": multiplier_pairs(self.multipliers),
             "spectral_radius": self.spectral_radius,
             "stable": bool(self.stable),
             "residual": self.residual,

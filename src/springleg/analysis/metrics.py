@@ -2,7 +2,7 @@
 
 | name | meaning | unit |
 |---|---|---|
-| ``speed`` | mean forward speed over the stride: stride length / stride time | m/s |
+| ``mean_speed`` | mean forward speed over the stride: stride length / stride time | m/s |
 | ``apex_speed`` | horizontal speed at the apex | m/s |
 | ``max_height`` | apex (largest) hip height of the gait | m |
 | ``stance_time``, ``flight_time``, ``stride_time`` | | s |
@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from springleg.analysis.fixedpoints import FixedPoint
+from springleg.analysis.fixedpoints import FixedPoint, multiplier_pairs
 from springleg.analysis.returnmap import analysis_settings
 from springleg.engine.initial import InitialState
 from springleg.engine.simulate import simulate
@@ -35,7 +35,9 @@ from springleg.errors import SpringlegError
 
 @dataclass(frozen=True)
 class GaitMetrics:
-    speed: float
+    """Metrics of one stride of a gait (the table in :mod:`springleg.analysis.metrics`)."""
+
+    mean_speed: float
     apex_speed: float
     max_height: float
     stance_time: float
@@ -58,10 +60,7 @@ class GaitMetrics:
 
     def to_dict(self) -> dict:
         out = {k: getattr(self, k) for k in self.__dataclass_fields__ if k != "multipliers"}
-        out["multipliers"] = [
-            float(m.real) if m.imag == 0 else [float(m.real), float(m.imag)]
-            for m in self.multipliers
-        ]
+        out["multipliers"] = multiplier_pairs(self.multipliers)
         out["stability_margin"] = self.stability_margin
         out["stable"] = bool(self.stable)
         return out
@@ -81,7 +80,7 @@ def stride_metrics(model, result, multipliers=(), spectral_radius=float("nan"), 
     law = float(s["spring_work"][i] + s["spring_energy_lost"][i])
     actuator = motor + law
     return GaitMetrics(
-        speed=float(length / stride_time),
+        mean_speed=float(length / stride_time),
         apex_speed=float(s["apex_speed"][i]),
         max_height=float(s["apex_height"][i]),
         stance_time=float(s["stance_time"][i]),

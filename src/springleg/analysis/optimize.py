@@ -1,7 +1,7 @@
 """Per-leg gait optimisation over what the robot controls, subject to a stable gait.
 
 The controls are named parameters (default: the touchdown angle and the sweep rate of the
-clock-driven model).  Objectives: ``"speed"`` (maximise the mean forward speed),
+clock-driven model).  Objectives: ``"mean_speed"`` (maximise the mean forward speed),
 ``"cost_of_transport"`` (minimise) and ``"stability"`` (maximise the margin 1 - spectral
 radius).  A grid over the box finds stable starts, shared by the objectives; Nelder-Mead
 (scipy, with the box as bounds) refines the best ``starts`` of them and the best result is kept
@@ -10,14 +10,16 @@ seeded with the best stable grid points, and refines its best with Nelder-Mead: 
 between grid points (deadbeat gaits, spectral radius near 0) are found this way.  Either way
 the result is the best found, not a proven global optimum.  A point without a stable periodic
 gait scores a penalty, so the optimum is always a stable gait (confirmed by
-``springleg fixed-point`` on the written config).
+``springleg fixed-point`` on the written config).  A control that ends within
+``BOUND_TOL`` of its range's width from an edge of the box is listed in ``Optimum.at_bound``
+(``"low"`` or ``"high"``): the optimum there is the box's, and a wider box may do better.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import differential_evolution, minimize
@@ -27,23 +29,42 @@ from springleg.analysis.metrics import GaitMetrics, gait_metrics
 from springleg.analysis.parameters import canonical, with_parameter
 from springleg.errors import SpringlegError
 
-OBJECTIVES = ("speed", "cost_of_transport", "stability")
+OBJECTIVES = ("mean_speed", "cost_of_transport", "stability")
 PENALTY = 1e6
+BOUND_TOL = 1e-4  # of the range's width; Nelder-Mead's xatol is 1e-4 in the control's unit
 
 
 @dataclass(frozen=True)
 class Optimum:
+    """The best stable gait found for one objective.
+
+    ``at_bound`` maps each control that lies at an edge of its range to ``"low"`` or
+    ``"high"`` (empty when the optimum is inside the box).
+    """
+
     objective: str
     controls: dict[str, float]
     model: object
     fixed_point: FixedPoint
     metrics: GaitMetrics
     evaluations: int
+    at_bound: dict[str, str] = field(default_factory=dict)
+
+
+def _at_bound(names, u, lo, hi) -> dict[str, str]:
+    out = {}
+    for n, x, a, b in zip(names, u, lo, hi, strict=True):
+        tol = BOUND_TOL * (b - a)
+        if x <= a + tol:
+            out[n] = "low"
+        elif x >= b - tol:
+            out[n] = "high"
+    return out
 
 
 def _score(objective: str, m: GaitMetrics) -> float:
-    if objective == "speed":
-        return -m.speed
+    if objective == "mean_speed":
+        return -m.mean_speed
     if objective == "cost_of_transport":
         return m.cost_of_transport
     return m.spectral_radius
@@ -177,6 +198,7 @@ def optimise_gaits(
             fp,
             met,
             ev.count,
+            _at_bound(names, best_u, lo, hi),
         )
     return out
 

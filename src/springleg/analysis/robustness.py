@@ -4,17 +4,44 @@ A step of height ``delta`` under the next touchdown is modelled from the gait's 
 down, the apex is ``delta`` higher above the new ground; stepping up, ``delta`` lower.  The run
 then continues on level ground; it survives if it completes ``strides`` strides.  The largest
 survivable step is found by bisection (to ``tol`` m) on [0, ten touchdown heights] (down) or
-[0, apex height - touchdown height] (up).  The basin share is the fraction of a grid of apex
-states (height x speed) from which ``strides`` strides end within ``rtol`` of the gait.
+[0, apex height - touchdown height] (up); a gait that survives the top of that range is
+reported at the bound with ``at_bound`` set (its true tolerance is at least that).  The
+basin share is the fraction of a grid of apex states (height x speed) from which
+``strides`` strides end within ``rtol`` of the gait.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from springleg.analysis.fixedpoints import FixedPoint
 from springleg.analysis.returnmap import ReturnMap
 from springleg.engine.outcomes import Outcome
+from springleg.errors import SpringlegError
+
+
+@dataclass(frozen=True)
+class StepTolerance:
+    """The largest step (m) a gait survives, and the search range it was found in.
+
+    ``at_bound`` is True when the gait survives the top of the range ``bound``: then
+    ``height`` equals ``bound`` and means "at least this much", not a measured limit.
+    """
+
+    direction: str
+    height: float
+    bound: float
+    at_bound: bool
+
+    def to_dict(self) -> dict:
+        return {
+            "direction": self.direction,
+            "height": float(self.height),
+            "bound": float(self.bound),
+            "at_bound": bool(self.at_bound),
+        }
 
 
 def _survives(model, h, v, strides) -> bool:
@@ -33,12 +60,15 @@ def step_tolerance(
     strides: int = 30,
     tol: float = 1e-5,
     max_down: float | None = None,
-) -> float:
+) -> StepTolerance:
     """Largest step (m) down or up that the gait survives.
 
-    Steps down are searched up to ``max_down`` (default ten touchdown heights); a result equal
-    to that bound means "at least".
+    Steps down are searched up to ``max_down`` (default ten touchdown heights), steps up to
+    the apex height above the touchdown height.  A gait that survives the bound is returned
+    with ``at_bound=True`` and the bound as its height.
     """
+    if direction not in ("down", "up"):
+        raise SpringlegError(f"direction must be 'down' or 'up', got {direction!r}")
     h, v = fp.apex_height, fp.apex_speed
     if direction == "down":
         lo, hi = 0.0, max_down if max_down is not None else 10.0 * model.touchdown_height
@@ -51,17 +81,18 @@ def step_tolerance(
         def ok(d):
             return _survives(model, h - d, v, strides)
 
+    bound = hi
     if ok(hi):
-        return hi
+        return StepTolerance(direction, hi, bound, True)
     if not ok(lo):
-        return 0.0
+        return StepTolerance(direction, 0.0, bound, False)
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
         if ok(mid):
             lo = mid
         else:
             hi = mid
-    return lo
+    return StepTolerance(direction, lo, bound, False)
 
 
 def basin_share(

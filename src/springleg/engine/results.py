@@ -19,6 +19,7 @@ _COLUMNS = {
     "touchdown_y": L.R_Y_TD,
     "touchdown_vx": L.R_VX_TD,
     "touchdown_vy": L.R_VY_TD,
+    "touchdown_angle": L.R_PHI_TD,
     "foot_x": L.R_FOOT_X,
     "liftoff_time": L.R_T_LO,
     "liftoff_x": L.R_X_LO,
@@ -61,7 +62,7 @@ UNITS = {
 }
 
 
-_DERIVED = ("touchdown_angle", "stance_time", "flight_time", "touchdown_work", "liftoff_event")
+_DERIVED = ("stance_time", "flight_time", "touchdown_work", "liftoff_event")
 
 
 @dataclass(frozen=True)
@@ -69,10 +70,17 @@ class StrideTable:
     """Per-stride records as read-only columns (one entry per completed stride).
 
     Columns (``names``): touchdown, liftoff and apex times and states, ``stance_time``,
-    ``flight_time``, ``touchdown_angle`` (rad, positive), energies (J) and works (J:
+    ``flight_time``, ``touchdown_angle`` and ``liftoff_angle``, energies (J) and works (J:
     ``motor_work``, ``touchdown_work``, ``damper_loss``, ``spring_work``, ``slide_work``,
     ``spring_energy_lost``), ``max_compression`` (m), ``liftoff_event`` (how stance ended).
     Columns are formed when first read.
+
+    Angles (rad) follow one convention, the program's leg angle phi: the angle of the leg
+    (hip to foot) from the vertical, negative while the foot is ahead of the hip.  A leg that
+    touches down at the configured angle phi0 has ``touchdown_angle`` = -phi0; a leg swept
+    to the limit lifts off at ``liftoff_angle`` = +sweep limit.  ``apex_speed`` is the
+    horizontal speed at the apex (the mean speed of a gait is a metric of
+    :mod:`springleg.analysis.metrics`, ``mean_speed``).
     """
 
     records: np.ndarray
@@ -87,9 +95,7 @@ class StrideTable:
         rec = self.records
         if name in _COLUMNS:
             return rec[:, _COLUMNS[name]]
-        if name == "touchdown_angle":
-            col = -rec[:, L.R_PHI_TD]
-        elif name == "stance_time":
+        if name == "stance_time":
             col = rec[:, L.R_T_LO] - rec[:, L.R_T_TD]
         elif name == "flight_time":
             col = (rec[:, L.R_T_TD] - rec[:, L.R_T_START]) + (rec[:, L.R_T_APEX] - rec[:, L.R_T_LO])

@@ -13,7 +13,11 @@ def write_branch_csv(branch, path: str | Path) -> Path:
     """One row per branch point: parameter, state, apex, multipliers, stable, fold/flip marks."""
     p = Path(path)
     n_mu = branch.multipliers.shape[1] if len(branch) else 0
-    head = [branch.name, *branch.state_names, "apex_height", "apex_speed"]
+    # a reduced apex state is the apex height itself: write each quantity once
+    state_cols = [
+        k for k, n in enumerate(branch.state_names) if n not in ("apex_height", "apex_speed")
+    ]
+    head = [branch.name, *[branch.state_names[k] for k in state_cols], "apex_height", "apex_speed"]
     for k in range(n_mu):
         head += [f"multiplier_{k + 1}_real", f"multiplier_{k + 1}_imag"]
     head += ["stable", "mark"]
@@ -24,7 +28,7 @@ def write_branch_csv(branch, path: str | Path) -> Path:
             mark = "fold" if i in branch.folds else "flip" if i in branch.flips else ""
             row = [
                 repr(float(branch.parameter[i])),
-                *[repr(float(v)) for v in branch.state[i]],
+                *[repr(float(branch.state[i, k])) for k in state_cols],
                 repr(float(branch.apex_height[i])),
                 repr(float(branch.apex_speed[i])),
             ]

@@ -1,4 +1,15 @@
-"""Hybrid models of running: parameters, state layouts, phases, flows, guards and resets."""
+"""Hybrid models of running: parameters, state layouts, phases, flows, guards and resets.
+
+Public API:
+
+| name | what |
+|---|---|
+| ``ConservativeSLIP`` | the conservative SLIP (eqs. 1-2) |
+| ``ClockDrivenSLIP`` | the damped clock-driven SLIP (eqs. 3-4) |
+| ``GaitRules`` | what ends stance, the sweep limit, a low apex |
+| ``HybridModel``, ``Guard`` | the protocol every model follows |
+| ``FLIGHT``, ``STANCE`` | phase names |
+"""
 
 from springleg.models.base import FLIGHT, STANCE, GaitRules, Guard, HybridModel
 from springleg.models.clock import ClockDrivenSLIP

@@ -121,7 +121,7 @@ def figure10(metrics: dict, path: str | Path) -> Path:
     names = list(metrics)
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
     values = [
-        ([metrics[n].speed for n in names], "mean speed (m/s)"),
+        ([metrics[n].mean_speed for n in names], "mean speed (m/s)"),
         ([metrics[n].max_height for n in names], "maximum height (m)"),
         ([metrics[n].spectral_radius for n in names], "spectral radius"),
     ]
