@@ -88,7 +88,11 @@ def stride_benchmark():
     states = np.tile([H0, V0], (batch, 1))
     for label, st in [
         ("springleg, rtol = atol = 1e-9", sl.SolverSettings(rtol=1e-9, atol=1e-9)),
-        ("springleg, default (rtol 1e-10, atol 1e-12)", sl.SolverSettings()),
+        (
+            f"springleg, default (rtol {sl.SolverSettings().rtol:g}, "
+            f"atol {sl.SolverSettings().atol:g})",
+            sl.SolverSettings(),
+        ),
     ]:
         t_call = timed(lambda st=st: sl.simulate(m, ini, 1, settings=st))
         s = sl.simulate(m, ini, 1, settings=st).strides

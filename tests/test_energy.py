@@ -11,14 +11,30 @@ import springleg as sl
 from conftest import clock_model
 
 
-def test_conservative_energy_conserved_200_strides(human):
-    # default rtol 1e-10 drifts ~3e-9 over 200 strides (docs/engine.md); 1e-11 stays < 1e-9
-    settings = sl.SolverSettings(rtol=1e-11)
-    res = sl.simulate(human, sl.InitialState(height=1.0, speed=5.0), 200, settings=settings)
-    assert res.outcome is sl.Outcome.STRIDE_LIMIT and res.n_strides == 200
-    e0 = human.energy(0.0, 1.0, 5.0, 0.0)
-    drift = np.max(np.abs(res.strides["energy"] - e0)) / e0
-    assert drift < 1e-9
+def _max_energy_drift(model, initial, strides):
+    res = sl.simulate(model, initial, strides)  # the default settings: the contract's case
+    assert res.outcome is sl.Outcome.STRIDE_LIMIT and res.n_strides == strides
+    s = res.strides
+    e0 = model.energy(initial.x, initial.height, initial.speed, 0.0)
+    seen = np.concatenate(
+        [s[c] for c in ("energy_before_touchdown", "energy_after_touchdown", "liftoff_energy")]
+        + [s["energy"]]
+    )
+    return np.max(np.abs(seen - e0)) / e0
+
+
+def test_conservative_energy_conserved_200_strides_at_the_defaults(human):
+    """At the default tolerances the energy stays within 1e-9 relative over 200 strides, at
+    every event of every stride (docs/engine.md)."""
+    assert _max_energy_drift(human, sl.InitialState(height=1.0, speed=5.0), 200) < 1e-9
+
+
+def test_edubot_conservative_energy_conserved_200_strides_at_the_defaults():
+    """Edubot's conservative SLIP (examples/edubot-conservative.toml) on its stable gait at 45
+    degrees (docs/periodic-gaits.md): a stiffer, faster stance than the human runner's."""
+    leg = sl.LegParameters(touchdown_angle=math.radians(45.0), stiffness=1400.0, rest_length=0.135)
+    model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
+    assert _max_energy_drift(model, sl.InitialState(height=0.10449, speed=1.959), 200) < 1e-9
 
 
 def test_clock_motor_work_equals_energy_change_without_damping():

@@ -20,7 +20,9 @@ class SolverSettings:
     ----------
     rtol, atol : float
         Relative and absolute error tolerances of the adaptive Dormand-Prince 5(4) stance
-        integrator (flight is closed form).
+        integrator (flight is closed form).  The default rtol = 1e-11 keeps the conservative
+        model's energy within 1e-9 relative over 200 strides (docs/engine.md; 1e-10 drifted
+        3.4e-9 for the human-scale runner and 5.9e-9 for Edubot's conservative gait).
     max_step : float or None
         Largest stance step (s). None: 1/20 of the leg's natural period 2 pi sqrt(M/k).
     fixed_step : float or None
@@ -37,7 +39,7 @@ class SolverSettings:
         Root-finding iterations allowed per event.
     """
 
-    rtol: float = 1e-10
+    rtol: float = 1e-11
     atol: float = 1e-12
     max_step: float | None = None
     fixed_step: float | None = None

@@ -1,0 +1,175 @@
+"""The documentation runs: every fenced Python block and shell command in README.md and docs/.
+
+Python blocks run in one namespace per file, in order, from the repository root.  Shell lines
+that call ``springleg`` run in-process through :func:`springleg.cli.main` with every ``--out``
+folder moved into a temporary folder, and must exit 0.  ``make TARGET`` lines are checked
+against the Makefile: ``make demo`` runs the springleg commands of its recipe (slow), and
+``make test`` is this suite itself.  Any other shell line fails the test: a documented command
+that cannot run as written is fixed in the document, not skipped.  Long commands (the full
+reproduce, the large stability map, the leg-stiffness figure) are marked slow.
+
+Every dotted name ``springleg.x.y`` quoted in the documents resolves, and every name in each
+subpackage's ``__all__`` imports.
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+import shlex
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT
+from springleg.cli import main
+
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+SUBPACKAGES = ("analysis", "engine", "legs", "models", "sweeps", "io")
+# sub-commands that take tens of seconds to minutes as the documents write them
+SLOW_COMMANDS = {"reproduce", "stability-map", "leg-stiffness"}
+
+_FENCE = re.compile(r"^```(\w*)\s*\n(.*?)^```", re.S | re.M)
+
+
+def _blocks(path: Path, lang: str) -> list[str]:
+    return [body for kind, body in _FENCE.findall(path.read_text()) if kind == lang]
+
+
+def _shell_lines(body: str) -> list[str]:
+    """Commands of a shell block: continuations joined, comments dropped."""
+    text = body.replace("\\\n", " ")
+    out = []
+    for line in text.splitlines():
+        words = shlex.split(line, comments=True)
+        if words:
+            out.append(shlex.join(words))
+    return out
+
+
+def _commands():
+    cases = []
+    for path in DOCS:
+        for line in (ln for b in _blocks(path, "sh") for ln in _shell_lines(b)):
+            words = shlex.split(line)
+            slow = words[0] == "make" or (words[0] == "springleg" and words[1] in SLOW_COMMANDS)
+            marks = [pytest.mark.slow] if slow else []
+            cases.append(pytest.param(line, id=f"{path.name}: {line[:60]}", marks=marks))
+    return cases
+
+
+def _python_files():
+    return [pytest.param(p, id=p.name) for p in DOCS if _blocks(p, "python")]
+
+
+def _run_springleg(words: list[str], tmp_path: Path) -> int:
+    argv = list(words[1:])
+    outs = [i + 1 for i, w in enumerate(argv) if w == "--out"]
+    for i in outs:
+        argv[i] = str(tmp_path / argv[i])
+    if argv[0] == "reproduce" and not outs:  # its default folder is out/reproduce
+        argv += ["--out", str(tmp_path / "out" / "reproduce")]
+    return main(argv)
+
+
+def _make_recipe(target: str) -> list[str]:
+    """Recipe lines of ``target`` in the Makefile, with $(VENV)/bin/ and $(OUT) expanded."""
+    lines = (ROOT / "Makefile").read_text().splitlines()
+    heads = [i for i, ln in enumerate(lines) if re.match(rf"^{re.escape(target)}\s*:", ln)]
+    assert heads, f"the documents run 'make {target}', which the Makefile does not define"
+    recipe = []
+    for ln in lines[heads[0] + 1 :]:
+        if not ln.startswith("\t"):
+            break
+        recipe.append(ln.strip().replace("$(VENV)/bin/", "").replace("$(OUT)", "out"))
+    return recipe
+
+
+@pytest.mark.parametrize("path", _python_files())
+def test_python_blocks_run(path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    namespace: dict = {"__name__": "__docs__"}
+    for k, block in enumerate(_blocks(path, "python")):
+        code = compile(block, f"{path.name}, python block {k + 1}", "exec")
+        exec(code, namespace)  # noqa: S102 - the documents' own examples
+
+
+@pytest.mark.parametrize("line", _commands())
+def test_shell_commands_run(line, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(ROOT)
+    words = shlex.split(line)
+    if words[0] == "make":
+        assert len(words) == 2, f"{line!r}: one target expected"
+        recipe = _make_recipe(words[1])
+        if words[1] == "test":
+            # this suite is what `make test` runs (after the linters)
+            assert any("pytest" in r for r in recipe), recipe
+            return
+        commands = [shlex.split(r) for r in recipe if r.startswith("springleg ")]
+        assert commands, f"'make {words[1]}' runs no springleg command: {recipe}"
+        for cmd in commands:
+            assert _run_springleg(cmd, tmp_path) == 0, shlex.join(cmd)
+        return
+    assert words[0] == "springleg", f"{line!r}: a documented command the test cannot run"
+    code = _run_springleg(words, tmp_path)
+    err = capsys.readouterr().err
+    assert code == 0, f"{line!r} exited {code}: {err}"
+
+
+def test_the_documents_have_commands_and_examples():
+    """The parser finds what is there (a test that finds no block would pass vacuously)."""
+    assert len(_commands()) >= 15
+    assert len(_blocks(ROOT / "README.md", "python")) >= 2
+
+
+_DOTTED = re.compile(r"`(springleg(?:\.\w+)+)")
+
+
+def _dotted_names():
+    names = set()
+    for path in DOCS:
+        names.update(_DOTTED.findall(path.read_text()))
+    return sorted(names)
+
+
+def _resolve(dotted: str):
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ModuleNotFoundError:
+            continue
+        for attr in parts[cut:]:
+            obj = getattr(obj, attr)
+        return obj
+    raise ModuleNotFoundError(dotted)
+
+
+@pytest.mark.parametrize("dotted", _dotted_names())
+def test_names_quoted_in_the_documents_exist(dotted):
+    _resolve(dotted)
+
+
+def test_documents_quote_names():
+    assert "springleg.analysis.ReturnMap" in _dotted_names()
+
+
+@pytest.mark.parametrize("package", SUBPACKAGES)
+def test_public_api_imports(package):
+    mod = importlib.import_module(f"springleg.{package}")
+    assert mod.__all__, f"springleg.{package} has no public API"
+    assert len(set(mod.__all__)) == len(mod.__all__)
+    for name in mod.__all__:
+        obj = getattr(mod, name)  # AttributeError if a listed name is missing
+        assert obj is not None
+        # the docstring lists the public API
+        assert f"``{name}``" in mod.__doc__, f"springleg.{package}.__doc__ omits {name}"
+    ns: dict = {}
+    exec(f"from springleg.{package} import *", ns)  # noqa: S102
+    assert set(mod.__all__) <= set(ns)
+
+
+def test_readme_imports_from_the_analysis_package():
+    from springleg.analysis import ReturnMap, continue_branch, find_fixed_point
+
+    assert callable(find_fixed_point) and callable(continue_branch) and ReturnMap
