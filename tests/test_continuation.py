@@ -38,6 +38,8 @@ def test_fold_where_the_fixed_points_disappear(human):
     mu = br.multipliers[:, 0].real
     assert np.any(mu[: i + 1] < 1.0) and np.any(mu[i:] > 1.0)
     assert br.stable[0] and not br.stable[-1]
+    # the message says where the branch turned, and that it never reached 2 m/s
+    assert f"fold at speed = {p_fold:.6g}" in br.message and "its start" in br.message
 
 
 def test_period_doubling_on_the_stable_branch(human):
@@ -54,6 +56,7 @@ def test_continuation_in_a_model_parameter(tripod_config):
     assert len(br) >= 3 and br.parameter[-1] >= 14.0
     assert np.all(np.diff(br.parameter) > 0)
     assert np.all(np.diff(br.apex_height) < 0)  # more damping, lower hops
+    assert br.message == "reached the end of the range (damping = 14)"
 
 
 @pytest.mark.parametrize(

@@ -173,3 +173,30 @@ def test_readme_imports_from_the_analysis_package():
     from springleg.analysis import ReturnMap, continue_branch, find_fixed_point
 
     assert callable(find_fixed_point) and callable(continue_branch) and ReturnMap
+
+
+@pytest.mark.slow
+def test_the_conservative_search_redone_gives_the_documents_numbers(tmp_path, monkeypatch, capsys):
+    """docs/periodic-gaits.md states what its stability map holds: the map its own command
+    writes must hold exactly that (the document is regenerated when the engine changes)."""
+    monkeypatch.chdir(ROOT)
+    path = ROOT / "docs" / "periodic-gaits.md"
+    (line,) = [ln for b in _blocks(path, "sh") for ln in _shell_lines(b) if "stability-map" in ln]
+    words = shlex.split(line)
+    assert _run_springleg(words, tmp_path) == 0
+    capsys.readouterr()
+    import numpy as np
+    import xarray as xr
+
+    out = tmp_path / words[words.index("--out") + 1]
+    with xr.open_dataset(out / "map.nc") as ds:
+        cls = ds["class"].values
+        counts = {"fixed": int(ds["fixed_points"].sum()), "points": cls.size}
+        counts["unstable"] = int((cls == 1).sum())
+        counts["stable"] = int((cls == 0).sum())
+        best = float(np.nanmin(ds["spectral_radius"].values[cls == 0]))
+    text = " ".join(path.read_text().split())
+    assert f"{counts['fixed']} fixed points in {counts['points']} grid points" in text
+    assert f"{counts['unstable']} points have only unstable gaits" in text
+    assert f"{counts['stable']} have a stable one" in text
+    assert f"spectral radius down to {best:.2g}" in text

@@ -178,7 +178,10 @@ def test_mesh_search_clock_driven_box(tripod_config):
     y_td = tripod_config.model.touchdown_height
     fps = find_fixed_points(tripod_config.model, [(y_td + 1e-3, 0.3), (0.2, 1.2)], mesh=12)
     assert len(fps) >= 1
-    assert any(p.stable and p.apex_height == pytest.approx(0.179513, rel=1e-5) for p in fps)
+    # a second method: the gait a long run from the config's initial state settles on
+    res = sl.simulate(tripod_config.model, tripod_config.initial, 150)
+    settled = res.strides["apex_height"][-1]
+    assert any(p.stable and p.apex_height == pytest.approx(settled, abs=1e-9) for p in fps)
 
 
 def test_no_fixed_point_is_a_result(edubot_config):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import math
 
 import numpy as np
@@ -108,6 +109,7 @@ def test_stiffness_scales_with_the_bending_stiffness():
     assert b == pytest.approx(2 * a, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_prbm_leg_against_scipy_and_energy_balance():
     model = prbm_model()
     ini = sl.InitialState(height=0.15, speed=0.5)
@@ -174,12 +176,20 @@ def test_fit_recovers_a_known_bending_stiffness():
     assert fit.rms_residual < 1e-9 * truth.max()
 
 
+@pytest.mark.slow
 def test_leg_stiffness_cli(tmp_path, capsys):
     from conftest import EXAMPLES
+    from springleg.analysis.legstiffness import slider_positions, stiffness_vs_deflection
     from springleg.cli import main
 
+    # measurements of a leg 1.3 times as stiff in bending as the config's: the fit must
+    # find the factor (the PRBM stiffness is proportional to E I)
+    leg = sl.load_config(EXAMPLES / "edubot-prbm.toml").model.leg
+    _, d = slider_positions(leg)
+    k = 1.3 * stiffness_vs_deflection(leg, d[[2, 6, 10]])
     meas = tmp_path / "m.csv"
-    meas.write_text("slider,k\n2,1100\n6,1300\n10,3600\n")
+    rows = "".join(f"{p},{float(v)!r}\n" for p, v in zip((2, 6, 10), k, strict=True))
+    meas.write_text("slider,k\n" + rows)
     out = tmp_path / "o"
     code = main(
         [
@@ -194,7 +204,10 @@ def test_leg_stiffness_cli(tmp_path, capsys):
     assert code == 0
     lines = (out / "slider.csv").read_text().splitlines()
     assert lines[0] == "slider,deflection_point,k,k_elastica" and len(lines) == 12
-    assert (out / "stance.csv").exists() and (out / "fit.json").exists()
+    assert (out / "stance.csv").exists()
+    fit = json.loads((out / "fit.json").read_text())
+    assert fit["scale"] == pytest.approx(1.3, rel=1e-9)
+    assert fit["youngs_modulus"] == pytest.approx(1.3 * leg.youngs_modulus, rel=1e-9)
     capsys.readouterr()
     bad = tmp_path / "bad.csv"
     bad.write_text("pos,k\n1,2\n")
@@ -219,4 +232,5 @@ def test_prbm_example_config_runs():
 
     cfg = sl.load_config(EXAMPLES / "edubot-prbm.toml")
     res = sl.simulate(cfg.model, cfg.initial, 10)
-    assert res.n_strides >= 1
+    # the leg runs (docs/c-leg.md: a stable periodic gait)
+    assert res.outcome is sl.Outcome.STRIDE_LIMIT and res.n_strides == 10

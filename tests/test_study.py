@@ -112,6 +112,7 @@ def test_optimum_is_stable_and_confirmed_by_the_cli(tmp_path, capsys, tripod_con
     )
 
 
+@pytest.mark.slow
 def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
     out = tmp_path / "rep"
     assert main(["reproduce", "--quick", "--out", str(out)]) == 0

@@ -90,7 +90,7 @@ def _range_message(name, P, folds, start, stop) -> str:
     past_stop = (P[-1] - stop) * (stop - start) >= 0
     if not folds:
         return f"reached the end of the range ({name} = {stop:g})"
-    where = f"{name} = {stop:g}" if past_stop else f"back past the start, {name} = {start:g}"
+    where = f"its end, {name} = {stop:g}" if past_stop else f"its start, {name} = {start:g}"
     return f"turned back at a fold at {turns}, then left the range at {where}"
 
 
