@@ -11,6 +11,9 @@
    g = 9.81) over touchdown angle x stiffness at the energy of 5 m/s at a 1 m apex: wall time
    and fixed points per second over all cores, beside a plain scipy script (solve_ivp RK45 at
    rtol 1e-10, mesh search and brentq, benchmarks/scipy_user.py) timed on a subset of the grid.
+5. The user's path: ``springleg simulate examples/human.toml --json --strides N`` (parse,
+   simulate, serialise every stride, print) beside ``simulate()`` alone, at 10^4 and 10^5
+   strides: the marginal strides per second of each ((N2 - N1) / (t2 - t1)) and their ratio.
 """
 
 from __future__ import annotations
@@ -228,6 +231,41 @@ def law_benchmark(batch=2000):
     return times
 
 
+def cli_benchmark(n1=10_000, n2=100_000):
+    import contextlib
+    import io
+
+    from springleg.cli import main
+
+    example = str(Path(__file__).parents[1] / "examples" / "human.toml")
+    cfg = sl.load_config(example)
+    sl.simulate(cfg.model, cfg.initial, 10)
+    api, cli = {}, {}
+    for n in (n1, n2):
+        api[n], cli[n] = math.inf, math.inf
+        for _ in range(2):
+            t = time.perf_counter()
+            sl.simulate(cfg.model, cfg.initial, n, settings=cfg.settings)
+            api[n] = min(api[n], time.perf_counter() - t)
+            sink = io.StringIO()
+            t = time.perf_counter()
+            with contextlib.redirect_stdout(sink):
+                code = main(["simulate", example, "--json", "--strides", str(n)])
+            cli[n] = min(cli[n], time.perf_counter() - t)
+            assert code == 0
+    rate_api = (n2 - n1) / (api[n2] - api[n1])
+    rate_cli = (n2 - n1) / (cli[n2] - cli[n1])
+    print(f"\n5. the user's path, examples/human.toml, {n1} and {n2} strides")
+    print(f"   {'path':44s} {f't({n1})':>10s} {f't({n2})':>10s} {'marginal/s':>12s}")
+    print(f"   {'simulate()':44s} {api[n1]:9.2f}s {api[n2]:9.2f}s {rate_api:12.0f}")
+    print(
+        f"   {'springleg simulate --json (in-process)':44s} {cli[n1]:9.2f}s {cli[n2]:9.2f}s "
+        f"{rate_cli:12.0f}"
+    )
+    print(f"   simulate() / command line, marginal strides per second: {rate_api / rate_cli:.2f}")
+    return rate_api, rate_cli
+
+
 if __name__ == "__main__":
     print(
         f"springleg {sl.__version__} benchmarks, python {sys.version.split()[0]}, "
@@ -236,4 +274,5 @@ if __name__ == "__main__":
     stride_benchmark()
     startup_benchmark()
     law_benchmark()
+    cli_benchmark()
     map_benchmark()

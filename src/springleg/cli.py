@@ -327,7 +327,7 @@ def _elastica(args) -> int:
         "tip_y": sol.tip[1],
     }
     if args.json:
-        print(json.dumps(doc))
+        print(_dumps(doc))
     else:
         print(
             f"tip displacement u = {u:.12g}, w = {w:.12g} (over L); "
@@ -359,7 +359,7 @@ def _prbm(args) -> int:
         for k in values
     ]
     if args.json:
-        print(json.dumps(rows[0] if args.curvature is not None else rows))
+        print(_dumps(rows[0] if args.curvature is not None else rows))
     elif args.table is not None:
         keys = list(rows[0])
         print(",".join(keys))
@@ -375,22 +375,28 @@ def _prbm(args) -> int:
     return 0
 
 
-def _finite(obj):
-    """Replace non-finite floats by None so that the JSON is standard."""
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, dict):
-        return {k: _finite(v) for k, v in obj.items()}
-    if isinstance(obj, list):
-        return [_finite(v) for v in obj]
-    return obj
+def _dumps(doc) -> str:
+    """Standard JSON text of ``doc``: orjson writes every float as the shortest text that
+    reads back exactly (as ``repr`` does) about ten times faster than the json module, and
+    non-finite floats as null."""
+    import orjson
+
+    return orjson.dumps(doc).decode()
+
+
+# a terminal table shows at most this many strides: the first and the last half of them
+TABLE_ROWS = 40
 
 
 def _table(result) -> None:
     from rich.console import Console
     from rich.table import Table
 
-    t = Table(title=f"{result.model.type_name} SLIP, {result.n_strides} strides")
+    n = result.n_strides
+    shown = list(range(n))
+    if n > TABLE_ROWS:
+        shown = shown[: TABLE_ROWS // 2] + shown[-TABLE_ROWS // 2 :]
+    t = Table(title=f"{result.model.type_name} SLIP, {n} strides")
     for col in (
         "stride",
         "apex height (m)",
@@ -401,19 +407,27 @@ def _table(result) -> None:
         "stance ended by",
     ):
         t.add_column(col, justify="right")
-    s = result.strides
-    for i in range(result.n_strides):
+    for k, i in enumerate(shown):
+        if k == TABLE_ROWS // 2 and n > TABLE_ROWS:
+            t.add_row("...", *[""] * 6)
+        r = result.strides.row(i)
         t.add_row(
             str(i + 1),
-            f"{s['apex_height'][i]:.6f}",
-            f"{s['apex_speed'][i]:.6f}",
-            f"{s['energy'][i]:.6f}",
-            f"{s['stance_time'][i]:.5f}",
-            f"{s['flight_time'][i]:.5f}",
-            s["liftoff_event"][i],
+            f"{r['apex_height']:.6f}",
+            f"{r['apex_speed']:.6f}",
+            f"{r['energy']:.6f}",
+            f"{r['stance_time']:.5f}",
+            f"{r['flight_time']:.5f}",
+            r["liftoff_event"],
         )
-    con = Console()
+    # piped or captured output has no terminal width: wide enough that no number is cut
+    con = Console() if sys.stdout.isatty() else Console(width=120)
     con.print(t)
+    if n > TABLE_ROWS:
+        con.print(
+            f"strides {TABLE_ROWS // 2 + 1} to {n - TABLE_ROWS // 2} ({n - TABLE_ROWS} strides) "
+            "not shown: --json or --out give every stride"
+        )
     con.print(f"outcome: [bold]{result.outcome.label}[/bold] ({result.outcome.message})")
 
 
@@ -440,7 +454,7 @@ def _simulate(args) -> int:
         if result.n_strides:
             apex_series(result, args.out / "apex.png", title=Path(args.config).name)
     if args.json:
-        print(json.dumps(_finite(result.to_dict())))
+        print(_dumps(result.to_dict()))
     else:
         _table(result)
         if args.out is not None:
@@ -477,7 +491,7 @@ def _fixed_point(args) -> int:
     cfg = load_config(args.config)
     fp = find_fixed_point(cfg.model, _guess(cfg), section=args.section, jacobian=args.jacobian)
     if args.json:
-        print(json.dumps(_finite(fp.to_dict())))
+        print(_dumps(fp.to_dict()))
     elif fp.converged:
         print(
             f"periodic gait: apex height {fp.apex_height:.9g} m, apex speed "
@@ -529,11 +543,7 @@ def _fixed_points(args) -> int:
     box = _parse_box(args.box, cfg.model, guess)
     fps = find_fixed_points(cfg.model, box, mesh=args.mesh, energy=energy)
     if args.json:
-        print(
-            json.dumps(
-                _finite({"box": box, "energy": energy, "fixed_points": [p.to_dict() for p in fps]})
-            )
-        )
+        print(_dumps({"box": box, "energy": energy, "fixed_points": [p.to_dict() for p in fps]}))
         return 0
     print(f"{len(fps)} fixed point(s) in the box" + (f" at {energy:.6g} J" if energy else ""))
     for p in fps:
@@ -573,7 +583,7 @@ def _continue(args) -> int:
         "flips": [float(br.parameter[i]) for i in br.flips],
     }
     if args.json:
-        print(json.dumps(_finite(doc)))
+        print(_dumps(doc))
     else:
         print(f"{len(br)} points along {args.param}: {br.message}")
         print(f"folds at {doc['folds'] or 'none'}; period doublings at {doc['flips'] or 'none'}")

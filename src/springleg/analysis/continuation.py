@@ -15,11 +15,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from springleg.analysis.fixedpoints import _multipliers, find_fixed_point
+from springleg._solvers import CONVERGED, ResidualTest
+from springleg.analysis.fixedpoints import ACCEPT_FLOOR, _multipliers, find_fixed_point
 from springleg.analysis.jacobian import fd_jacobian
 from springleg.analysis.parameters import canonical, check_applies, level_energy, with_parameter
 from springleg.analysis.returnmap import ReturnMap
 from springleg.errors import SpringlegError
+
+# Newton iterations of the corrector at one arclength step before the step is halved
+CORRECTOR_ITERATIONS = 10
 
 
 @dataclass(frozen=True)
@@ -154,12 +158,14 @@ def continue_branch(
         up = u + ds * t
         v = up.copy()
         ok = False
-        for _ in range(10):
+        test = ResidualTest(scale=1.0, rtol=tol, accept=ACCEPT_FLOOR)
+        for _ in range(CORRECTOR_ITERATIONS):
             xv, pv = v[:-1] * sx, v[-1] * span
             G = fam.G(xv, pv)
             if not np.all(np.isfinite(G)):
                 break
-            if np.max(np.abs(G)) <= tol:
+            # max|G| <= tol, or stagnation at the map's rounding floor within ACCEPT_FLOOR tol
+            if test.update(np.max(np.abs(G))) == CONVERGED:
                 ok = True
                 break
             Gx_v, Gp_v = fam.jac(xv, pv, span)

@@ -17,10 +17,15 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from springleg._solvers import CONVERGED, ResidualTest
 from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
+
+# a Newton iteration that stagnates with max|P(x) - x| within this multiple of the tolerance
+# has reached the rounding floor of the map and counts as converged
+ACCEPT_FLOOR = 100.0
 
 
 @dataclass(frozen=True)
@@ -114,15 +119,27 @@ def _result(rmap, x, converged, iterations, message, jacobian) -> FixedPoint:
 
 
 def _newton(rmap: ReturnMap, x0: np.ndarray, tol: float, max_iter: int):
+    """Damped Newton on F(x) = P(x) - x.
+
+    Stops on max|F| <= tol (in the section's SI units), or where the iteration stagnates at
+    the rounding floor of the map (the line search finds no decrease, or no halving of the
+    residual in a few iterations) with max|F| within ``ACCEPT_FLOOR`` x tol: the map is
+    computed by an adaptive integrator whose last bits depend on the processor, so a
+    criterion tighter than its noise could never be met everywhere.
+    """
     x = np.asarray(x0, dtype=float).ravel()
     n = x.size
     px, _ = rmap(x)
     F = px - x
     if not np.all(np.isfinite(F)):
         return x, False, 0, "the map is undefined at the guess"
+    test = ResidualTest(scale=1.0, rtol=tol, accept=ACCEPT_FLOOR)
     for it in range(1, max_iter + 1):
-        if np.max(np.abs(F)) <= tol:
+        state = test.update(np.max(np.abs(F)))
+        if state == CONVERGED:
             return x, True, it - 1, "converged"
+        # far from the gait a damped Newton may creep for a while: only the line search
+        # and the iteration limit end it there
         J = fd_jacobian(rmap, x) - np.eye(n)
         if not np.all(np.isfinite(J)):
             return x, False, it, "the map is undefined next to the iterate"
@@ -140,9 +157,12 @@ def _newton(rmap: ReturnMap, x0: np.ndarray, tol: float, max_iter: int):
                 break
             lam *= 0.5
         else:
+            if test.acceptable:
+                return x, True, it, "converged (at the rounding floor of the map)"
             return x, False, it, "Newton made no progress"
         x, F = xt, Ft
-    ok = np.max(np.abs(F)) <= tol
+    test.update(np.max(np.abs(F)))
+    ok = test.acceptable
     return x, ok, max_iter, "converged" if ok else "no convergence within the iteration limit"
 
 
@@ -291,7 +311,7 @@ def find_fixed_points(
         points = [_result(rmap, x, True, 0, "converged", jacobian) for x in found]
     distinct: list[FixedPoint] = []
     for p in sorted(points, key=lambda q: q.state):
-        if p.residual > tol:
+        if p.residual > ACCEPT_FLOOR * tol:
             continue
         if not any(np.allclose(p.state, q.state, rtol=1e-7, atol=1e-9) for q in distinct):
             distinct.append(p)

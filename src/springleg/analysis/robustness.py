@@ -57,6 +57,8 @@ def step_tolerance(
         return 0.0
     while hi - lo > tol:
         mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:
+            break  # the bracket is one ulp wide: tol was below the arithmetic's resolution
         if ok(mid):
             lo = mid
         else:

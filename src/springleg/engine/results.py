@@ -120,14 +120,26 @@ class StrideTable:
     def columns(self) -> MappingProxyType:
         return MappingProxyType({name: self._column(name) for name in self.names})
 
+    def rows(self, names: tuple[str, ...] | None = None) -> list[dict[str, Any]]:
+        """Every stride as a dict of plain Python values, ``names`` (default: all) in order.
+
+        Each column is formed once and converted to Python values in one call, so the cost
+        is linear in the number of strides.
+        """
+        names = self.names if names is None else tuple(names)
+        lists = [self._column(name).tolist() for name in names]
+        if "steps" in names:
+            k = names.index("steps")
+            lists[k] = [int(v) for v in lists[k]]
+        return [dict(zip(names, values, strict=True)) for values in zip(*lists, strict=True)]
+
     def row(self, i: int) -> dict[str, Any]:
-        """Stride ``i`` as a dict of plain Python values."""
-        out: dict[str, Any] = {}
-        for name in self.names:
-            val = self._column(name)[i]
-            out[name] = val if isinstance(val, str) else float(val)
-        out["steps"] = int(out["steps"])
-        return out
+        """Stride ``i`` as a dict of plain Python values (formed from that stride alone)."""
+        n = len(self)
+        if isinstance(i, bool) or not isinstance(i, (int, np.integer)) or not -n <= i < n:
+            raise IndexError(f"stride index {i!r} out of range for {n} strides")
+        i = int(i) % n
+        return StrideTable(self.records[i : i + 1]).rows()[0]
 
 
 @dataclass(frozen=True)
@@ -213,11 +225,9 @@ class SimulationResult:
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: outcome, message, strides (one dict each), final state."""
-        strides = []
-        for i in range(self.n_strides):
-            row = self.strides.row(i)
-            row["stride"] = i + 1
-            strides.append(row)
+        strides = self.strides.rows()
+        for i, row in enumerate(strides, start=1):
+            row["stride"] = i
         return {
             "outcome": self.outcome.label,
             "message": self.outcome.message,

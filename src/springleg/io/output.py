@@ -40,12 +40,19 @@ def write_strides_csv(result: SimulationResult, path: str | Path) -> Path:
     with p.open("w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(STRIDE_CSV_COLUMNS)
-        for i in range(result.n_strides):
-            row = result.strides.row(i)
-            row["stride"] = i + 1
-            w.writerow(
-                [row[c] if isinstance(row[c], str) else repr(row[c]) for c in STRIDE_CSV_COLUMNS]
-            )
+        # column by column (each formed once): linear in the number of strides
+        cols = []
+        for c in STRIDE_CSV_COLUMNS:
+            if c == "stride":
+                cols.append([str(i) for i in range(1, result.n_strides + 1)])
+                continue
+            values = result.strides[c].tolist()
+            if c == "steps":
+                values = [str(int(v)) for v in values]
+            elif c != "liftoff_event":
+                values = [repr(v) for v in values]  # shortest text that reads back exactly
+            cols.append(values)
+        w.writerows(zip(*cols, strict=True))
     return p
 
 
@@ -59,17 +66,11 @@ def write_trajectory_csv(result: SimulationResult, path: str | Path) -> Path:
         w = csv.writer(fh)
         w.writerow(("t", "x", "y", "vx", "vy", "phase", "foot_x"))
         names = ("flight", "stance")
-        for i in range(len(s.t)):
-            foot = "" if s.phase[i] == 0 else repr(float(s.foot_x[i]))
-            w.writerow(
-                (
-                    repr(float(s.t[i])),
-                    repr(float(s.x[i])),
-                    repr(float(s.y[i])),
-                    repr(float(s.vx[i])),
-                    repr(float(s.vy[i])),
-                    names[s.phase[i]],
-                    foot,
-                )
-            )
+        phase = s.phase.tolist()
+        cols = [[repr(v) for v in a.tolist()] for a in (s.t, s.x, s.y, s.vx, s.vy)]
+        cols.append([names[k] for k in phase])
+        cols.append(
+            ["" if k == 0 else repr(v) for k, v in zip(phase, s.foot_x.tolist(), strict=True)]
+        )
+        w.writerows(zip(*cols, strict=True))
     return p

@@ -176,6 +176,12 @@ def _residual(psi, hx, hy, z, n_steps, clamp=0.0):
     return np.stack([x - hx, y - hy, th - (PI - psi)])
 
 
+# stop rule of the contact Newton iteration (see springleg._solvers): iterations without
+# halving the residual before it counts as stagnated, and the multiple of tol accepted then
+STALLS = 3
+ACCEPT = 100.0
+
+
 def solve_contact(
     psi,
     hip_x,
@@ -213,10 +219,18 @@ def solve_contact(
         tx = x0 + lam * (hx - x0)
         ty = y0 + lam * (hy - y0)
         done = np.zeros(psi.shape, dtype=bool)
+        best = np.full(psi.shape, np.inf)
+        stalls = np.zeros(psi.shape, dtype=int)
         for _ in range(max_iter):
             r = _residual(psi, tx, ty, z, n_steps, clamp)
             norm = np.max(np.abs(r), axis=0)
-            done = norm < tol
+            # the residual is a position and an angle of a leg of unit radius: scale 1.
+            # Stagnation at the rounding floor (no halving in STALLS iterations, within
+            # ACCEPT x tol) counts as converged; it depends on the processor's last bits
+            progress = norm < 0.5 * best
+            stalls = np.where(progress, 0, stalls + 1)
+            best = np.minimum(best, np.where(np.isfinite(norm), norm, np.inf))
+            done |= (norm < tol) | ((stalls >= STALLS) & (best <= ACCEPT * tol))
             if np.all(done | ~ok):
                 break
             J = np.empty((psi.size, 3, 3))
