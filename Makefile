@@ -4,12 +4,13 @@ VENV := .venv
 PY := $(VENV)/bin/python
 OUT ?= out
 
-.PHONY: demo test lint bench clean clean-cache
+.PHONY: demo test test-generic lint bench clean clean-cache constraints
 
-$(VENV)/.installed: pyproject.toml
+# constraints.txt holds the versions the suite was last run with: a newcomer gets those
+$(VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -e ".[test]"
+	$(PY) -m pip install --quiet -c constraints.txt -e ".[test]"
 	touch $@
 
 demo: $(VENV)/.installed
@@ -18,8 +19,14 @@ demo: $(VENV)/.installed
 	$(VENV)/bin/springleg simulate examples/edubot-tripod.toml --out $(OUT)/edubot-tripod
 	@echo "outputs in $(OUT)/: reproduce/report.md (the study redone), edubot-literal (its gait as given), edubot-tripod (a gait that runs)"
 
+# the whole suite, then the fast suite compiled for a generic x86-64 CPU: other instructions
+# give other last bits, which no test may depend on
 test: $(VENV)/.installed lint
 	$(PY) -m pytest -q
+	$(MAKE) --no-print-directory test-generic
+
+test-generic: $(VENV)/.installed
+	NUMBA_CPU_NAME=generic $(PY) -m pytest -q -m "not slow" -p no:cacheprovider
 
 lint: $(VENV)/.installed
 	$(VENV)/bin/ruff check src tests benchmarks
@@ -35,3 +42,8 @@ clean:
 # module, clear the cache so that callers in other files recompile
 clean-cache:
 	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
+
+# after upgrading dependencies in .venv and passing `make test`: record the versions
+constraints: $(VENV)/.installed
+	{ sed -n '1,/^$$/p' constraints.txt; $(PY) -m pip freeze --exclude-editable; } > constraints.new
+	mv constraints.new constraints.txt
