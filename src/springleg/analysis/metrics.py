@@ -24,6 +24,7 @@ damper_loss + spring_energy_lost - slide_work (tested).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from springleg.analysis.fixedpoints import FixedPoint, multiplier_pairs
@@ -93,7 +94,7 @@ def stride_metrics(model, result, multipliers=(), spectral_radius=float("nan"), 
         actuator_work=actuator,
         damper_loss=float(s["damper_loss"][i]),
         cost_of_transport=(
-            actuator / (model.mass * model.gravity * length) if length > 0 else float("nan")
+            float(actuator / (model.mass * model.gravity * length)) if length > 0 else math.nan
         ),
         multipliers=tuple(multipliers),
         spectral_radius=float(spectral_radius),
