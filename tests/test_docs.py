@@ -5,8 +5,11 @@ that call ``springleg`` run in-process through :func:`springleg.cli.main` with e
 folder moved into a temporary folder, and must exit 0.  ``make TARGET`` lines are checked
 against the Makefile: ``make demo`` runs the springleg commands of its recipe (slow), and
 ``make test`` is this suite itself.  Any other shell line fails the test: a documented command
-that cannot run as written is fixed in the document, not skipped.  Long commands (the full
-reproduce, the large stability map, the leg-stiffness figure) are marked slow.
+that cannot run as written is fixed in the document, not skipped.  Long commands (reproduce,
+the large stability maps, the leg-stiffness figure) are marked slow; ``make demo`` runs its
+reproduce with ``--quick``, the coarse run the README documents beside it (the full one takes
+minutes, more than the suite's budget).  The stability map of docs/periodic-gaits.md is also
+checked against the numbers the document states.
 
 Every dotted name ``springleg.x.y`` quoted in the documents resolves, and every name in each
 subpackage's ``__all__`` imports.
@@ -54,7 +57,7 @@ def _commands():
             words = shlex.split(line)
             slow = words[0] == "make" or (words[0] == "springleg" and words[1] in SLOW_COMMANDS)
             marks = [pytest.mark.slow] if slow else []
-            cases.append(pytest.param(line, id=f"{path.name}: {line[:60]}", marks=marks))
+            cases.append(pytest.param(path, line, id=f"{path.name}: {line[:60]}", marks=marks))
     return cases
 
 
@@ -94,8 +97,25 @@ def test_python_blocks_run(path, monkeypatch):
         exec(code, namespace)  # noqa: S102 - the documents' own examples
 
 
-@pytest.mark.parametrize("line", _commands())
-def test_shell_commands_run(line, tmp_path, monkeypatch, capsys):
+def _check_conservative_search(path: Path, out: Path) -> None:
+    """docs/periodic-gaits.md states what its stability map holds: the map its command
+    writes must hold exactly that (the document is redone when the engine changes)."""
+    import numpy as np
+    import xarray as xr
+
+    with xr.open_dataset(out / "map.nc") as ds:
+        cls = ds["class"].values
+        fixed = int(ds["fixed_points"].sum())
+        best = float(np.nanmin(ds["spectral_radius"].values[cls == 0]))
+    text = " ".join(path.read_text().split())
+    assert f"{fixed} fixed points in {cls.size} grid points" in text
+    assert f"{int((cls == 1).sum())} points have only unstable gaits" in text
+    assert f"{int((cls == 0).sum())} have a stable one" in text
+    assert f"spectral radius down to {best:.2g}" in text
+
+
+@pytest.mark.parametrize(("path", "line"), _commands())
+def test_shell_commands_run(path, line, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(ROOT)
     words = shlex.split(line)
     if words[0] == "make":
@@ -108,12 +128,16 @@ def test_shell_commands_run(line, tmp_path, monkeypatch, capsys):
         commands = [shlex.split(r) for r in recipe if r.startswith("springleg ")]
         assert commands, f"'make {words[1]}' runs no springleg command: {recipe}"
         for cmd in commands:
+            if cmd[1] == "reproduce":
+                cmd = [*cmd, "--quick"]  # README: "--quick for a coarser run"
             assert _run_springleg(cmd, tmp_path) == 0, shlex.join(cmd)
         return
     assert words[0] == "springleg", f"{line!r}: a documented command the test cannot run"
     code = _run_springleg(words, tmp_path)
     err = capsys.readouterr().err
     assert code == 0, f"{line!r} exited {code}: {err}"
+    if path.name == "periodic-gaits.md" and words[1] == "stability-map":
+        _check_conservative_search(path, tmp_path / words[words.index("--out") + 1])
 
 
 def test_the_documents_have_commands_and_examples():
@@ -173,30 +197,3 @@ def test_readme_imports_from_the_analysis_package():
     from springleg.analysis import ReturnMap, continue_branch, find_fixed_point
 
     assert callable(find_fixed_point) and callable(continue_branch) and ReturnMap
-
-
-@pytest.mark.slow
-def test_the_conservative_search_redone_gives_the_documents_numbers(tmp_path, monkeypatch, capsys):
-    """docs/periodic-gaits.md states what its stability map holds: the map its own command
-    writes must hold exactly that (the document is regenerated when the engine changes)."""
-    monkeypatch.chdir(ROOT)
-    path = ROOT / "docs" / "periodic-gaits.md"
-    (line,) = [ln for b in _blocks(path, "sh") for ln in _shell_lines(b) if "stability-map" in ln]
-    words = shlex.split(line)
-    assert _run_springleg(words, tmp_path) == 0
-    capsys.readouterr()
-    import numpy as np
-    import xarray as xr
-
-    out = tmp_path / words[words.index("--out") + 1]
-    with xr.open_dataset(out / "map.nc") as ds:
-        cls = ds["class"].values
-        counts = {"fixed": int(ds["fixed_points"].sum()), "points": cls.size}
-        counts["unstable"] = int((cls == 1).sum())
-        counts["stable"] = int((cls == 0).sum())
-        best = float(np.nanmin(ds["spectral_radius"].values[cls == 0]))
-    text = " ".join(path.read_text().split())
-    assert f"{counts['fixed']} fixed points in {counts['points']} grid points" in text
-    assert f"{counts['unstable']} points have only unstable gaits" in text
-    assert f"{counts['stable']} have a stable one" in text
-    assert f"spectral radius down to {best:.2g}" in text
