@@ -51,7 +51,7 @@ def test_touchdown_jump_is_the_motor_setting_the_tangential_rate():
     model = clock_model()
     res = sl.simulate(model, sl.InitialState(height=0.15, speed=0.5), strides=3)
     s = res.strides
-    phi = s["touchdown_angle"]
+    phi = s["touchdown_leg_angle"]
     vx, vy = s["touchdown_vx"], s["touchdown_vy"]
     v_t = vx * np.cos(phi) - vy * np.sin(phi)  # tangential velocity before touchdown
     length = model.leg.rest_length

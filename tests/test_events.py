@@ -19,25 +19,26 @@ def test_liftoff_guard_is_zero_at_recorded_liftoffs():
         res = sl.simulate(model, sl.InitialState(height=0.15, speed=0.5), strides=20)
         s = res.strides
         assert res.n_strides == 20 and set(s["liftoff_event"]) == {"rest-length"}
-        l0 = np.array([model.leg.rest_length_at(p) for p in s["liftoff_angle"]])
+        l0 = np.array([model.leg.rest_length_at(p) for p in s["liftoff_leg_angle"]])
         assert np.max(np.abs(s["liftoff_length"] - l0)) < 1e-11
 
 
 def test_event_time_resolved_to_1e_12():
-    """Tightening the event tolerance beyond 1e-12 does not move the event."""
+    """Tightening the event tolerance beyond 1e-12 does not move the event by more than the
+    documented resolution, event_tol * max(|t|, 1 s) (docs/engine.md)."""
     model = clock_model(rest_length_law="c-leg")
     ini = sl.InitialState(height=0.15, speed=0.5)
     a = sl.simulate(model, ini, 5).strides["liftoff_time"]
     b = sl.simulate(model, ini, 5, settings=sl.SolverSettings(event_tol=1e-15)).strides
-    rel = np.abs(a - b["liftoff_time"]) / b["liftoff_time"]
-    assert np.max(rel) < 1e-12
+    t = b["liftoff_time"]
+    assert np.max(np.abs(a - t) / np.maximum(t, 1.0)) < 1e-12
 
 
 def test_sweep_limit_event_lands_on_the_limit(edubot_config):
     res = sl.simulate(edubot_config.model, edubot_config.initial, 1)
     s = res.strides
     assert s["liftoff_event"][0] == "sweep-limit"
-    assert s["liftoff_angle"][0] == pytest.approx(edubot_config.model.sweep_limit, abs=1e-12)
+    assert s["liftoff_leg_angle"][0] == pytest.approx(edubot_config.model.sweep_limit, abs=1e-12)
 
 
 def test_zero_force_rule_ends_stance_where_the_leg_force_vanishes():
@@ -45,7 +46,7 @@ def test_zero_force_rule_ends_stance_where_the_leg_force_vanishes():
     res = sl.simulate(model, sl.InitialState(height=0.15, speed=0.5), 5)
     s = res.strides
     assert set(s["liftoff_event"]) == {"zero-force"}
-    phi = s["liftoff_angle"]
+    phi = s["liftoff_leg_angle"]
     vx, vy = s["liftoff_vx"], s["liftoff_vy"]
     rdot = vx * np.sin(phi) + vy * np.cos(phi)
     force = (

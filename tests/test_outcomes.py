@@ -43,7 +43,7 @@ def test_touchdown_at_apex_runs_on_where_fail_stops(edubot_config):
     res = sl.simulate(model, edubot_config.initial, 10)
     assert res.n_strides > sl.simulate(edubot_config.model, edubot_config.initial, 10).n_strides
     s = res.strides
-    angles = s["touchdown_angle"]  # signed leg angle: the foot ahead is negative
+    angles = s["touchdown_leg_angle"]  # signed leg angle: the foot ahead is negative
     assert angles[-1] < -model.leg.touchdown_angle  # a lower hip meets the ground wider
     # the leg lands at rest length: hip height l0 cos(angle), at the apex (no fall, vy = 0)
     low = angles < -model.leg.touchdown_angle

@@ -52,7 +52,7 @@ def test_rows_agree_with_columns_and_single_rows(human):
     _, res = human
     rows = res.strides.rows()
     assert len(rows) == res.n_strides
-    for name in ("apex_height", "stance_time", "touchdown_angle", "energy"):
+    for name in ("apex_height", "stance_time", "touchdown_leg_angle", "energy"):
         np.testing.assert_array_equal([r[name] for r in rows], res.strides[name])
     for i in (0, 17, -1):
         assert res.strides.row(i) == rows[i]

@@ -64,4 +64,4 @@ def test_clock_driven_work_balance(damping, rate, stiffness, rest, stiff, decay,
     budget = s["motor_work"] + s["spring_work"] - s["damper_loss"] + s["slide_work"]
     assert np.all(np.abs(budget - gain) < 1e-9 * 4.0)
     assert np.all(s["damper_loss"] >= 0)
-    assert np.all(s["liftoff_angle"] <= model.sweep_limit + 1e-12)
+    assert np.all(s["liftoff_leg_angle"] <= model.sweep_limit + 1e-12)

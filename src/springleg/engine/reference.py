@@ -170,7 +170,7 @@ def simulate_reference(
             liftoff_y=lo[1],
             liftoff_vx=lo[2],
             liftoff_vy=lo[3],
-            liftoff_angle=phi,
+            liftoff_leg_angle=phi,
             liftoff_energy=model.energy(*lo),
             spring_energy_lost=model.spring_energy(r, phi),
             liftoff_event={"liftoff": model.rules.liftoff, "sweep": "sweep-limit"}[name],

@@ -19,14 +19,14 @@ _COLUMNS = {
     "touchdown_y": L.R_Y_TD,
     "touchdown_vx": L.R_VX_TD,
     "touchdown_vy": L.R_VY_TD,
-    "touchdown_angle": L.R_PHI_TD,
+    "touchdown_leg_angle": L.R_PHI_TD,
     "foot_x": L.R_FOOT_X,
     "liftoff_time": L.R_T_LO,
     "liftoff_x": L.R_X_LO,
     "liftoff_y": L.R_Y_LO,
     "liftoff_vx": L.R_VX_LO,
     "liftoff_vy": L.R_VY_LO,
-    "liftoff_angle": L.R_PHI_LO,
+    "liftoff_leg_angle": L.R_PHI_LO,
     "liftoff_length": L.R_R_LO,
     "liftoff_foot_x": L.R_X_FOOT_LO,
     "apex_time": L.R_T_APEX,
@@ -54,8 +54,8 @@ UNITS = {
     "apex_time": "s",
     "stance_time": "s",
     "flight_time": "s",
-    "touchdown_angle": "rad",
-    "liftoff_angle": "rad",
+    "touchdown_leg_angle": "rad",
+    "liftoff_leg_angle": "rad",
     "apex_height": "m",
     "apex_speed": "m/s",
     "energy": "J",
@@ -70,15 +70,17 @@ class StrideTable:
     """Per-stride records as read-only columns (one entry per completed stride).
 
     Columns (``names``): touchdown, liftoff and apex times and states, ``stance_time``,
-    ``flight_time``, ``touchdown_angle`` and ``liftoff_angle``, energies (J) and works (J:
+    ``flight_time``, ``touchdown_leg_angle`` and ``liftoff_leg_angle``, energies (J) and works (J:
     ``motor_work``, ``touchdown_work``, ``damper_loss``, ``spring_work``, ``slide_work``,
     ``spring_energy_lost``), ``max_compression`` (m), ``liftoff_event`` (how stance ended).
     Columns are formed when first read.
 
     Angles (rad) follow one convention, the program's leg angle phi: the angle of the leg
-    (hip to foot) from the vertical, negative while the foot is ahead of the hip.  A leg that
-    touches down at the configured angle phi0 has ``touchdown_angle`` = -phi0; a leg swept
-    to the limit lifts off at ``liftoff_angle`` = +sweep limit.  ``apex_speed`` is the
+    (hip to foot) from the vertical, negative while the foot is ahead of the hip; the columns
+    say so in their names, ``*_leg_angle``, apart from the leg parameter ``touchdown_angle``
+    (phi0, the magnitude of the angle of attack).  A leg that touches down at phi0 has
+    ``touchdown_leg_angle`` = -phi0; a leg swept to the limit lifts off at
+    ``liftoff_leg_angle`` = +sweep limit.  ``apex_speed`` is the
     horizontal speed at the apex (the mean speed of a gait is a metric of
     :mod:`springleg.analysis.metrics`, ``mean_speed``).
     """
