@@ -193,6 +193,13 @@ def test_public_api_imports(package):
     assert set(mod.__all__) <= set(ns)
 
 
+def test_top_level_api_imports():
+    import springleg
+
+    for name in springleg.__all__:
+        assert getattr(springleg, name) is not None
+
+
 def test_readme_imports_from_the_analysis_package():
     from springleg.analysis import ReturnMap, continue_branch, find_fixed_point
 
