@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from springleg.engine import InitialState
 from springleg.engine.simulate import simulate
 from springleg.io.config import load_config
 from springleg.legs import LegParameters
@@ -173,6 +174,10 @@ def test_example_gait_is_periodic_and_overload_is_an_outcome():
     model, initial = _model()
     fp = find_fixed_point(model, [0.1215, 0.65])
     assert fp.converged and fp.jacobian_method == "finite-difference"
+    # the gait maps to itself through the simulation (default settings, not the analysis')
+    again = simulate(model, InitialState(height=fp.apex_height, speed=fp.apex_speed), 3)
+    np.testing.assert_allclose(again.strides["apex_height"], fp.apex_height, rtol=1e-8)
+    np.testing.assert_allclose(again.strides["apex_speed"], fp.apex_speed, rtol=1e-8)
     soft = dataclasses.replace(
         model,
         sweep_rate=4.19,
