@@ -10,11 +10,12 @@ Public API:
 | ``Outcome`` | how a run ended (``stride_limit``, ``fell``, ...) |
 | ``SimulationResult``, ``StrideTable``, ``EventRecord``, ``Samples``, ``FinalState`` | results |
 | ``apex_map_batch`` | the apex-to-apex map of many states in one compiled call |
-| ``simulate_reference``, ``ReferenceResult`` | the independent scipy path (imported on use) |
+| ``simulate_reference``, ``ReferenceResult`` | the independent scipy path |
+
+``apex_map_batch``, ``simulate_reference`` and ``ReferenceResult`` are imported on first use.
 """
 
 from springleg._exports import lazy_exports
-from springleg.engine.batch import apex_map_batch
 from springleg.engine.initial import InitialState
 from springleg.engine.outcomes import Outcome
 from springleg.engine.results import (
@@ -42,9 +43,13 @@ __all__ = [
     "simulate_reference",
 ]
 
-# the reference path imports scipy.integrate: only when it is asked for
+# the reference path imports scipy.integrate, the batch path its own kernels: on use only
 __getattr__, __dir__ = lazy_exports(
     __name__,
-    {n: f"{__name__}.reference" for n in ("ReferenceResult", "simulate_reference")},
+    {
+        "ReferenceResult": f"{__name__}.reference",
+        "simulate_reference": f"{__name__}.reference",
+        "apex_map_batch": f"{__name__}.batch",
+    },
     globals(),
 )
