@@ -6,9 +6,9 @@
 ``springleg continue CONFIG.toml --param NAME --from A --to B [--out DIR] [--json]``
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
 
-A thin layer: it parses, calls the library, and maps errors to exit codes (0 success, 1 no
-periodic gait found by ``fixed-point``, 2 bad input, with one line on stderr).  A run that
-falls is a result (exit 0), reported by outcome.
+A thin layer: it parses, calls the library, and maps errors to exit codes (``EPILOG``: 0 a
+result, 1 no periodic gait found, 2 bad input with one line on stderr, 130/143 interrupted).
+A run that falls is a result (exit 0), reported by outcome.
 """
 
 from __future__ import annotations
@@ -20,7 +20,36 @@ import sys
 from pathlib import Path
 
 from springleg import __version__
+from springleg._validate import short
 from springleg.errors import SpringlegError
+from springleg.limits import (
+    MAX_AXIS_POINTS,
+    MAX_BRANCH_POINTS,
+    MAX_DENSE_STRIDES,
+    MAX_GRID_POINTS,
+    MAX_MESH_POINTS,
+    MAX_STRIDES,
+    MAX_TABLE_POINTS,
+)
+
+# springleg.legs.elastica.MAX_LOAD_INDEX, kept out of the start-up imports (scipy); a test
+# holds the two equal
+MAX_LOAD_INDEX = 100.0
+
+EPILOG = f"""\
+exit codes:
+  0    a result (a run that falls is a result, named by its outcome)
+  1    no periodic gait found (fixed-point; continue when the branch has no point)
+  2    bad input: one line on stderr saying what is wrong and how to fix it
+  130  interrupted (Ctrl-C, SIGINT);  143  terminated (SIGTERM)
+
+limits (checked before any work starts):
+  strides {MAX_STRIDES:,} a run ({MAX_DENSE_STRIDES:,} with --out, which keeps dense samples)
+  grid axis points {MAX_AXIS_POINTS:,}, map points {MAX_GRID_POINTS:,}
+  mesh points {MAX_MESH_POINTS:,} (--mesh, or --mesh squared for a 2-D box)
+  branch points {MAX_BRANCH_POINTS:,} (--max-points); prbm --table curvatures {MAX_TABLE_POINTS:,}
+  elastica load index {MAX_LOAD_INDEX:g}
+"""
 
 
 class _Parser(argparse.ArgumentParser):
@@ -32,27 +61,43 @@ class _UsageError(Exception):
     pass
 
 
-def _positive_int(text: str) -> int:
-    try:
-        n = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {n}")
-    return n
+def _whole(maximum: int | None = None):
+    """An argparse type: a whole number >= 1, and <= ``maximum`` if given."""
+
+    def parse(text: str) -> int:
+        try:
+            n = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"must be a whole number, got {short(text)}") from None
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"must be >= 1, got {n}")
+        if maximum is not None and n > maximum:
+            raise argparse.ArgumentTypeError(f"must be <= {maximum:,} (the limit), got {n}")
+        return n
+
+    return parse
+
+
+_positive_int = _whole()
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="springleg", description="Spring-mass models of running robot legs.")
+    p = _Parser(
+        prog="springleg",
+        description="Spring-mass models of running robot legs.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument("--version", action="version", version=f"springleg {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     s = sub.add_parser("simulate", help="run strides from a config's initial state")
     s.add_argument("config", help="TOML config file")
     s.add_argument(
         "--strides",
-        type=_positive_int,
+        type=_whole(MAX_STRIDES),
         default=None,
-        help="strides to run (default: [run] strides, or 50)",
+        help=f"strides to run, at most {MAX_STRIDES:,} ({MAX_DENSE_STRIDES:,} with --out) "
+        "(default: [run] strides, or 50)",
     )
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     s.add_argument(
@@ -81,7 +126,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="apex heights LO:HI (conservative, at the config's energy) or "
         "LO:HI,LO:HI for (height, speed); default: the physical range",
     )
-    fs.add_argument("--mesh", type=_positive_int, default=40)
+    fs.add_argument(
+        "--mesh",
+        type=_whole(MAX_MESH_POINTS),
+        default=40,
+        help=f"points per coordinate of the box, >= 3 (at most {MAX_MESH_POINTS:,} points in all)",
+    )
     fs.add_argument("--json", action="store_true")
 
     c = sub.add_parser("continue", help="follow a branch of periodic gaits along a parameter")
@@ -93,20 +143,31 @@ def build_parser() -> argparse.ArgumentParser:
     )
     c.add_argument("--from", dest="start", type=float, required=True)
     c.add_argument("--to", dest="stop", type=float, required=True)
-    c.add_argument("--max-points", type=_positive_int, default=300)
+    c.add_argument(
+        "--max-points",
+        type=_whole(MAX_BRANCH_POINTS),
+        default=300,
+        help=f"most points of the branch (at most {MAX_BRANCH_POINTS:,}; default 300)",
+    )
     c.add_argument("--out", type=Path, default=None, help="folder for branch.csv and branch.png")
     c.add_argument("--json", action="store_true")
 
     m = sub.add_parser("stability-map", help="fixed points and their class over a 2-D grid")
     m.add_argument("config")
-    m.add_argument("--x", required=True, help="NAME=START:STOP:NUM")
-    m.add_argument("--y", required=True, help="NAME=START:STOP:NUM")
+    m.add_argument(
+        "--x", required=True, help=f"NAME=START:STOP:NUM, NUM at most {MAX_AXIS_POINTS:,}"
+    )
+    m.add_argument(
+        "--y",
+        required=True,
+        help=f"NAME=START:STOP:NUM (at most {MAX_GRID_POINTS:,} grid points in all)",
+    )
     m.add_argument("--out", type=Path, required=True, help="folder for map.nc and map.png")
     m.add_argument(
         "--mesh",
-        type=_positive_int,
+        type=_whole(MAX_MESH_POINTS),
         default=24,
-        help="apex heights in each conservative mesh search",
+        help="apex heights in each conservative mesh search (>= 3)",
     )
     m.add_argument(
         "--jacobian",
@@ -123,14 +184,19 @@ def build_parser() -> argparse.ArgumentParser:
         "--load-index",
         type=float,
         required=True,
-        help="P = F L^2 / (E I), end force perpendicular to the clamp direction",
+        help="P = F L^2 / (E I), end force perpendicular to the clamp direction; "
+        f"|P| at most {MAX_LOAD_INDEX:g}",
     )
     e.add_argument("--json", action="store_true")
 
     r = sub.add_parser("prbm", help="pseudo-rigid-body parameters fitted to the elastica")
     g = r.add_mutually_exclusive_group(required=True)
     g.add_argument("--curvature", type=float, help="K0 = length / initial radius")
-    g.add_argument("--table", help="START:STOP:NUM curvatures: a table (CSV on stdout)")
+    g.add_argument(
+        "--table",
+        help=f"START:STOP:NUM curvatures: a table (CSV on stdout), NUM at most "
+        f"{MAX_TABLE_POINTS:,}",
+    )
     r.add_argument(
         "--tolerance",
         type=float,
@@ -308,13 +374,19 @@ def _reproduce(args) -> int:
 
 
 def _elastica(args) -> int:
-    from springleg.legs.elastica import solve_elastica
+    from springleg.legs.elastica import MAX_LOAD_INDEX, solve_elastica
 
     for name in ("curvature", "load_index"):
         if not math.isfinite(getattr(args, name)):
             raise SpringlegError(f"--{name.replace('_', '-')} must be a finite number")
     if not 0.0 <= args.curvature <= 2 * math.pi:
         raise SpringlegError(f"--curvature must lie in [0, 2 pi], got {args.curvature!r}")
+    if abs(args.load_index) > MAX_LOAD_INDEX:
+        # the load steps grow with the load: refuse before any of them
+        raise SpringlegError(
+            f"--load-index {args.load_index:g} is above the limit {MAX_LOAD_INDEX:g} in size: "
+            "give a smaller load"
+        )
     sol = solve_elastica(args.curvature, 0.0, args.load_index)
     u, w = sol.displacement
     doc = {
@@ -346,10 +418,14 @@ def _prbm(args) -> int:
         try:
             lo, hi, num = float(parts[0]), float(parts[1]), int(parts[2])
         except (ValueError, IndexError):
-            raise SpringlegError(f"--table {args.table!r} must read START:STOP:NUM") from None
+            raise SpringlegError(f"--table {short(args.table)} must read START:STOP:NUM") from None
         if len(parts) != 3 or not lo < hi or num < 2:
             raise SpringlegError(
-                f"--table {args.table!r}: give START < STOP and NUM >= 2 (START:STOP:NUM)"
+                f"--table {short(args.table)}: give START < STOP and NUM >= 2 (START:STOP:NUM)"
+            )
+        if num > MAX_TABLE_POINTS:
+            raise SpringlegError(
+                f"--table NUM {num} is above the limit {MAX_TABLE_POINTS:,}: give fewer points"
             )
         values = np.linspace(lo, hi, num)
     else:
@@ -475,7 +551,13 @@ def _fixed_point(args) -> int:
     from springleg.io.config import load_config
 
     cfg = load_config(args.config)
-    fp = find_fixed_point(cfg.model, _guess(cfg), section=args.section, jacobian=args.jacobian)
+    fp = find_fixed_point(
+        cfg.model,
+        _guess(cfg),
+        section=args.section,
+        jacobian=args.jacobian,
+        settings=cfg.analysis_settings(),
+    )
     if args.json:
         print(json.dumps(_finite(fp.to_dict())))
     elif fp.converged:
@@ -527,7 +609,9 @@ def _fixed_points(args) -> int:
     if cfg.model.type_name == "conservative":
         energy = cfg.model.energy(0, guess[0], guess[1], 0)
     box = _parse_box(args.box, cfg.model, guess)
-    fps = find_fixed_points(cfg.model, box, mesh=args.mesh, energy=energy)
+    fps = find_fixed_points(
+        cfg.model, box, mesh=args.mesh, energy=energy, settings=cfg.analysis_settings()
+    )
     if args.json:
         print(
             json.dumps(
@@ -555,7 +639,13 @@ def _continue(args) -> int:
     if args.start == args.stop:
         raise SpringlegError(f"the range {args.start:g}:{args.stop:g} is empty")
     br = continue_branch(
-        cfg.model, _guess(cfg), args.param, args.start, args.stop, max_points=args.max_points
+        cfg.model,
+        _guess(cfg),
+        args.param,
+        args.start,
+        args.stop,
+        max_points=args.max_points,
+        settings=cfg.analysis_settings(),
     )
     if args.out is not None:
         from springleg.io.tables import write_branch_csv
@@ -606,6 +696,7 @@ def _stability_map(args) -> int:
             executor=args.executor,
             workers=args.workers,
             progress=lambda: bar.advance(task),
+            settings=cfg.analysis_settings(),
         )
     write_netcdf(ds, args.out / "map.nc")
     stability_map_figure(ds, args.out / "map.png", title=Path(args.config).name)
@@ -632,6 +723,15 @@ COMMANDS = {
 }
 
 
+def _one_line(exc: Exception) -> str:
+    """The message on one line, without a prefix the message may already carry."""
+    text = " ".join(str(exc).split())
+    for prefix in ("springleg: error: ", "springleg: ", "error: "):
+        if text.startswith(prefix):
+            text = text[len(prefix) :]
+    return text
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code."""
     parser = build_parser()
@@ -642,10 +742,10 @@ def main(argv: list[str] | None = None) -> int:
             return 2
         return COMMANDS[args.command](args)
     except _UsageError as exc:
-        print(f"springleg: error: {exc} (see 'springleg --help')", file=sys.stderr)
+        print(f"springleg: error: {_one_line(exc)} (see 'springleg --help')", file=sys.stderr)
         return 2
     except SpringlegError as exc:
-        print(f"springleg: error: {exc}", file=sys.stderr)
+        print(f"springleg: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("springleg: interrupted", file=sys.stderr)

@@ -47,7 +47,7 @@ def apex_map(family, law, Ps, T, S, states, n_strides, out, codes):
         z0[4] = 0.0
         P = Ps[0] if one else Ps[i]
         code, n_done, _ = run_strides(
-            family, law, P, T, S, SECTION_APEX, z0, n_strides, rec, dense, final
+            family, law, P, T, S, SECTION_APEX, z0, n_strides, rec, dense, final, 0.0
         )
         codes[i] = code
         if n_done == n_strides:

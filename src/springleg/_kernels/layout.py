@@ -109,6 +109,7 @@ OUT_NO_TOUCHDOWN = 6
 OUT_CHATTER = 7
 OUT_SOLVER_FAILURE = 8
 OUT_OVERLOADED = 9
+OUT_NON_FINITE = 10  # a value overflowed to inf or NaN: the run stops before recording it
 
 # ---------------------------------------------------------------- per-stride record
 R_T_START = 0  # time the stride starts (apex, or touchdown for a touchdown section)
@@ -162,4 +163,5 @@ F_Y = 2
 F_VX = 3
 F_VY = 4
 F_PHASE = 5
-N_FINAL = 6
+F_STEP = 6  # the stance step size to go on with (a run continued in chunks)
+N_FINAL = 7

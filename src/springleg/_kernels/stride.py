@@ -23,6 +23,7 @@ from springleg._kernels.layout import (
     END_SWEEP_LIMIT,
     END_ZERO_FORCE,
     F_PHASE,
+    F_STEP,
     F_T,
     F_VX,
     F_VY,
@@ -36,6 +37,7 @@ from springleg._kernels.layout import (
     LAW_SPRING_TOE,
     LIFTOFF_ZERO_FORCE,
     LOW_APEX_FAIL,
+    N_REC,
     N_STANCE,
     OUT_BACKWARDS,
     OUT_CHATTER,
@@ -43,6 +45,7 @@ from springleg._kernels.layout import (
     OUT_NO_FLIGHT,
     OUT_NO_LIFTOFF,
     OUT_NO_TOUCHDOWN,
+    OUT_NON_FINITE,
     OUT_OVER_ROTATED,
     OUT_OVERLOADED,
     OUT_SOLVER_FAILURE,
@@ -400,14 +403,38 @@ def _set_final(final, t, x, yb, vx, vy, phase):
 
 
 @njit
-def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final):
+def _all_finite(a):
+    for j in range(a.shape[0]):
+        if not math.isfinite(a[j]):
+            return False
+    return True
+
+
+@njit
+def _end(code, n_done, nd, final, h, t0, x0, y0, vx0, vy0):
+    """Return from :func:`run_strides`, never with a non-finite final state: if the state
+    where the run ended overflowed (extreme parameters), the run ends with OUT_NON_FINITE at
+    the start of the stride (t0, ... : the last finite state, an apex or the initial state)."""
+    final[F_STEP] = h
+    if not _all_finite(final[:F_PHASE]):
+        _set_final(final, t0, x0, y0, vx0, vy0, PHASE_FLIGHT)
+        return OUT_NON_FINITE, n_done, nd
+    return code, n_done, nd
+
+
+@njit
+def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """Simulate up to ``n_strides`` strides from ``z0 = [t, x, y, vx, vy]``.
 
     ``family`` is the model family (``FAMILY_*``) and ``law`` the kind of leg force
     (``LAW_*``), both compiled as constants: one specialisation per pair.
     ``section`` is SECTION_APEX (z0 is an apex, vy = 0) or SECTION_TOUCHDOWN (z0 is the state
     at touchdown height, descending).  Fills ``rec`` (one row per completed stride), ``dense``
-    (samples, when it has rows) and ``final`` (the state where the run ended).
+    (samples, when it has rows) and ``final`` (the state where the run ended, and in
+    ``F_STEP`` the stance step size reached).  ``h0`` > 0 is the first stance step size to try
+    (a run continued from ``final`` of an earlier call with its ``F_STEP`` goes on exactly as
+    one call would); 0 picks it from the leg's natural period.  A stride whose record holds a
+    non-finite value is not counted: the run ends with OUT_NON_FINITE at the stride's start.
     Returns (outcome, strides_completed, dense_rows_needed).
     """
     literally(family)
@@ -421,7 +448,7 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
     G = np.empty((6, N_GUARDS))
     nd = 0
     sample_dt = S[S_SAMPLE_DT]
-    h = 0.01 * math.sqrt(m / P[P_STIFFNESS])
+    h = h0 if h0 > 0.0 else 0.01 * math.sqrt(m / P[P_STIFFNESS])
     t = z0[0]
     x = z0[1]
     yb = z0[2]
@@ -434,14 +461,16 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
         row = rec[i]
         row[:] = math.nan
         row[R_T_START] = t
+        # the last finite state: where a run that overflows in this stride ends
+        t0, x0, y0, vx0, vy0 = t, x, yb, vx, vy
         if at_apex:
             if yb <= P[P_GROUND_CLEARANCE]:
                 _set_final(final, t, x, yb, vx, 0.0, PHASE_FLIGHT)
-                return OUT_FELL, n_done, nd
+                return _end(OUT_FELL, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
             if yb <= y_td_nom:
                 if int(P[P_LOW_APEX]) == LOW_APEX_FAIL:
                     _set_final(final, t, x, yb, vx, 0.0, PHASE_FLIGHT)
-                    return OUT_NO_TOUCHDOWN, n_done, nd
+                    return _end(OUT_NO_TOUCHDOWN, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
                 ang = angle_for_height(law, P, yb, phi0)
                 dt = 0.0
                 y_td = yb
@@ -513,7 +542,7 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
         xl, yl, vxl, vyl, foot_lo = to_ground(family, law, P, T, phi_td, ts, ys, foot)
         if status != OUT_STRIDE_LIMIT:
             _set_final(final, t_td + ts, xl, yl, vxl, vyl, PHASE_STANCE)
-            return status, n_done, nd
+            return _end(status, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
         r, _, phi_lo, _ = polar(family, law, P, T, phi_td, ts, ys)
         t_lo = t_td + ts
         row[R_T_LO] = t_lo
@@ -547,10 +576,10 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
         row[R_STEPS] = steps
         if vxl < 0.0:
             _set_final(final, t_lo, xl, yl, vxl, vyl, PHASE_FLIGHT)
-            return OUT_BACKWARDS, n_done, nd
+            return _end(OUT_BACKWARDS, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
         if not vyl > 0.0:
             _set_final(final, t_lo, xl, yl, vxl, vyl, PHASE_FLIGHT)
-            return OUT_NO_FLIGHT, n_done, nd
+            return _end(OUT_NO_FLIGHT, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
         # ---- closed-form flight to the apex, eq. (1)
         ta = vyl / g
         nd = _dense_flight(dense, nd, g, t_lo, xl, yl, vxl, vyl, t_lo + ta, sample_dt)
@@ -564,63 +593,72 @@ def run_strides(family, law, P, T, S, section, z0, n_strides, rec, dense, final)
         row[R_Y_APEX] = yb
         row[R_VX_APEX] = vx
         row[R_E_APEX] = 0.5 * m * vx * vx + m * g * yb
+        if not _all_finite(row[:N_REC]):
+            # an overflow (extreme stiffness, speed or gravity) is an outcome, not a record
+            row[:] = math.nan
+            _set_final(final, t0, x0, y0, vx0, vy0, PHASE_FLIGHT)
+            return _end(OUT_NON_FINITE, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
         n_done += 1
         at_apex = True
     if dense.shape[0] > 0:
         nd = _dense_row(dense, nd, t, x, yb, vx, vy, PHASE_FLIGHT, math.nan)
     _set_final(final, t, x, yb, vx, vy, PHASE_FLIGHT)
-    return OUT_STRIDE_LIMIT, n_done, nd
+    return _end(OUT_STRIDE_LIMIT, n_done, nd, final, h, t, x, yb, vx, vy)
 
 
 @njit
-def run_conservative(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_conservative(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides` compiled for the conservative family with a spring law."""
     return run_strides(
-        FAMILY_CONSERVATIVE, LAW_SPRING, P, T, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CONSERVATIVE, LAW_SPRING, P, T, S, section, z0, n_strides, rec, dense, final, h0
     )
 
 
 @njit
-def run_clock(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_clock(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides` compiled for the clock-driven family with a spring law."""
-    return run_strides(FAMILY_CLOCK, LAW_SPRING, P, T, S, section, z0, n_strides, rec, dense, final)
+    return run_strides(
+        FAMILY_CLOCK, LAW_SPRING, P, T, S, section, z0, n_strides, rec, dense, final, h0
+    )
 
 
 @njit
-def run_conservative_prbm(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_conservative_prbm(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides` compiled for the conservative family with the PRBM C-leg."""
     return run_strides(
-        FAMILY_CONSERVATIVE, LAW_PRBM, P, T, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CONSERVATIVE, LAW_PRBM, P, T, S, section, z0, n_strides, rec, dense, final, h0
     )
 
 
 @njit
-def run_clock_prbm(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_clock_prbm(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides` compiled for the clock-driven family with the PRBM C-leg."""
-    return run_strides(FAMILY_CLOCK, LAW_PRBM, P, T, S, section, z0, n_strides, rec, dense, final)
+    return run_strides(
+        FAMILY_CLOCK, LAW_PRBM, P, T, S, section, z0, n_strides, rec, dense, final, h0
+    )
 
 
 @njit
-def run_conservative_toe(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_conservative_toe(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides`: conservative family, spring law, c-leg-toe rest length."""
     return run_strides(
-        FAMILY_CONSERVATIVE, LAW_SPRING_TOE, P, T, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CONSERVATIVE, LAW_SPRING_TOE, P, T, S, section, z0, n_strides, rec, dense, final, h0
     )
 
 
 @njit
-def run_clock_toe(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_clock_toe(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides`: clock-driven family, spring law, c-leg-toe rest length."""
     return run_strides(
-        FAMILY_CLOCK, LAW_SPRING_TOE, P, T, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CLOCK, LAW_SPRING_TOE, P, T, S, section, z0, n_strides, rec, dense, final, h0
     )
 
 
 @njit
-def run_clock_elastica(P, T, S, section, z0, n_strides, rec, dense, final):
+def run_clock_elastica(P, T, S, section, z0, n_strides, rec, dense, final, h0):
     """:func:`run_strides`: clock-driven family, the elastica C-leg."""
     return run_strides(
-        FAMILY_CLOCK, LAW_ELASTICA, P, T, S, section, z0, n_strides, rec, dense, final
+        FAMILY_CLOCK, LAW_ELASTICA, P, T, S, section, z0, n_strides, rec, dense, final, h0
     )
 
 

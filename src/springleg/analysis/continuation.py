@@ -15,11 +15,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from springleg import _validate
 from springleg.analysis.fixedpoints import _multipliers, find_fixed_point
 from springleg.analysis.jacobian import fd_jacobian
 from springleg.analysis.parameters import canonical, check_applies, level_energy, with_parameter
 from springleg.analysis.returnmap import ReturnMap
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_BRANCH_POINTS
 
 
 @dataclass(frozen=True)
@@ -50,20 +52,24 @@ class Branch:
 class _Family:
     """P(x; p) for one parameter: model copies, or energy levels of the conservative model."""
 
-    def __init__(self, model, name, section, level_default):
+    def __init__(self, model, name, section, level_default, settings=None):
         self.model, self.name, self.section = model, name, section
         self.base, _ = canonical(name)
         self.level = self.base in ("energy", "speed")
         self.level_default = level_default
+        self.kw = {"settings": settings} if settings is not None else {}
 
     def rmap(self, p: float) -> ReturnMap:
         if self.level:
             return ReturnMap(
-                self.model, section=self.section, energy=level_energy(self.model, self.base, p)
+                self.model,
+                section=self.section,
+                energy=level_energy(self.model, self.base, p),
+                **self.kw,
             )
         m = with_parameter(self.model, self.name, p)
         energy = self.level_default if m.type_name == "conservative" else None
-        return ReturnMap(m, section=self.section, energy=energy)
+        return ReturnMap(m, section=self.section, energy=energy, **self.kw)
 
     def G(self, x, p):
         r = self.rmap(p)
@@ -95,6 +101,7 @@ def continue_branch(
     max_points: int = 300,
     tol: float = 1e-10,
     step: float = 0.02,
+    settings=None,
 ) -> Branch:
     """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
 
@@ -102,21 +109,42 @@ def continue_branch(
     For the conservative model a model parameter is continued at the energy of ``guess``;
     ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
     step as a fraction of the range.  The branch goes round folds; it ends when it leaves
-    [start, stop], after ``max_points``, or when the step underflows (the message says which).
+    [start, stop], after ``max_points`` (1 to ``MAX_BRANCH_POINTS``, 10^4), or when the step
+    underflows (the message says which).  ``settings`` are the engine settings of the maps
+    (default ``returnmap.analysis_settings()``).  Bad input raises ``SpringlegError``.
     """
+    _validate.model(model)
+    _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
     canonical(name)
     check_applies(model, name)
-    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
+    start, stop = _validate.finite("start", start), _validate.finite("stop", stop)
+    if start == stop:
         raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
-    guess = np.asarray(guess, dtype=float).ravel()
+    max_points = _validate.whole(
+        "max_points",
+        max_points,
+        1,
+        MAX_BRANCH_POINTS,
+        "(springleg.limits.MAX_BRANCH_POINTS)",
+    )
+    _validate.positive("tol", tol)
+    _validate.positive("step", step)
+    _validate.settings(settings)
+    guess = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
     base, _ = canonical(name)
     level_default = None
     if model.type_name == "conservative" and base not in ("energy", "speed"):
         level_default = model.energy(0.0, guess[0], guess[1], 0.0)
-    fam = _Family(model, name, section, level_default)
+    fam = _Family(model, name, section, level_default, settings)
     r0 = fam.rmap(start)
     fp = find_fixed_point(
-        r0.model, guess, section=section, energy=r0.energy, tol=tol, jacobian="fd"
+        r0.model,
+        guess,
+        section=section,
+        energy=r0.energy,
+        tol=tol,
+        jacobian="fd",
+        settings=r0.settings,
     )
     if not fp.converged:
         return Branch(

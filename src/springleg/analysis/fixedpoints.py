@@ -17,10 +17,21 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
+from springleg import _validate as v
 from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_MESH_POINTS
+
+JACOBIANS = ("exact", "fd")  # saltation matrices where they apply, or finite differences
+
+
+def _check_common(model, jacobian, settings, tol) -> None:
+    v.model(model)
+    v.choice("jacobian", jacobian, JACOBIANS)
+    v.settings(settings)
+    v.positive("tol", tol)
 
 
 @dataclass(frozen=True)
@@ -163,8 +174,15 @@ def find_fixed_point(
     For the conservative model the search runs on the energy level of ``guess`` (or
     ``energy``).  Returns a :class:`FixedPoint` whose ``converged`` says whether the residual
     max|P(x) - x| reached ``tol``; a failed search is a result, not an exception.
+    ``jacobian`` is ``"exact"`` (saltation matrices, finite differences where they do not
+    apply) or ``"fd"``; ``settings`` the engine settings of the map (default
+    ``returnmap.analysis_settings()``).  Bad input (wrong types, a guess that is not two
+    finite numbers) raises ``SpringlegError``.
     """
-    guess = np.asarray(guess, dtype=float).ravel()
+    _check_common(model, jacobian, settings, tol)
+    guess = v.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
+    max_iter = v.whole("max_iter", max_iter, 1)
+    settle_strides = v.whole("settle_strides", settle_strides, 0)
     if model.type_name == "conservative" and energy is None:
         energy = model.energy(0.0, guess[0], guess[1], 0.0)
     kw = {"settings": settings} if settings is not None else {}
@@ -209,7 +227,8 @@ def _bracketed_root(f, a: float, b: float) -> float | None:
 
 
 def _check_box(rmap: ReturnMap, box) -> np.ndarray:
-    box = np.asarray(box, dtype=float).reshape(rmap.dim, 2)
+    what = "(low, high) range" + (" per coordinate" if rmap.dim > 1 else "")
+    box = v.vector("box", box, 2 * rmap.dim, f"{rmap.dim} {what}").reshape(rmap.dim, 2)
     for (lo, hi), name in zip(box, rmap.names, strict=True):
         if not (np.isfinite(lo) and np.isfinite(hi)) or not lo < hi:
             raise SpringlegError(f"box for {name} must be an increasing range, got {lo}:{hi}")
@@ -242,12 +261,21 @@ def find_fixed_points(
     ``box`` is one (low, high) range per section coordinate: for the conservative model on an
     energy level, apex heights (section "apex") or touchdown vy (section "touchdown"); else
     (height, speed) or (vx, vy).  Returns the distinct converged fixed points, sorted.
+    ``mesh`` points per coordinate, at most ``MAX_MESH_POINTS`` (10^6) in all.
     """
+    _check_common(model, jacobian, settings, tol)
     kw = {"settings": settings} if settings is not None else {}
     rmap = ReturnMap(model, section=section, energy=energy, **kw)
     box = _check_box(rmap, box)
-    if mesh < 3:
-        raise SpringlegError(f"mesh must be >= 3, got {mesh}")
+    v.whole("mesh", mesh, 3)
+    v.whole(
+        f"mesh**{rmap.dim} (points of the {rmap.dim}-D mesh)" if rmap.dim > 1 else "mesh",
+        int(mesh) ** rmap.dim,
+        3,
+        MAX_MESH_POINTS,
+        "(springleg.limits.MAX_MESH_POINTS)",
+    )
+    mesh = int(mesh)
     found: list[np.ndarray] = []
     if rmap.dim == 1:
         xs = np.linspace(box[0, 0], box[0, 1], mesh)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from springleg._validate import short
 from springleg.errors import SpringlegError
 
 LEG_FIELDS = {
@@ -35,7 +36,7 @@ def canonical(name: str) -> tuple[str, float]:
     if name in PARAMETERS:
         return name, 1.0
     choices = ", ".join(sorted(PARAMETERS) + ["touchdown_angle_deg"])
-    raise SpringlegError(f"unknown parameter {name!r}: choose one of {choices}")
+    raise SpringlegError(f"unknown parameter {short(name)}: choose one of {choices}")
 
 
 def check_applies(model, name: str) -> None:

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from springleg import _validate as v
 from springleg.engine.batch import apex_map_batch
 from springleg.engine.outcomes import Outcome
 from springleg.engine.settings import SolverSettings
@@ -57,13 +58,16 @@ class ReturnMap:
     strides: int = 1
 
     def __post_init__(self) -> None:
-        if self.section not in SECTIONS:
-            raise SpringlegError(f"section must be 'apex' or 'touchdown', got {self.section!r}")
+        v.model(self.model)
+        v.choice("section", self.section, SECTIONS)
+        v.instance("settings", self.settings, SolverSettings, "a springleg.SolverSettings")
+        v.whole("strides", self.strides, 1, 1000, "(strides per application of a map)")
         if self.energy is not None:
             if self.model.type_name != "conservative":
                 raise SpringlegError("an energy level applies to the conservative model only")
-            if not (math.isfinite(self.energy) and self.energy > 0):
-                raise SpringlegError(f"energy must be > 0 J, got {self.energy!r}")
+            e = v.finite("energy", self.energy)
+            if not (math.isfinite(e) and e > 0):
+                raise SpringlegError(f"energy must be > 0 J, got {v.short(self.energy)}")
 
     # ------------------------------------------------------------------ coordinates
     @property
@@ -133,9 +137,23 @@ class ReturnMap:
         return vy[:, None] if self.energy is not None else np.column_stack([a[:, 1], vy])
 
     # ------------------------------------------------------------------ application
+    def _states(self, x) -> np.ndarray:
+        """``x`` as rows of section coordinates (n, dim); one-line error otherwise."""
+        try:
+            arr = np.asarray(x, dtype=float)
+        except (TypeError, ValueError):
+            raise SpringlegError(f"states must be numbers {self.names}, got {v.short(x)}") from None
+        arr = arr.reshape(1) if arr.ndim == 0 else arr
+        if arr.ndim > 2 or arr.size == 0 or arr.shape[-1] != self.dim:
+            raise SpringlegError(
+                f"a state of this map has {self.dim} coordinate(s) {self.names}, got shape "
+                f"{arr.shape}: {v.short(x)}"
+            )
+        return arr.reshape(-1, self.dim)
+
     def batch(self, x: np.ndarray, params: np.ndarray | None = None):
         """Apply the map to each row of ``x`` (n, dim): returns (mapped (n, dim), codes (n,))."""
-        apex = self.to_apex(x)
+        apex = self.to_apex(self._states(x))
         bad = ~np.all(np.isfinite(apex), axis=1)
         safe = np.where(bad[:, None], [[1.0, 0.0]], apex)
         out, codes = apex_map_batch(
@@ -148,7 +166,12 @@ class ReturnMap:
 
     def __call__(self, x) -> tuple[np.ndarray, Outcome]:
         """Apply the map to one state: returns (mapped state, outcome)."""
-        out, codes = self.batch(np.atleast_1d(np.asarray(x, dtype=float))[None, :])
+        x = self._states(x)
+        if x.shape[0] != 1:
+            raise SpringlegError(
+                f"one state of {self.dim} coordinate(s) {self.names}, got {x.shape[0]}"
+            )
+        out, codes = self.batch(x)
         return out[0], Outcome.from_code(int(codes[0]))
 
     def residual(self, x) -> np.ndarray:

@@ -27,6 +27,11 @@ class Outcome(enum.Enum):
         "the elastica leg was deflected past its precomputed table (a stiffer leg, or a "
         "larger table)",
     )
+    NON_FINITE = (
+        L.OUT_NON_FINITE,
+        "a value of the next stride overflowed to inf or NaN (extreme parameters or speed): "
+        "the run ended at the last finite state",
+    )
 
     def __init__(self, code: int, message: str) -> None:
         self.code = code

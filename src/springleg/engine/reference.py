@@ -195,6 +195,9 @@ def simulate_reference(
             stance_time=t_lo - t_td,
             flight_time=(t_td - t) + (t_ap - t_lo),
         )
+        if not all(math.isfinite(x) for x in rec.values() if isinstance(x, float)):
+            # the engine's rule: an overflow ends the run, it is never recorded
+            return ReferenceResult(Outcome.NON_FINITE, tuple(records))
         records.append(rec)
         t, state, at_apex = t_ap, np.array([z_ap[0], z_ap[1], z_ap[2], 0.0]), True
     return ReferenceResult(Outcome.STRIDE_LIMIT, tuple(records))

@@ -56,15 +56,21 @@ class SolverSettings:
             if getattr(self, name) is not None:
                 v.positive(name, getattr(self, name), "s")
         for name in ("max_steps_per_stride", "max_event_iterations"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-                raise SpringlegError(f"{name} must be a whole number >= 1, got {value!r}")
+            v.whole(name, getattr(self, name))
 
     def pack(self, mass: float, stiffness: float) -> np.ndarray:
+        """The settings vector of the kernels, for a body of ``mass`` on a leg of ``stiffness``.
+
+        Raises ``SpringlegError`` if the leg's natural period 2 pi sqrt(M/k), which sets the
+        default step, is not a finite number > 0 (inputs that overflow or underflow it).
+        """
         S = np.zeros(L.N_S)
         S[L.S_RTOL] = self.rtol
         S[L.S_ATOL] = self.atol
-        natural = 2.0 * math.pi * math.sqrt(mass / stiffness)
+        k = v.derived("the leg stiffness", stiffness, "the leg's parameters")
+        natural = 2.0 * math.pi * math.sqrt(float(mass) / k)
+        if self.max_step is None:
+            v.derived("the natural period 2 pi sqrt(M/k)", natural, "mass and the leg stiffness")
         S[L.S_MAX_STEP] = self.max_step if self.max_step is not None else natural / 20.0
         S[L.S_FIXED_STEP] = self.fixed_step if self.fixed_step is not None else 0.0
         S[L.S_EVENT_TOL] = self.event_tol

@@ -22,17 +22,21 @@ that a law needs.  An unknown key is an error (with the nearest known key sugges
 
 from __future__ import annotations
 
+import dataclasses
 import difflib
 import math
 import tomllib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
+from types import MappingProxyType
 from typing import Any
 
+from springleg import _validate as v
 from springleg.engine.initial import InitialState
 from springleg.engine.settings import SolverSettings
 from springleg.errors import ConfigError, SpringlegError
 from springleg.legs import LegParameters
+from springleg.limits import MAX_STRIDES
 from springleg.models import ClockDrivenSLIP, ConservativeSLIP, GaitRules
 
 NUMBER, STRING, BOOL, INT = "a number", "a string", "true or false", "a whole number"
@@ -95,16 +99,35 @@ MODEL_TYPES = ("conservative", "clock-driven")
 
 @dataclass(frozen=True)
 class Config:
-    """Everything a config file says: the model, the initial state, settings, stride count."""
+    """Everything a config file says: the model, the initial state, settings, stride count.
+
+    ``solver`` holds the keys the file's ``[solver]`` table gives (``settings`` fills the rest
+    with the simulation defaults); :meth:`analysis_settings` combines them with the tighter
+    defaults of the return-map analyses.
+    """
 
     model: ConservativeSLIP | ClockDrivenSLIP
     initial: InitialState
     settings: SolverSettings
     strides: int = 50
     source: str = "<config>"
+    solver: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+
+    def analysis_settings(self) -> SolverSettings:
+        """Settings for fixed points, continuation and maps: the analyses' defaults
+        (``springleg.analysis.returnmap.analysis_settings``: rtol 1e-12, atol 1e-14), with
+        every key the config's ``[solver]`` table gives taking the config's value."""
+        from springleg.analysis.returnmap import analysis_settings
+
+        try:
+            return dataclasses.replace(analysis_settings(), **self.solver)
+        except SpringlegError as exc:
+            raise ConfigError(f"{self.source}: [solver] {exc}") from None
 
 
 def _suggest(word: str, options) -> str:
+    if len(word) > 100:  # not a typo of a key
+        return ""
     near = difflib.get_close_matches(word, list(options), n=1)
     return f" (did you mean '{near[0]}'?)" if near else ""
 
@@ -117,10 +140,16 @@ def _check_type(where: str, value: Any, kind: str) -> Any:
         BOOL: isinstance(value, bool),
     }[kind]
     if not ok:
-        raise ConfigError(f"{where} must be {kind}, got {value!r}")
-    if kind == NUMBER and not math.isfinite(float(value)):
-        raise ConfigError(f"{where} must be a finite number, got {value!r}")
-    return float(value) if kind == NUMBER else value
+        raise ConfigError(f"{where} must be {kind}, got {v.short(value)}")
+    if kind == NUMBER:
+        try:
+            number = float(value)
+        except OverflowError:  # an integer beyond float64
+            number = math.inf
+        if not math.isfinite(number):
+            raise ConfigError(f"{where} must be a finite number, got {v.short(value)}")
+        return number
+    return value
 
 
 def _tables(doc: dict) -> dict[str, dict[str, Any]]:
@@ -128,14 +157,16 @@ def _tables(doc: dict) -> dict[str, dict[str, Any]]:
     for name, table in doc.items():
         if name not in SCHEMA:
             raise ConfigError(
-                f"unknown table [{name}]{_suggest(name, SCHEMA)}; tables are "
+                f"unknown table [{v.short(name)}]{_suggest(name, SCHEMA)}; tables are "
                 + ", ".join(f"[{t}]" for t in SCHEMA)
             )
         if not isinstance(table, dict):
-            raise ConfigError(f"[{name}] must be a table of keys, got {table!r}")
+            raise ConfigError(f"[{name}] must be a table of keys, got {v.short(table)}")
         for key, value in table.items():
             if key not in SCHEMA[name]:
-                raise ConfigError(f"unknown key '{key}' in [{name}]{_suggest(key, SCHEMA[name])}")
+                raise ConfigError(
+                    f"unknown key {v.short(key)} in [{name}]{_suggest(key, SCHEMA[name])}"
+                )
             out[name][key] = _check_type(f"[{name}] {key}", value, SCHEMA[name][key])
     return out
 
@@ -194,25 +225,45 @@ def _build(t: dict) -> Config:
         initial.check_against(model)
         section = "solver"
         settings = SolverSettings(**t["solver"])
+        section = "run"
+        strides = v.whole(
+            "strides",
+            t["run"].get("strides", 50),
+            1,
+            MAX_STRIDES,
+            "(springleg.limits.MAX_STRIDES)",
+        )
+    except ConfigError:
+        raise  # says its table already
     except SpringlegError as exc:
         raise ConfigError(f"[{section}] {exc}") from None
-    strides = t["run"].get("strides", 50)
-    if strides < 1:
-        raise ConfigError(f"[run] strides must be >= 1, got {strides!r}")
-    return Config(model=model, initial=initial, settings=settings, strides=strides)
+    return Config(
+        model=model,
+        initial=initial,
+        settings=settings,
+        strides=strides,
+        solver=MappingProxyType(dict(t["solver"])),
+    )
 
 
 def parse_config(text: str, source: str = "<config>") -> Config:
     """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line)."""
+    if not isinstance(text, str):
+        raise ConfigError(f"{source}: the config must be TOML text, got {type(text).__name__}")
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ConfigError(
+            f"{source}: not a usable config: arrays or tables nested too deeply to read "
+            "(no key takes nested values)"
+        ) from None
     try:
         cfg = _build(_tables(doc))
     except ConfigError as exc:
         raise ConfigError(f"{source}: {exc}") from None
-    return Config(cfg.model, cfg.initial, cfg.settings, cfg.strides, source)
+    return dataclasses.replace(cfg, source=source)
 
 
 def load_config(path: str | Path) -> Config:

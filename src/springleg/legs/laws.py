@@ -238,8 +238,20 @@ class LegParameters:
                     f"thickness {t!r} m must be smaller than the radius {r!r} m "
                     "(a thin curved beam)"
                 )
+        if self.second_moment is None:
+            v.derived(
+                "the second moment width thickness^3 / 12",
+                self._section_moment(),
+                f"width {v.short(self.width)} m and thickness {v.short(self.thickness)} m",
+            )
+        v.derived(
+            "the bending stiffness E I",
+            self.bending_stiffness,
+            f"youngs_modulus {v.short(self.youngs_modulus)} Pa and the section",
+        )
         if law == "elastica":
             self._check_elastica()
+            self._check_nominal()
             return
         if self.deflection_point is None:
             raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
@@ -258,6 +270,15 @@ class LegParameters:
                 f"deflection_point {d!r} m leaves a loaded segment of more than {top:.3g} r_l "
                 f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
             )
+        self._check_nominal()
+
+    def _check_nominal(self) -> None:
+        # E, I and r_l that are each valid can still overflow or underflow the stiffness
+        v.derived(
+            "the leg stiffness at touchdown",
+            self.nominal_stiffness,
+            "youngs_modulus, the section and radius",
+        )
 
     def _check_elastica(self) -> None:
         from springleg.legs.elastica_table import PSI
@@ -290,8 +311,15 @@ class LegParameters:
             return None
         inertia = self.second_moment
         if inertia is None:
-            inertia = self.width * self.thickness**3 / 12.0
+            inertia = self._section_moment()
         return self.youngs_modulus * inertia
+
+    def _section_moment(self) -> float:
+        """I = w t^3 / 12 of the rectangular section; inf where it overflows (refused)."""
+        try:
+            return self.width * self.thickness**3 / 12.0
+        except OverflowError:
+            return math.inf
 
     @functools.cached_property
     def nominal_stiffness(self) -> float:

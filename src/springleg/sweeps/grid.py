@@ -7,13 +7,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from springleg import _validate as v
 from springleg.analysis.parameters import canonical
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_AXIS_POINTS
 
 
 @dataclass(frozen=True)
 class Axis:
-    """``num`` values of parameter ``name`` from ``start`` to ``stop`` (inclusive)."""
+    """``num`` values of parameter ``name`` from ``start`` to ``stop`` (inclusive);
+    2 <= ``num`` <= ``MAX_AXIS_POINTS`` (10^4)."""
 
     name: str
     start: float
@@ -21,17 +24,29 @@ class Axis:
     num: int
 
     def __post_init__(self) -> None:
+        v.instance("axis name", self.name, str, "a parameter name such as 'stiffness'")
         canonical(self.name)
-        for v in (self.start, self.stop):
-            if not math.isfinite(v):
-                raise SpringlegError(f"axis {self.name}: values must be finite, got {v!r}")
+        for end in (self.start, self.stop):
+            if not (v.is_number(end) and math.isfinite(float(end))):
+                raise SpringlegError(
+                    f"axis {self.name}: values must be finite numbers, got {v.short(end)}"
+                )
         if not self.start < self.stop:
             raise SpringlegError(
                 f"axis {self.name}: range {self.start:g}:{self.stop:g} is reversed or empty; "
                 "give START < STOP"
             )
-        if isinstance(self.num, bool) or not isinstance(self.num, int) or self.num < 2:
-            raise SpringlegError(f"axis {self.name}: needs at least 2 points, got {self.num!r}")
+        if not v.is_whole(self.num) or self.num < 2:
+            raise SpringlegError(
+                f"axis {self.name}: needs a whole number of points >= 2, got {v.short(self.num)}"
+            )
+        v.whole(
+            f"axis {self.name}: num",
+            self.num,
+            2,
+            MAX_AXIS_POINTS,
+            "(springleg.limits.MAX_AXIS_POINTS)",
+        )
 
     @property
     def values(self) -> np.ndarray:
@@ -40,17 +55,18 @@ class Axis:
 
 def parse_axis(text: str) -> Axis:
     """``NAME=START:STOP:NUM`` -> :class:`Axis` (one-line error otherwise)."""
+    v.instance("axis", text, str, "text NAME=START:STOP:NUM")
     name, sep, rest = text.partition("=")
     parts = rest.split(":")
     if not sep or len(parts) != 3:
         raise SpringlegError(
-            f"axis {text!r} must read NAME=START:STOP:NUM, e.g. stiffness=1e3:5e3:21"
+            f"axis {v.short(text)} must read NAME=START:STOP:NUM, e.g. stiffness=1e3:5e3:21"
         )
     try:
         start, stop = float(parts[0]), float(parts[1])
         num = int(parts[2])
     except ValueError:
         raise SpringlegError(
-            f"axis {text!r}: START and STOP must be numbers and NUM a whole number"
+            f"axis {v.short(text)}: START and STOP must be numbers and NUM a whole number"
         ) from None
     return Axis(name.strip(), start, stop, num)

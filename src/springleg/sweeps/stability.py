@@ -24,17 +24,20 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 import numpy as np
 import xarray as xr
 
+from springleg import _validate
 from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
 from springleg.analysis.parameters import (
+    LEVEL_FIELDS,
     PARAMETERS,
     canonical,
     check_applies,
     level_energy,
     with_parameter,
 )
-from springleg.analysis.returnmap import ReturnMap
+from springleg.analysis.returnmap import ReturnMap, analysis_settings
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_GRID_POINTS, MAX_MESH_POINTS
 from springleg.sweeps.grid import Axis
 
 CLASSES = ("stable", "unstable", "none", "fell")
@@ -52,17 +55,19 @@ def _point_model(model, level, axes_values):
     return model, energy
 
 
-def _conservative_point(model, energy, mesh, jacobian):
+def _conservative_point(model, energy, mesh, jacobian, settings):
     y_td = model.touchdown_height
     top = energy / (model.mass * model.gravity)
     if not top > y_td:
         return None, 0, CLASSES.index("fell")
     lo = y_td + 1e-9 * max(1.0, y_td)
     hi = top - 1e-9 * top
-    fps = find_fixed_points(model, [(lo, hi)], mesh=mesh, energy=energy, jacobian=jacobian)
+    fps = find_fixed_points(
+        model, [(lo, hi)], mesh=mesh, energy=energy, jacobian=jacobian, settings=settings
+    )
     if not fps:
         # does the map run at all on this level?
-        rmap = ReturnMap(model, energy=energy)
+        rmap = ReturnMap(model, energy=energy, settings=settings)
         xs = np.linspace(lo, hi, 8)[1:-1, None]
         _, codes = rmap.batch(xs)
         ran = np.any(codes == Outcome.STRIDE_LIMIT.code)
@@ -71,17 +76,20 @@ def _conservative_point(model, energy, mesh, jacobian):
     return best, len(fps), CLASSES.index("stable" if best.stable else "unstable")
 
 
-def _clock_point(model, seed, jacobian):
-    fp = find_fixed_point(model, seed, jacobian=jacobian)
+def _clock_point(model, seed, jacobian, settings):
+    fp = find_fixed_point(model, seed, jacobian=jacobian, settings=settings)
     if fp.converged:
         return fp, 1, CLASSES.index("stable" if fp.stable else "unstable")
-    rmap = ReturnMap(model)
+    rmap = ReturnMap(model, settings=settings)
     _, outcome = rmap(np.asarray(seed, dtype=float))
     return None, 0, CLASSES.index("none" if outcome is Outcome.STRIDE_LIMIT else "fell")
 
 
-def compute_row(model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int, jacobian):
+def compute_row(
+    model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int, jacobian, settings=None
+):
     """One row of the map (fixed x value): arrays over the y axis."""
+    settings = settings if settings is not None else analysis_settings()
     n = y_axis.num
     dim = 1 if model.type_name == "conservative" else 2
     out = {
@@ -102,9 +110,9 @@ def compute_row(model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: i
             out["class"][j] = CLASSES.index("fell")
             continue
         if m.type_name == "conservative":
-            fp, count, cls = _conservative_point(m, energy, mesh, jacobian)
+            fp, count, cls = _conservative_point(m, energy, mesh, jacobian, settings)
         else:
-            fp, count, cls = _clock_point(m, seed, jacobian)
+            fp, count, cls = _clock_point(m, seed, jacobian, settings)
         out["class"][j] = cls
         out["fixed_points"][j] = count
         if fp is not None:
@@ -170,6 +178,7 @@ def stability_map(
     executor: str = "processes",
     workers: int | None = None,
     progress: Callable[[], None] | None = None,
+    settings=None,
 ) -> xr.Dataset:
     """Fixed point, multipliers and class at every point of the grid ``x`` by ``y``.
 
@@ -191,6 +200,8 @@ def stability_map(
         Processes (default: all cores).
     progress : callable, optional
         Called once per finished row.
+    settings : SolverSettings, optional
+        Engine settings of the maps (default ``returnmap.analysis_settings()``).
 
     Returns
     -------
@@ -199,28 +210,53 @@ def stability_map(
         ``spectral_radius``, ``fixed_points``, ``class`` (codes into ``CLASSES``), and
         ``multiplier_K_real`` / ``_imag``.
     """
-    if executor not in EXECUTORS:
-        raise SpringlegError(f"executor must be one of {', '.join(EXECUTORS)}, got {executor!r}")
+    _validate.model(model)
+    _validate.instance("x", x, Axis, "a springleg.sweeps.grid.Axis")
+    _validate.instance("y", y, Axis, "a springleg.sweeps.grid.Axis")
+    _validate.choice("executor", executor, EXECUTORS)
+    _validate.choice("jacobian", jacobian, ("fd", "exact"))
+    settings = _validate.settings(settings) or analysis_settings()
+    _validate.whole("mesh", mesh, 3, MAX_MESH_POINTS, "(springleg.limits.MAX_MESH_POINTS)")
+    if workers is not None:
+        _validate.whole("workers", workers, 1)
+    if progress is not None and not callable(progress):
+        raise SpringlegError(f"progress must be callable or None, got {_validate.short(progress)}")
+    _validate.whole(
+        f"the grid's points {x.num} x {y.num} =",
+        x.num * y.num,
+        4,
+        MAX_GRID_POINTS,
+        "(springleg.limits.MAX_GRID_POINTS)",
+    )
     if canonical(x.name)[0] == canonical(y.name)[0]:
         raise SpringlegError(f"the two axes name the same parameter {x.name!r}")
+    levels = [a.name for a in (x, y) if canonical(a.name)[0] in LEVEL_FIELDS]
+    if len(levels) == 2:
+        raise SpringlegError(
+            f"the axes {levels[0]!r} and {levels[1]!r} both set the energy level: keep one, "
+            "and sweep a model parameter on the other"
+        )
+    if levels and energy is not None:
+        raise SpringlegError(
+            f"energy={_validate.short(energy)} and the axis {levels[0]!r} both set the energy "
+            "level: drop one"
+        )
+    guess_arr = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
     for ax in (x, y):
         check_applies(model, ax.name)
         # the ends of each axis must make a valid model (one-line error, before any work)
         for v in (ax.start, ax.stop):
             _point_model(model, None, [(ax.name, v)])
-    guess = np.asarray(guess, dtype=float).ravel()
+    guess = guess_arr
     level = energy
     if model.type_name == "conservative" and level is None:
         level = model.energy(0.0, guess[0], guess[1], 0.0)
     # compile (or load) the kernels here, so forked workers start warm
-    ReturnMap(model, energy=level if model.type_name == "conservative" else None)(
-        ReturnMap(model, energy=level if model.type_name == "conservative" else None).from_apex(
-            guess
-        )[0]
+    warm = ReturnMap(
+        model, energy=level if model.type_name == "conservative" else None, settings=settings
     )
-    if jacobian not in ("fd", "exact"):
-        raise SpringlegError(f"jacobian must be 'fd' or 'exact', got {jacobian!r}")
-    tasks = [(model, guess, level, x, i, y, mesh, jacobian) for i in range(x.num)]
+    warm(warm.from_apex(guess)[0])
+    tasks = [(model, guess, level, x, i, y, mesh, jacobian, settings) for i in range(x.num)]
     rows = _run_rows(tasks, executor, workers, progress)
 
     def stack(key):
