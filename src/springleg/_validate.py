@@ -28,6 +28,20 @@ def short(value, limit: int = REPR_LIMIT) -> str:
     return text if len(text) <= limit else text[: limit - 3] + "..."
 
 
+def name(text, limit: int = REPR_LIMIT) -> str:
+    """A name (a key, a table) as given, cut to ``limit`` characters."""
+    if not isinstance(text, str):
+        return short(text, limit)
+    text = text.replace("\n", " ")
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def path(text, limit: int = 160) -> str:
+    """A file path for a message: its end (the file's name), cut to ``limit`` characters."""
+    text = str(text).replace("\n", " ")
+    return text if len(text) <= limit else "..." + text[-(limit - 3) :]
+
+
 def is_number(value) -> bool:
     """A real number: int, float or a numpy scalar of any width; not a bool."""
     if isinstance(value, (bool, np.bool_)):

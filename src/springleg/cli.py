@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from springleg import __version__
+from springleg._validate import name as _cut
 from springleg._validate import short
 from springleg.errors import SpringlegError
 from springleg.limits import (
@@ -54,7 +55,8 @@ limits (checked before any work starts):
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message: str):  # one line, exit code 2
-        raise _UsageError(message)
+        # argparse quotes the arguments it refuses: cut each to a readable length
+        raise _UsageError(" ".join(_cut(word) for word in message.split()))
 
 
 class _UsageError(Exception):
@@ -272,7 +274,7 @@ def _leg_stiffness(args) -> int:
             "youngs_modulus, the section and deflection_point)"
         )
     if not math.isfinite(args.angle_deg) or abs(args.angle_deg) >= 90:
-        raise SpringlegError(f"--angle-deg must lie in (-90, 90), got {args.angle_deg!r}")
+        raise SpringlegError(f"--angle-deg must lie in (-90, 90), got {short(args.angle_deg)}")
     phi = math.radians(args.angle_deg)
     pos, d = ls.slider_positions(leg, args.slider_from, args.slider_to)
     k_slider = ls.stiffness_vs_deflection(leg, d, phi)
@@ -380,7 +382,7 @@ def _elastica(args) -> int:
         if not math.isfinite(getattr(args, name)):
             raise SpringlegError(f"--{name.replace('_', '-')} must be a finite number")
     if not 0.0 <= args.curvature <= 2 * math.pi:
-        raise SpringlegError(f"--curvature must lie in [0, 2 pi], got {args.curvature!r}")
+        raise SpringlegError(f"--curvature must lie in [0, 2 pi], got {short(args.curvature)}")
     if abs(args.load_index) > MAX_LOAD_INDEX:
         # the load steps grow with the load: refuse before any of them
         raise SpringlegError(
@@ -588,9 +590,9 @@ def _parse_box(text: str | None, model, guess):
         try:
             box.append((float(lo), float(hi)))
         except ValueError:
-            raise SpringlegError(f"--box {text!r} must read LO:HI or LO:HI,LO:HI") from None
+            raise SpringlegError(f"--box {short(text)} must read LO:HI or LO:HI,LO:HI") from None
         if not sep:
-            raise SpringlegError(f"--box {text!r} must read LO:HI or LO:HI,LO:HI")
+            raise SpringlegError(f"--box {short(text)} must read LO:HI or LO:HI,LO:HI")
     dim = 1 if model.type_name == "conservative" else 2
     if len(box) != dim:
         raise SpringlegError(
@@ -635,7 +637,7 @@ def _continue(args) -> int:
     cfg = load_config(args.config)
     for v in (args.start, args.stop):
         if not math.isfinite(v):
-            raise SpringlegError(f"--from and --to must be finite numbers, got {v!r}")
+            raise SpringlegError(f"--from and --to must be finite numbers, got {short(v)}")
     if args.start == args.stop:
         raise SpringlegError(f"the range {args.start:g}:{args.stop:g} is empty")
     br = continue_branch(

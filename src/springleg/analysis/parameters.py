@@ -42,10 +42,10 @@ def canonical(name: str) -> tuple[str, float]:
 def check_applies(model, name: str) -> None:
     base, _ = canonical(name)
     if base in ("damping", "sweep_rate") and model.type_name != "clock-driven":
-        raise SpringlegError(f"parameter {name!r} applies to the clock-driven model only")
+        raise SpringlegError(f"parameter {short(name)} applies to the clock-driven model only")
     if base in LEVEL_FIELDS and model.type_name != "conservative":
         raise SpringlegError(
-            f"parameter {name!r} sets the energy level of the conservative model only"
+            f"parameter {short(name)} sets the energy level of the conservative model only"
         )
 
 

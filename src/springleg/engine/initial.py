@@ -59,7 +59,7 @@ class InitialState:
             vy = v.finite("vertical_speed", self.vertical_speed)
             if vy >= 0.0:
                 raise SpringlegError(
-                    f"vertical_speed at touchdown must be < 0 (descending), got {vy!r}"
+                    f"vertical_speed at touchdown must be < 0 (descending), got {v.short(vy)}"
                 )
             if self.height is not None:
                 raise SpringlegError(
@@ -72,7 +72,8 @@ class InitialState:
             y_td = model.touchdown_height
             if self.height <= y_td and model.rules.low_apex == "fail":
                 raise SpringlegError(
-                    f"initial apex height {self.height!r} m is at or below the touchdown height "
+                    f"initial apex height {v.short(self.height)} m is at or below the touchdown "
+                    "height "
                     f"{y_td:.6g} m: raise height, or set low_apex = 'touchdown-at-apex'"
                 )
 

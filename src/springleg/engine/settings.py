@@ -51,7 +51,7 @@ class SolverSettings:
         for name in ("rtol", "atol", "event_tol", "max_stance_time", "sample_dt"):
             v.positive(name, getattr(self, name))
         if self.rtol < 1e-14:
-            raise SpringlegError(f"rtol must be >= 1e-14 (float64 limit), got {self.rtol!r}")
+            raise SpringlegError(f"rtol must be >= 1e-14 (float64 limit), got {v.short(self.rtol)}")
         for name in ("max_step", "fixed_step"):
             if getattr(self, name) is not None:
                 v.positive(name, getattr(self, name), "s")

@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import os
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -122,7 +123,7 @@ class Config:
         try:
             return dataclasses.replace(analysis_settings(), **self.solver)
         except SpringlegError as exc:
-            raise ConfigError(f"{self.source}: [solver] {exc}") from None
+            raise ConfigError(f"{v.path(self.source)}: [solver] {exc}") from None
 
 
 def _suggest(word: str, options) -> str:
@@ -157,7 +158,7 @@ def _tables(doc: dict) -> dict[str, dict[str, Any]]:
     for name, table in doc.items():
         if name not in SCHEMA:
             raise ConfigError(
-                f"unknown table [{v.short(name)}]{_suggest(name, SCHEMA)}; tables are "
+                f"unknown table [{v.name(name)}]{_suggest(name, SCHEMA)}; tables are "
                 + ", ".join(f"[{t}]" for t in SCHEMA)
             )
         if not isinstance(table, dict):
@@ -165,7 +166,7 @@ def _tables(doc: dict) -> dict[str, dict[str, Any]]:
         for key, value in table.items():
             if key not in SCHEMA[name]:
                 raise ConfigError(
-                    f"unknown key {v.short(key)} in [{name}]{_suggest(key, SCHEMA[name])}"
+                    f"unknown key '{v.name(key)}' in [{name}]{_suggest(key, SCHEMA[name])}"
                 )
             out[name][key] = _check_type(f"[{name}] {key}", value, SCHEMA[name][key])
     return out
@@ -181,12 +182,14 @@ def _build(t: dict) -> Config:
     m = t["model"]
     mtype = _require(t, "model", "type", 'set type = "clock-driven" or "conservative"')
     if mtype not in MODEL_TYPES:
-        raise ConfigError(f"[model] type must be 'conservative' or 'clock-driven', got {mtype!r}")
+        raise ConfigError(
+            f"[model] type must be 'conservative' or 'clock-driven', got {v.short(mtype)}"
+        )
     mass = _require(t, "model", "mass", "set mass = the body mass in kg")
     angle_deg = _require(t, "leg", "touchdown_angle_deg", "set the touchdown angle in degrees")
     if not 0.0 <= angle_deg < 90.0:
         raise ConfigError(
-            f"[leg] touchdown_angle_deg must lie in [0, 90) degrees, got {angle_deg!r}"
+            f"[leg] touchdown_angle_deg must lie in [0, 90) degrees, got {v.short(angle_deg)}"
         )
     if t["leg"].get("stiffness_law") not in ("prbm", "elastica"):
         _require(t, "leg", "stiffness", "set stiffness = the leg stiffness in N/m")
@@ -201,7 +204,9 @@ def _build(t: dict) -> Config:
         if "sweep_limit_deg" in r:
             s = r.pop("sweep_limit_deg")
             if not 0.0 <= s <= 90.0:
-                raise SpringlegError(f"sweep_limit_deg must lie in [0, 90] degrees, got {s!r}")
+                raise SpringlegError(
+                    f"sweep_limit_deg must lie in [0, 90] degrees, got {v.short(s)}"
+                )
             r["sweep_limit"] = math.radians(s)
         rules = GaitRules(**r)
         section = "model"
@@ -248,36 +253,40 @@ def _build(t: dict) -> Config:
 
 def parse_config(text: str, source: str = "<config>") -> Config:
     """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line)."""
+    label = v.path(source)
     if not isinstance(text, str):
-        raise ConfigError(f"{source}: the config must be TOML text, got {type(text).__name__}")
+        raise ConfigError(f"{label}: the config must be TOML text, got {type(text).__name__}")
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise ConfigError(f"{source}: not valid TOML: {exc}") from None
+        raise ConfigError(f"{label}: not valid TOML: {v.name(str(exc), 200)}") from None
     except RecursionError:
         raise ConfigError(
-            f"{source}: not a usable config: arrays or tables nested too deeply to read "
+            f"{label}: not a usable config: arrays or tables nested too deeply to read "
             "(no key takes nested values)"
         ) from None
     try:
         cfg = _build(_tables(doc))
     except ConfigError as exc:
-        raise ConfigError(f"{source}: {exc}") from None
+        raise ConfigError(f"{label}: {exc}") from None
     return dataclasses.replace(cfg, source=source)
 
 
 def load_config(path: str | Path) -> Config:
     """Read and validate a TOML config file; raises :class:`ConfigError` (one line)."""
+    if not isinstance(path, (str, os.PathLike)):
+        raise ConfigError(f"the config path must be a str or Path, got {v.short(path)}")
     p = Path(path)
+    label = v.path(p)
     try:
         text = p.read_text(encoding="utf-8")
     except FileNotFoundError:
-        raise ConfigError(f"{p}: no such file: check the path") from None
+        raise ConfigError(f"{label}: no such file: check the path") from None
     except IsADirectoryError:
-        raise ConfigError(f"{p}: is a folder, not a config file") from None
+        raise ConfigError(f"{label}: is a folder, not a config file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(
-            f"{p}: cannot read it ({exc.__class__.__name__}): check the file"
+            f"{label}: cannot read it ({exc.__class__.__name__}): check the file"
         ) from None
     return parse_config(text, str(p))
 

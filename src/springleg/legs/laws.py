@@ -186,14 +186,16 @@ class LegParameters:
         if self.rest_length_law in ("c-leg", "c-leg-toe"):
             if self.radius is None:
                 raise SpringlegError(
-                    f"rest_length_law {self.rest_length_law!r} needs the C-leg radius: set radius"
+                    f"rest_length_law {v.short(self.rest_length_law)} needs the C-leg radius: "
+                    "set radius"
                 )
             if self.rest_length is not None and not math.isclose(
                 self.rest_length, 2.0 * self.radius, rel_tol=1e-9
             ):
                 raise SpringlegError(
-                    f"rest_length {self.rest_length!r} conflicts with the c-leg law, which sets "
-                    f"it from radius (2 r_l = {2.0 * self.radius!r}): remove rest_length or "
+                    f"rest_length {v.short(self.rest_length)} conflicts with the c-leg law, which "
+                    "sets "
+                    f"it from radius (2 r_l = {v.short(2.0 * self.radius)}): remove rest_length or "
                     "set it to twice the radius"
                 )
         elif self.rest_length is None:
@@ -235,7 +237,7 @@ class LegParameters:
             t = v.positive("thickness", self.thickness, "m")
             if t >= r:
                 raise SpringlegError(
-                    f"thickness {t!r} m must be smaller than the radius {r!r} m "
+                    f"thickness {v.short(t)} m must be smaller than the radius {v.short(r)} m "
                     "(a thin curved beam)"
                 )
         if self.second_moment is None:
@@ -258,7 +260,7 @@ class LegParameters:
         d = v.finite("deflection_point", self.deflection_point)
         if not 0.0 <= d < _m.pi * r:
             raise SpringlegError(
-                f"deflection_point {d!r} m lies outside the arc [0, pi r_l) = "
+                f"deflection_point {v.short(d)} m lies outside the arc [0, pi r_l) = "
                 f"[0, {_m.pi * r:.6g}) m"
             )
         from springleg.legs.prbm_table import load_table
@@ -267,7 +269,8 @@ class LegParameters:
         lowest = r * (_m.pi - top)  # the longest loaded segment: the leg on its toe
         if d < lowest:
             raise SpringlegError(
-                f"deflection_point {d!r} m leaves a loaded segment of more than {top:.3g} r_l "
+                f"deflection_point {v.short(d)} m leaves a loaded segment of more than "
+                f"{top:.3g} r_l "
                 f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
             )
         self._check_nominal()

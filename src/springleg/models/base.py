@@ -146,12 +146,19 @@ class ModelBase:
             raise SpringlegError(f"leg must be a LegParameters, got {type(self.leg).__name__}")
         if not isinstance(self.rules, GaitRules):
             raise SpringlegError(f"rules must be a GaitRules, got {type(self.rules).__name__}")
+        # the engine's time scale (its first step, its default largest step)
+        v.derived(
+            "the natural period 2 pi sqrt(M/k)",
+            2.0 * math.pi * math.sqrt(self.mass / self.leg.nominal_stiffness),
+            f"mass {v.short(self.mass)} kg and the leg stiffness",
+        )
         limit = self.sweep_limit
         if self.leg.stiffness_law == "cosine":
             span = self.leg.stiffness_decay * (limit + self.leg.touchdown_angle)
             if span >= math.pi / 2:
                 raise SpringlegError(
-                    f"stiffness_decay {self.leg.stiffness_decay!r} makes the cosine stiffness "
+                    f"stiffness_decay {v.short(self.leg.stiffness_decay)} makes the cosine "
+                    "stiffness "
                     f"(eq. 11) reach zero before the sweep limit ({math.degrees(limit):.4g} deg): "
                     f"use stiffness_decay < {math.pi / 2 / (limit + self.leg.touchdown_angle):.4g}"
                 )

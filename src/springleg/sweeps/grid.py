@@ -38,7 +38,8 @@ class Axis:
             )
         if not v.is_whole(self.num) or self.num < 2:
             raise SpringlegError(
-                f"axis {self.name}: needs a whole number of points >= 2, got {v.short(self.num)}"
+                f"axis {self.name}: needs at least 2 points (a whole number), got "
+                f"{v.short(self.num)}"
             )
         v.whole(
             f"axis {self.name}: num",

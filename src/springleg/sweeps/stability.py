@@ -229,7 +229,7 @@ def stability_map(
         "(springleg.limits.MAX_GRID_POINTS)",
     )
     if canonical(x.name)[0] == canonical(y.name)[0]:
-        raise SpringlegError(f"the two axes name the same parameter {x.name!r}")
+        raise SpringlegError(f"the two axes name the same parameter {_validate.short(x.name)}")
     levels = [a.name for a in (x, y) if canonical(a.name)[0] in LEVEL_FIELDS]
     if len(levels) == 2:
         raise SpringlegError(
@@ -238,7 +238,8 @@ def stability_map(
         )
     if levels and energy is not None:
         raise SpringlegError(
-            f"energy={_validate.short(energy)} and the axis {levels[0]!r} both set the energy "
+            f"energy={_validate.short(energy)} and the axis {levels[0]!r} both set the "
+            "energy "
             "level: drop one"
         )
     guess_arr = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")

@@ -1,0 +1,459 @@
+"""The input contract, fuzzed (hypothesis) and case by case.
+
+Contract: every command ends with exit code 0 (a result), 1 (no periodic gait found) or 2 (bad
+input); on 2 exactly one line on stderr, no traceback, of bounded length, without a doubled
+prefix; on 0 the JSON result holds no NaN, inf or null number; no RuntimeWarning escapes; the
+Python API raises only ``SpringlegError`` (a ``ValueError``) for bad input.
+
+Each fuzz class is one test, so that its number of generated cases (``max_examples``) is
+known.  The profile is derandomized, so CI runs the same cases every time.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import io
+import json
+import math
+import re
+import warnings
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, note, settings
+from hypothesis import strategies as st
+
+import springleg as sl
+from springleg import limits
+from springleg.analysis.continuation import continue_branch
+from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
+from springleg.analysis.returnmap import ReturnMap
+from springleg.cli import main
+from springleg.io.config import SCHEMA
+from springleg.sweeps.grid import Axis
+from springleg.sweeps.stability import stability_map
+
+settings.register_profile(
+    "contract",
+    derandomize=True,
+    deadline=None,
+    database=None,
+    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
+)
+CONTRACT = settings.get_profile("contract")
+
+# generated cases per fuzz class (the suite's report quotes these)
+CASES = {
+    "config_simulate": 150,
+    "config_fixed_point": 30,
+    "argv_simulate": 80,
+    "argv_fixed_point": 30,
+    "api_types": 150,
+    "numpy_scalars": 30,
+    "extreme_values": 60,
+}
+
+MAX_ERROR_LINE = 400  # characters: one readable line, never an echo of a huge value
+
+CONSERVATIVE = {
+    "model": {"type": "conservative", "mass": 80.0, "gravity": 9.81},
+    "leg": {"touchdown_angle_deg": 22.0, "stiffness": 20000.0, "rest_length": 1.0},
+    "initial": {"section": "apex", "height": 1.0, "speed": 5.0},
+}
+CLOCK = {
+    "model": {
+        "type": "clock-driven",
+        "mass": 2.69,
+        "gravity": 9.8,
+        "damping": 10.0,
+        "sweep_rate": 4.19,
+    },
+    "leg": {"touchdown_angle_deg": 20.0, "stiffness": 4200.0, "radius": 0.0675},
+    "initial": {"section": "apex", "height": 0.14, "speed": 0.5},
+}
+
+
+# ------------------------------------------------------------------ TOML text
+class Raw(str):
+    """TOML text inserted as it is (deeply nested arrays)."""
+
+
+def toml_value(x) -> str:
+    if isinstance(x, Raw):
+        return str(x)
+    if isinstance(x, bool):
+        return "true" if x else "false"
+    if isinstance(x, int):
+        return str(x)
+    if isinstance(x, float):
+        if math.isnan(x):
+            return "nan"
+        if math.isinf(x):
+            return "inf" if x > 0 else "-inf"
+        return repr(x)
+    if isinstance(x, str):
+        return json.dumps(x)
+    if isinstance(x, list):
+        return "[" + ", ".join(toml_value(e) for e in x) + "]"
+    if isinstance(x, dict):
+        return "{" + ", ".join(f"{json.dumps(k)} = {toml_value(e)}" for k, e in x.items()) + "}"
+    raise TypeError(x)
+
+
+def toml_text(doc: dict) -> str:
+    lines = []
+    for table, keys in doc.items():
+        lines.append(f"[{json.dumps(table) if not table.isidentifier() else table}]")
+        for key, value in keys.items():
+            lines.append(f"{json.dumps(key)} = {toml_value(value)}")
+    return "\n".join(lines) + "\n"
+
+
+# ------------------------------------------------------------------ strategies
+KEYS = [(t, k) for t, keys in SCHEMA.items() for k in keys]
+
+wrong_type = st.one_of(
+    st.text(max_size=12),
+    st.booleans(),
+    st.lists(st.integers(-5, 5), max_size=3),
+    st.dictionaries(st.sampled_from(["a", "b"]), st.integers(0, 3), max_size=2),
+)
+out_of_range = st.one_of(
+    st.sampled_from([0, -1, -0.0, 0.0, -1e-9, 90.0, 91.0, 180.0, 360.0, -90.0, 1e-12]),
+    st.floats(-1e3, 1e3, allow_nan=False),
+    st.integers(-10, 10),
+)
+non_finite = st.sampled_from([math.inf, -math.inf, math.nan])
+huge = st.sampled_from(
+    [1e308, -1e308, 1e300, 1e200, 1e150, 5e-324, 1e-300, 10**30, 10**400, -(10**30), 2**63]
+)
+nested = st.integers(1, 3000).map(lambda d: Raw("[" * d + "]" * d))
+long_text = st.integers(100, 100_000).map(lambda n: "x" * n)
+
+
+@st.composite
+def mutated_config(draw):
+    """A valid config, then up to three mutations of one class each (or none)."""
+    base = draw(st.sampled_from([CONSERVATIVE, CLOCK]))
+    doc = {t: dict(keys) for t, keys in base.items()}
+    if draw(st.booleans()):
+        doc["run"] = {"strides": draw(st.integers(1, 4))}
+    for _ in range(draw(st.integers(0, 3))):
+        kind = draw(
+            st.sampled_from(
+                [
+                    "wrong_type",
+                    "out_of_range",
+                    "non_finite",
+                    "huge",
+                    "unknown_key",
+                    "unknown_table",
+                    "nested",
+                    "long_value",
+                    "missing",
+                    "solver",
+                ]
+            )
+        )
+        table, key = draw(st.sampled_from(KEYS))
+        doc.setdefault(table, {})
+        if kind == "wrong_type":
+            doc[table][key] = draw(wrong_type)
+        elif kind == "out_of_range":
+            doc[table][key] = draw(out_of_range)
+        elif kind == "non_finite":
+            doc[table][key] = draw(non_finite)
+        elif kind == "huge":
+            doc[table][key] = draw(huge)
+        elif kind == "unknown_key":
+            doc[table][
+                draw(st.one_of(st.from_regex(r"[a-z_]{1,12}", fullmatch=True), long_text))
+            ] = 1
+        elif kind == "unknown_table":
+            doc[draw(st.from_regex(r"[a-z]{1,10}", fullmatch=True))] = {"a": 1}
+        elif kind == "nested":
+            doc[table][key] = draw(nested)
+        elif kind == "long_value":
+            doc[table][key] = draw(long_text)
+        elif kind == "missing":
+            t = draw(st.sampled_from(sorted(doc)))
+            if doc[t]:
+                doc[t].pop(draw(st.sampled_from(sorted(doc[t]))))
+        else:  # a [solver] table, valid or not
+            doc["solver"] = {
+                k: draw(st.one_of(st.sampled_from([1e-8, 1e-3, 1e-16, 0.5, 2]), huge, non_finite))
+                for k in draw(st.lists(st.sampled_from(sorted(SCHEMA["solver"])), max_size=3))
+            }
+    return toml_text({t: keys for t, keys in doc.items() if keys or t not in SCHEMA})
+
+
+# ------------------------------------------------------------------ the contract
+def run(argv) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+            code = main([str(a) for a in argv])
+    leaked = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+    assert not leaked, f"RuntimeWarning leaked: {leaked[0].message} ({leaked[0].filename})"
+    return code, out.getvalue(), err.getvalue()
+
+
+def numbers_finite(obj, where="result") -> None:
+    """No NaN, inf or null among the JSON's values."""
+    if obj is None:
+        raise AssertionError(f"null at {where}")
+    if isinstance(obj, float):
+        assert math.isfinite(obj), f"{obj} at {where}"
+    elif isinstance(obj, dict):
+        for k, v in obj.items():
+            numbers_finite(v, f"{where}.{k}")
+    elif isinstance(obj, list):
+        for i, v in enumerate(obj):
+            numbers_finite(v, f"{where}[{i}]")
+
+
+def check_contract(code: int, out: str, err: str, json_out: bool) -> None:
+    assert code in (0, 1, 2), code
+    assert "Traceback" not in err and "Traceback" not in out
+    if code == 2:
+        assert err.endswith("\n") and err.count("\n") == 1, err
+        assert err.startswith("springleg: error: "), err
+        assert len(err) <= MAX_ERROR_LINE, f"{len(err)} characters: {err[:200]}"
+        body = err[len("springleg: error: ") :]
+        assert not body.startswith(("springleg", "error:")), err
+        assert not re.search(r"(\[\w+\]) \1", err), f"doubled prefix: {err}"
+        assert out == ""
+    elif code == 0 and json_out:
+        numbers_finite(json.loads(out))
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory):
+    return tmp_path_factory.mktemp("contract")
+
+
+def write(folder, text: str):
+    path = folder / "fuzz.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+# ------------------------------------------------------------------ fuzz classes
+@settings(CONTRACT, max_examples=CASES["config_simulate"])
+@given(text=mutated_config(), strides=st.integers(1, 4))
+def test_fuzz_configs_simulate(folder, text, strides):
+    note(text[:2000])
+    code, out, err = run(["simulate", write(folder, text), "--json", "--strides", strides])
+    check_contract(code, out, err, json_out=True)
+
+
+@settings(CONTRACT, max_examples=CASES["config_fixed_point"])
+@given(text=mutated_config())
+def test_fuzz_configs_fixed_point(folder, text):
+    note(text[:2000])
+    code, out, err = run(["fixed-point", write(folder, text), "--json", "--jacobian", "fd"])
+    check_contract(code, out, err, json_out=True)
+    if code == 1:
+        assert json.loads(out)["converged"] is False
+
+
+arg_text = st.one_of(
+    st.sampled_from(["0", "-1", "1e6", "1.5", "", " ", "nan", "inf", "10000000000", "5"]),
+    st.text(max_size=8),
+    st.integers(-5, 10**12).map(str),
+    long_text,
+)
+
+
+@st.composite
+def simulate_argv(draw, folder_path):
+    config = draw(
+        st.sampled_from(
+            [
+                str(folder_path / "valid.toml"),
+                str(folder_path / "missing.toml"),
+                str(folder_path),
+                draw(long_text),
+            ]
+        )
+    )
+    argv = ["simulate", config]
+    for option in draw(st.lists(st.sampled_from(["--strides", "--json", "--bogus", "-x"]))):
+        argv.append(option)
+        if option in ("--strides", "--bogus"):
+            argv.append(draw(arg_text))
+    return argv
+
+
+@pytest.fixture(scope="module")
+def valid_folder(tmp_path_factory):
+    path = tmp_path_factory.mktemp("argv")
+    (path / "valid.toml").write_text(toml_text(CONSERVATIVE) + "[run]\nstrides = 3\n")
+    return path
+
+
+@settings(CONTRACT, max_examples=CASES["argv_simulate"])
+@given(data=st.data())
+def test_fuzz_command_lines_simulate(valid_folder, data):
+    argv = data.draw(simulate_argv(valid_folder))
+    for i, arg in enumerate(argv[:-1]):
+        try:
+            n = int(argv[i + 1])
+        except ValueError:
+            continue
+        if arg == "--strides" and 200 < n <= limits.MAX_STRIDES:
+            # a valid large count is a long run, not a contract case: keep the suite fast
+            argv[i + 1] = "3"
+    code, out, err = run(argv)
+    check_contract(code, out, err, json_out="--json" in argv)
+
+
+@settings(CONTRACT, max_examples=CASES["argv_fixed_point"])
+@given(
+    section=st.one_of(st.sampled_from(["apex", "touchdown"]), st.text(max_size=6)),
+    jacobian=st.one_of(st.sampled_from(["exact", "fd", "bogus"]), st.text(max_size=6)),
+    extra=st.lists(st.sampled_from(["--json", "--mesh", "--strides", "--section"]), max_size=2),
+)
+def test_fuzz_command_lines_fixed_point(valid_folder, section, jacobian, extra):
+    argv = ["fixed-point", valid_folder / "valid.toml", "--section", section, "--jacobian"]
+    argv += [jacobian, *extra]
+    code, out, err = run(argv)
+    check_contract(code, out, err, json_out="--json" in argv)
+
+
+def human():
+    cfg = sl.parse_config(toml_text(CONSERVATIVE))
+    return cfg.model, cfg.initial
+
+
+wrong = st.one_of(
+    st.none(),
+    st.text(max_size=6),
+    st.booleans(),
+    st.integers(-3, 3),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.tuples(st.floats(0, 2), st.floats(0, 6)),
+    st.lists(st.floats(0, 2), max_size=4),
+    st.just(object()),
+    st.just(np.zeros((2, 2))),
+    st.dictionaries(st.text(max_size=3), st.integers(), max_size=2),
+)
+
+
+@settings(CONTRACT, max_examples=CASES["api_types"])
+@given(
+    target=st.sampled_from(
+        [
+            "simulate",
+            "find_fixed_point",
+            "find_fixed_points",
+            "continue_branch",
+            "stability_map",
+            "ReturnMap",
+        ]
+    ),
+    slot=st.integers(0, 3),
+    value=wrong,
+)
+def test_fuzz_api_types(target, slot, value):
+    """A wrong argument in any slot: a result, or SpringlegError; never another exception."""
+    model, initial = human()
+    guess = (1.0, 5.0)
+    args = {
+        "simulate": [model, initial, 2, None],
+        "find_fixed_point": [model, guess, "fd", None],
+        "find_fixed_points": [model, [(0.95, 1.2)], 5, None],  # on the guess's energy
+        "continue_branch": [model, guess, "stiffness", 3],
+        "stability_map": [model, guess, Axis("stiffness", 1e4, 2e4, 2), None],
+        "ReturnMap": [model, "apex", None, None],
+    }[target]
+    args[slot] = value
+    note(f"{target} slot {slot} = {value!r}")
+    try:
+        if target == "simulate":
+            sl.simulate(args[0], args[1], args[2], settings=args[3])
+        elif target == "find_fixed_point":
+            find_fixed_point(args[0], args[1], jacobian=args[2], settings=args[3], max_iter=3)
+        elif target == "find_fixed_points":
+            energy = 0.5 * 80.0 * 5.0**2 + 80.0 * 9.81 * 1.0
+            find_fixed_points(
+                args[0], args[1], mesh=args[2], settings=args[3], jacobian="fd", energy=energy
+            )
+        elif target == "continue_branch":
+            continue_branch(args[0], args[1], args[2], 2e4, 2.1e4, max_points=args[3])
+        elif target == "stability_map":
+            y = args[3] if args[3] is not None else Axis("touchdown_angle_deg", 20, 22, 2)
+            stability_map(args[0], args[1], args[2], y, mesh=3, executor="serial")
+        else:
+            rm = ReturnMap(
+                args[0],
+                section=args[1],
+                energy=args[2],
+                **({"settings": args[3]} if args[3] is not None else {}),
+            )
+            rm(np.array([1.0]) if rm.dim == 1 else np.array([1.0, 5.0]))
+    except sl.SpringlegError as exc:
+        assert "\n" not in str(exc) and len(str(exc)) < MAX_ERROR_LINE
+
+
+@settings(CONTRACT, max_examples=CASES["numpy_scalars"])
+@given(
+    kind=st.sampled_from([np.float16, np.float32, np.float64, np.int32, np.int64]),
+    field=st.sampled_from(["mass", "stiffness", "height", "speed", "strides", "rtol"]),
+)
+def test_fuzz_numpy_scalars(kind, field):
+    """A numpy scalar of any width is accepted wherever a Python number is, with the same
+    result as that number as a Python float or int."""
+    values = {"mass": 80, "stiffness": 20000, "height": 1, "speed": 5, "strides": 3, "rtol": 1e-9}
+    if field == "rtol" and kind in (np.int32, np.int64, np.float16):
+        return  # no whole-number rtol; 1e-9 underflows float16
+    given_value = kind(values[field])
+    if field == "strides" and not np.issubdtype(kind, np.integer):
+        with pytest.raises(sl.SpringlegError, match="whole number"):
+            sl.simulate(*human(), given_value)
+        return
+    plain = int(given_value) if field == "strides" else float(given_value)
+
+    def run_with(x):
+        p = dict(values, **{field: x})
+        leg = sl.LegParameters(
+            touchdown_angle=math.radians(22), stiffness=p["stiffness"], rest_length=1.0
+        )
+        model = sl.ConservativeSLIP(mass=p["mass"], gravity=9.81, leg=leg)
+        res = sl.simulate(
+            model,
+            sl.InitialState(height=p["height"], speed=p["speed"]),
+            p["strides"],
+            settings=sl.SolverSettings(rtol=p["rtol"]),
+        )
+        return res.strides.records
+
+    np.testing.assert_array_equal(run_with(given_value), run_with(plain))
+
+
+@settings(CONTRACT, max_examples=CASES["extreme_values"])
+@given(
+    field=st.sampled_from(["mass", "gravity", "stiffness", "height", "speed", "rest_length"]),
+    value=st.one_of(huge.filter(lambda x: x > 0), st.floats(1e-300, 1e300)),
+    base=st.sampled_from([CONSERVATIVE, CLOCK]),
+)
+def test_fuzz_extreme_values(field, value, base):
+    """Valid but extreme magnitudes: a named outcome; every recorded number finite."""
+    doc = {t: dict(keys) for t, keys in base.items()}
+    table = {"mass": "model", "gravity": "model", "height": "initial", "speed": "initial"}
+    doc[table.get(field, "leg")][field] = value
+    if field == "rest_length" and "radius" in doc["leg"]:
+        doc["leg"].pop("radius")
+    try:
+        cfg = sl.parse_config(toml_text(doc))
+    except sl.SpringlegError:
+        return
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", RuntimeWarning)
+        res = sl.simulate(cfg.model, cfg.initial, 3, settings=cfg.settings)
+    assert isinstance(res.outcome, sl.Outcome)
+    assert np.all(np.isfinite(res.strides.records))
+    final = dataclasses.asdict(res.final)
+    assert all(math.isfinite(v) for v in final.values() if isinstance(v, float)), final
