@@ -16,6 +16,7 @@ import dataclasses
 import io
 import json
 import math
+import os
 import re
 import warnings
 
@@ -34,9 +35,11 @@ from springleg.io.config import SCHEMA
 from springleg.sweeps.grid import Axis
 from springleg.sweeps.stability import stability_map
 
+# SPRINGLEG_FUZZ=N explores N times as many cases, at random (derandomized otherwise)
+EXPLORE = int(os.environ.get("SPRINGLEG_FUZZ", "0") or 0)
 settings.register_profile(
     "contract",
-    derandomize=True,
+    derandomize=not EXPLORE,
     deadline=None,
     database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much],
@@ -53,6 +56,8 @@ CASES = {
     "numpy_scalars": 30,
     "extreme_values": 60,
 }
+if EXPLORE:
+    CASES = {k: n * EXPLORE for k, n in CASES.items()}
 
 MAX_ERROR_LINE = 400  # characters: one readable line, never an echo of a huge value
 

@@ -20,6 +20,8 @@ REPR_LIMIT = 60  # characters of a quoted value in a message
 
 def short(value, limit: int = REPR_LIMIT) -> str:
     """``repr(value)`` cut to ``limit`` characters (a value may be 100 kB of nested lists)."""
+    if isinstance(value, np.generic):
+        value = value.item()  # 1.5, not np.float64(1.5)
     try:
         text = repr(value)
     except Exception:  # a repr that fails must not hide the error being reported
@@ -162,7 +164,7 @@ def vector(name: str, value, size: int, what: str) -> np.ndarray:
         raise SpringlegError(f"{name} must be {size} numbers {what}, got {short(value)}")
     try:
         arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise SpringlegError(f"{name} must be {size} numbers {what}, got {short(value)}") from None
     arr = arr.ravel()
     if arr.size != size:
@@ -170,5 +172,5 @@ def vector(name: str, value, size: int, what: str) -> np.ndarray:
             f"{name} must be {size} numbers {what}, got {arr.size}: {short(value)}"
         )
     if not np.all(np.isfinite(arr)):
-        raise SpringlegError(f"{name} must be finite numbers {what}, got {short(value)}")
+        raise SpringlegError(f"{name} must be {size} finite numbers {what}, got {short(value)}")
     return arr

@@ -134,7 +134,9 @@ def continue_branch(
     base, _ = canonical(name)
     level_default = None
     if model.type_name == "conservative" and base not in ("energy", "speed"):
-        level_default = model.energy(0.0, guess[0], guess[1], 0.0)
+        level_default = _validate.derived(
+            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
+        )
     fam = _Family(model, name, section, level_default, settings)
     r0 = fam.rmap(start)
     fp = find_fixed_point(

@@ -184,7 +184,9 @@ def find_fixed_point(
     max_iter = v.whole("max_iter", max_iter, 1)
     settle_strides = v.whole("settle_strides", settle_strides, 0)
     if model.type_name == "conservative" and energy is None:
-        energy = model.energy(0.0, guess[0], guess[1], 0.0)
+        energy = v.derived(
+            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
+        )
     kw = {"settings": settings} if settings is not None else {}
     rmap = ReturnMap(model, section=section, energy=energy, **kw)
     x0 = rmap.from_apex(guess)[0]
@@ -227,8 +229,8 @@ def _bracketed_root(f, a: float, b: float) -> float | None:
 
 
 def _check_box(rmap: ReturnMap, box) -> np.ndarray:
-    what = "(low, high) range" + (" per coordinate" if rmap.dim > 1 else "")
-    box = v.vector("box", box, 2 * rmap.dim, f"{rmap.dim} {what}").reshape(rmap.dim, 2)
+    what = "(low, high)" + (", one range per coordinate" if rmap.dim > 1 else "")
+    box = v.vector("box", box, 2 * rmap.dim, what).reshape(rmap.dim, 2)
     for (lo, hi), name in zip(box, rmap.names, strict=True):
         if not (np.isfinite(lo) and np.isfinite(hi)) or not lo < hi:
             raise SpringlegError(f"box for {name} must be an increasing range, got {lo}:{hi}")

@@ -112,17 +112,19 @@ class ReturnMap:
             if self.energy is None:
                 return x.copy()
             h = x[:, 0]
-            v2 = 2.0 * (self.energy / m - g * h)
-            with np.errstate(invalid="ignore"):
+            with np.errstate(over="ignore", invalid="ignore"):
+                v2 = 2.0 * (self.energy / m - g * h)
                 return np.column_stack([h, np.where(v2 >= 0, np.sqrt(v2), np.nan)])
-        if self.energy is None:
-            vx, vy = x[:, 0], x[:, 1]
-        else:
-            vy = x[:, 0]
-            vx2 = 2.0 * (self.energy / m - g * y_td) - vy**2
-            with np.errstate(invalid="ignore"):
+        # a huge touchdown speed overflows the height to inf: an impossible state, refused by
+        # ``batch`` (numpy's warning is not a message to the user)
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.energy is None:
+                vx, vy = x[:, 0], x[:, 1]
+            else:
+                vy = x[:, 0]
+                vx2 = 2.0 * (self.energy / m - g * y_td) - vy**2
                 vx = np.where(vx2 >= 0, np.sqrt(vx2), np.nan)
-        h = np.where(vy < 0, y_td + vy**2 / (2.0 * g), np.nan)
+            h = np.where(vy < 0, y_td + vy**2 / (2.0 * g), np.nan)
         return np.column_stack([h, vx])
 
     def from_apex(self, a: np.ndarray) -> np.ndarray:

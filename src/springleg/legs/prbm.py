@@ -116,9 +116,14 @@ def fit_prbm(
     k0 = v.finite("curvature", curvature)
     if k0 < 0 or k0 > 2 * math.pi:
         raise SpringlegError(f"curvature must lie in [0, 2 pi] (L / R), got {curvature!r}")
-    v.positive("error_tol", error_tol)
+    if not 0.0 < v.finite("error_tol", error_tol) < 1.0:
+        raise SpringlegError(
+            f"error_tol is a relative tip error, in (0, 1) (0.005 is Howell's 0.5 %), got "
+            f"{v.short(error_tol)}"
+        )
     pmax = load_max if load_max is not None else 12.0
     v.positive("load_max", pmax)
+    v.whole("loads", loads, 2, 10_000, "(load steps of the sweep)")
     p_loads, tips = load_sweep(k0, pmax, loads, direction)
     rhos = np.linspace(0.3, 1.0, 1401)
     best = None

@@ -207,8 +207,10 @@ class ModelBase:
         return z, ctx
 
     def energy(self, x: float, y: float, vx: float, vy: float) -> float:
-        """Body mechanical energy (J), potential energy measured from the ground."""
-        return 0.5 * self.mass * (vx * vx + vy * vy) + self.mass * self.gravity * y
+        """Body mechanical energy (J), potential energy measured from the ground; inf where
+        the state is too large for float64 (callers refuse it)."""
+        with np.errstate(over="ignore"):
+            return 0.5 * self.mass * (vx * vx + vy * vy) + self.mass * self.gravity * y
 
     # -------- leg laws in plain numpy, for the reference path (independent of the kernels)
     def _rest_length(self, phi: float) -> float:

@@ -222,7 +222,7 @@ def stability_map(
     if progress is not None and not callable(progress):
         raise SpringlegError(f"progress must be callable or None, got {_validate.short(progress)}")
     _validate.whole(
-        f"the grid's points {x.num} x {y.num} =",
+        f"the grid's points {x.num} x {y.num}",
         x.num * y.num,
         4,
         MAX_GRID_POINTS,
@@ -251,7 +251,9 @@ def stability_map(
     guess = guess_arr
     level = energy
     if model.type_name == "conservative" and level is None:
-        level = model.energy(0.0, guess[0], guess[1], 0.0)
+        level = _validate.derived(
+            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
+        )
     # compile (or load) the kernels here, so forked workers start warm
     warm = ReturnMap(
         model, energy=level if model.type_name == "conservative" else None, settings=settings
