@@ -66,6 +66,11 @@ CONSERVATIVE = {
     "leg": {"touchdown_angle_deg": 22.0, "stiffness": 20000.0, "rest_length": 1.0},
     "initial": {"section": "apex", "height": 1.0, "speed": 5.0},
 }
+CONSERVATIVE_TOUCHDOWN = {
+    "model": {"type": "conservative", "mass": 80.0},
+    "leg": {"touchdown_angle_deg": 22.0, "stiffness": 20000.0, "rest_length": 1.0},
+    "initial": {"section": "touchdown", "vertical_speed": -0.5, "speed": 5.0},
+}
 CLOCK = {
     "model": {
         "type": "clock-driven",
@@ -140,7 +145,7 @@ long_text = st.integers(100, 100_000).map(lambda n: "x" * n)
 @st.composite
 def mutated_config(draw):
     """A valid config, then up to three mutations of one class each (or none)."""
-    base = draw(st.sampled_from([CONSERVATIVE, CLOCK]))
+    base = draw(st.sampled_from([CONSERVATIVE, CLOCK, CONSERVATIVE_TOUCHDOWN]))
     doc = {t: dict(keys) for t, keys in base.items()}
     if draw(st.booleans()):
         doc["run"] = {"strides": draw(st.integers(1, 4))}
@@ -440,17 +445,22 @@ def test_fuzz_numpy_scalars(kind, field):
 
 @settings(CONTRACT, max_examples=CASES["extreme_values"])
 @given(
-    field=st.sampled_from(["mass", "gravity", "stiffness", "height", "speed", "rest_length"]),
+    field=st.sampled_from(
+        ["mass", "gravity", "stiffness", "height", "speed", "rest_length", "vertical_speed"]
+    ),
     value=st.one_of(huge.filter(lambda x: x > 0), st.floats(1e-300, 1e300)),
-    base=st.sampled_from([CONSERVATIVE, CLOCK]),
+    base=st.sampled_from([CONSERVATIVE, CLOCK, CONSERVATIVE_TOUCHDOWN]),
 )
 def test_fuzz_extreme_values(field, value, base):
     """Valid but extreme magnitudes: a named outcome; every recorded number finite."""
     doc = {t: dict(keys) for t, keys in base.items()}
-    table = {"mass": "model", "gravity": "model", "height": "initial", "speed": "initial"}
+    table = {"mass": "model", "gravity": "model"}
+    if field == "vertical_speed":
+        if "vertical_speed" not in doc["initial"]:
+            return
+        value = -value  # descending
+    table.update(height="initial", speed="initial", vertical_speed="initial")
     doc[table.get(field, "leg")][field] = value
-    if field == "rest_length" and "radius" in doc["leg"]:
-        doc["leg"].pop("radius")
     try:
         cfg = sl.parse_config(toml_text(doc))
     except sl.SpringlegError:

@@ -528,10 +528,7 @@ def _simulate(args) -> int:
 
 def _guess(cfg):
     """Apex (height, speed) of the config's initial state."""
-    ini, model = cfg.initial, cfg.model
-    if ini.section == "apex":
-        return (ini.height, ini.speed)
-    return (model.touchdown_height + ini.vertical_speed**2 / (2 * model.gravity), ini.speed)
+    return cfg.initial.apex(cfg.model)
 
 
 def _mkdir(path: Path) -> None:

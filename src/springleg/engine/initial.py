@@ -83,6 +83,18 @@ class InitialState:
             return np.array([self.t, self.x, self.height, self.speed, 0.0])
         return np.array([self.t, self.x, model.touchdown_height, self.speed, self.vertical_speed])
 
+    def apex(self, model) -> tuple[float, float]:
+        """(height, speed) of the apex this state passes through (before its touchdown).
+
+        Raises ``SpringlegError`` if the height overflows (a touchdown speed beyond float64's
+        range for its square)."""
+        if self.section == "apex":
+            return (float(self.height), float(self.speed))
+        vy = float(self.vertical_speed)
+        height = model.touchdown_height + vy * vy / (2.0 * model.gravity)
+        v.derived("the apex height", height, f"vertical_speed {v.short(vy)} m/s")
+        return (height, float(self.speed))
+
     @property
     def section_code(self) -> int:
         return SECTIONS[self.section]
