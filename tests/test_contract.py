@@ -13,16 +13,18 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
+import importlib
 import io
 import json
 import math
 import os
 import re
 import warnings
+from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, note, settings
+from hypothesis import HealthCheck, event, given, note, settings
 from hypothesis import strategies as st
 
 import springleg as sl
@@ -34,6 +36,10 @@ from springleg.cli import main
 from springleg.io.config import SCHEMA
 from springleg.sweeps.grid import Axis
 from springleg.sweeps.stability import stability_map
+
+ROOT = Path(__file__).resolve().parents[1]
+# the module (``springleg.engine.simulate`` the attribute is the function)
+engine_simulate = importlib.import_module("springleg.engine.simulate")
 
 # SPRINGLEG_FUZZ=N explores N times as many cases, at random (derandomized otherwise)
 EXPLORE = int(os.environ.get("SPRINGLEG_FUZZ", "0") or 0)
@@ -48,13 +54,13 @@ CONTRACT = settings.get_profile("contract")
 
 # generated cases per fuzz class (the suite's report quotes these)
 CASES = {
-    "config_simulate": 150,
-    "config_fixed_point": 30,
-    "argv_simulate": 80,
-    "argv_fixed_point": 30,
-    "api_types": 150,
-    "numpy_scalars": 30,
-    "extreme_values": 60,
+    "config_simulate": 400,
+    "config_fixed_point": 80,
+    "argv_simulate": 200,
+    "argv_fixed_point": 60,
+    "api_types": 300,
+    "numpy_scalars": 40,
+    "extreme_values": 150,
 }
 if EXPLORE:
     CASES = {k: n * EXPLORE for k, n in CASES.items()}
@@ -226,6 +232,7 @@ def numbers_finite(obj, where="result") -> None:
 
 def check_contract(code: int, out: str, err: str, json_out: bool) -> None:
     assert code in (0, 1, 2), code
+    event(f"exit {code}")
     assert "Traceback" not in err and "Traceback" not in out
     if code == 2:
         assert err.endswith("\n") and err.count("\n") == 1, err
@@ -234,7 +241,7 @@ def check_contract(code: int, out: str, err: str, json_out: bool) -> None:
         body = err[len("springleg: error: ") :]
         assert not body.startswith(("springleg", "error:")), err
         assert not re.search(r"(\[\w+\]) \1", err), f"doubled prefix: {err}"
-        assert out == ""
+        assert out.strip() == ""  # a transient progress bar may leave a newline
     elif code == 0 and json_out:
         numbers_finite(json.loads(out))
 
@@ -472,3 +479,378 @@ def test_fuzz_extreme_values(field, value, base):
     assert np.all(np.isfinite(res.strides.records))
     final = dataclasses.asdict(res.final)
     assert all(math.isfinite(v) for v in final.values() if isinstance(v, float)), final
+
+
+# ------------------------------------------------------------------ case by case
+def config_text(base: dict, **tables) -> str:
+    doc = {t: dict(keys) for t, keys in base.items()}
+    for table, keys in tables.items():
+        doc.setdefault(table, {}).update(keys)
+    return toml_text(doc)
+
+
+PRBM_LEG = {
+    "touchdown_angle_deg": 20.0,
+    "radius": 0.0675,
+    "rest_length_law": "c-leg-toe",
+    "stiffness_law": "prbm",
+    "youngs_modulus": 2.0e9,
+    "width": 0.02,
+    "thickness": 0.005,
+    "deflection_point": 0.07,
+}
+
+
+@pytest.mark.parametrize(
+    ("leg", "named"),
+    [
+        ({"youngs_modulus": 5e-324}, "youngs_modulus 5e-324"),
+        ({"thickness": 1e-110}, "thickness 1e-110"),
+        ({"width": 1e-320}, "width 1e-320"),
+        ({"youngs_modulus": 1e308, "width": 1e300}, "youngs_modulus 1e+308"),
+    ],
+)
+def test_beam_that_underflows_the_stiffness_is_refused(folder, leg, named):
+    """Each value is valid alone; together they overflow or underflow E I (a
+    ZeroDivisionError in the settings once): refused where E I is formed, naming the inputs."""
+    clock = {t: dict(k) for t, k in CLOCK.items()}
+    clock["leg"] = dict(PRBM_LEG, **leg)
+    path = write(folder, toml_text(clock))
+    code, out, err = run(["simulate", path])
+    check_contract(code, out, err, json_out=False)
+    assert code == 2 and "[leg]" in err and named in err and "not a finite number > 0" in err
+    cfg = dict(PRBM_LEG, **leg)
+    angle = math.radians(cfg.pop("touchdown_angle_deg"))
+    with pytest.raises(sl.SpringlegError, match="not a finite number > 0"):
+        sl.LegParameters(touchdown_angle=angle, **cfg)
+
+
+def test_natural_period_that_underflows_is_refused():
+    leg = sl.LegParameters(touchdown_angle=0.3, stiffness=1e300, rest_length=1.0)
+    with pytest.raises(sl.SpringlegError, match=r"natural period .* mass 1e-300"):
+        sl.ConservativeSLIP(mass=1e-300, leg=leg)
+
+
+def test_stride_limits_are_checked_before_allocation(folder):
+    model, initial = human()
+    over = limits.MAX_STRIDES + 1
+    # asking for 10^12 strides would need 256 TB of records: refused, not a MemoryError
+    for n in (over, 10**12):
+        with pytest.raises(sl.SpringlegError, match=f"limit {limits.MAX_STRIDES:,}"):
+            sl.simulate(model, initial, n)
+    with pytest.raises(sl.SpringlegError, match=f"dense output.*{limits.MAX_DENSE_STRIDES:,}"):
+        sl.simulate(model, initial, limits.MAX_DENSE_STRIDES + 1, dense=True)
+    path = write(folder, config_text(CONSERVATIVE))
+    code, out, err = run(["simulate", path, "--strides", 10**10])
+    check_contract(code, out, err, json_out=False)
+    assert code == 2 and f"{limits.MAX_STRIDES:,}" in err and "--strides" in err
+    path = write(folder, config_text(CONSERVATIVE, run={"strides": 10**10}))
+    code, out, err = run(["simulate", path])
+    assert code == 2 and "[run] strides" in err and f"{limits.MAX_STRIDES:,}" in err
+
+
+def test_deeply_nested_toml_is_one_line(folder):
+    path = write(folder, config_text(CONSERVATIVE) + "[run]\nx = " + "[" * 5000 + "]" * 5000)
+    code, out, err = run(["simulate", path])
+    check_contract(code, out, err, json_out=False)
+    assert code == 2 and "nested too deeply" in err
+
+
+def test_elastica_load_limit_checked_up_front_and_documented():
+    from springleg import cli
+    from springleg.legs.elastica import MAX_LOAD_INDEX
+
+    assert cli.MAX_LOAD_INDEX == MAX_LOAD_INDEX  # the CLI's copy, kept off its start-up path
+    code, out, err = run(["elastica", "--curvature", "1", "--load-index", "1e6"])
+    check_contract(code, out, err, json_out=False)
+    assert code == 2 and f"limit {MAX_LOAD_INDEX:g}" in err
+    help_text = cli.build_parser()._subparsers._group_actions[0].choices["elastica"].format_help()
+    assert f"at most {MAX_LOAD_INDEX:g}" in help_text
+
+
+@pytest.mark.parametrize(
+    ("argv", "limit"),
+    [
+        (["prbm", "--table", "0:1:1000000000000"], limits.MAX_TABLE_POINTS),
+        (["fixed-points", "CFG", "--mesh", "10000000"], limits.MAX_MESH_POINTS),
+        (
+            [
+                "continue",
+                "CFG",
+                "--param",
+                "stiffness",
+                "--from",
+                "1e4",
+                "--to",
+                "2e4",
+                "--max-points",
+                "1000000",
+            ],
+            limits.MAX_BRANCH_POINTS,
+        ),
+        (
+            [
+                "stability-map",
+                "CFG",
+                "--x",
+                "stiffness=1e4:2e4:1000000000000",
+                "--y",
+                "touchdown_angle_deg=20:30:3",
+                "--out",
+                "OUT",
+            ],
+            limits.MAX_AXIS_POINTS,
+        ),
+        (
+            [
+                "stability-map",
+                "CFG",
+                "--x",
+                "stiffness=1e4:2e4:5000",
+                "--y",
+                "touchdown_angle_deg=20:30:5000",
+                "--out",
+                "OUT",
+            ],
+            limits.MAX_GRID_POINTS,
+        ),
+    ],
+)
+def test_grid_and_table_limits(folder, argv, limit):
+    path = write(folder, config_text(CONSERVATIVE))
+    argv = [str(path) if a == "CFG" else str(folder / "map") if a == "OUT" else a for a in argv]
+    code, out, err = run(argv)
+    check_contract(code, out, err, json_out=False)
+    assert code == 2 and f"{limit:,}" in err
+
+
+def test_mesh_limit_in_the_api_counts_every_point():
+    model, _ = human()
+    with pytest.raises(sl.SpringlegError, match=r"mesh\*\*2 .* limit 1,000,000"):
+        find_fixed_points(model, [(0.95, 1.2), (4.0, 6.0)], mesh=1001)
+    with pytest.raises(sl.SpringlegError, match="max_points must be a whole number >= 1"):
+        continue_branch(model, (1.0, 5.0), "stiffness", 2e4, 2.1e4, max_points=0)
+
+
+def test_chunked_run_is_the_run_in_one_call(monkeypatch):
+    """The kernel runs in chunks of strides so that Ctrl-C lands between them; each chunk
+    goes on from the state and step size where the last ended, so the records, the final
+    state and the dense samples (joined at the apexes) are bitwise those of one call: the
+    agreement is exact, not to a tolerance."""
+    for path, n in (("examples/edubot-tripod.toml", 40), ("examples/human.toml", 200)):
+        cfg = sl.load_config(ROOT / path)
+        monkeypatch.setattr(engine_simulate, "_FIRST_CHUNK", 10**6)
+        one = sl.simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=True)
+        monkeypatch.setattr(engine_simulate, "_FIRST_CHUNK", 7)
+        monkeypatch.setattr(engine_simulate, "_CHUNK_SECONDS", 0.0)  # chunks stay at 7
+        chunked = sl.simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=True)
+        assert one.outcome is chunked.outcome is sl.Outcome.STRIDE_LIMIT
+        np.testing.assert_array_equal(one.strides.records, chunked.strides.records)
+        assert one.final == chunked.final
+        for name in ("t", "x", "y", "vx", "vy", "phase", "foot_x"):
+            np.testing.assert_array_equal(
+                getattr(one.samples, name), getattr(chunked.samples, name)
+            )
+        s = chunked.strides
+        # the columns run on across the joins: each stride starts where the last ended
+        np.testing.assert_array_equal(s["start_time"][1:], s["apex_time"][:-1])
+        assert np.all(np.diff(chunked.samples.t) >= 0)  # in time order across the joins
+
+
+def test_keyboard_interrupt_lands_between_chunks(monkeypatch):
+    """Ctrl-C during a long compiled run stops it after the current chunk."""
+    import _thread
+    import threading
+
+    cfg = sl.load_config(ROOT / "examples/human.toml")
+    sl.simulate(cfg.model, cfg.initial, 2)  # compiled before the clock starts
+    kernels = dict(engine_simulate.ENTRY_POINTS)
+    ran = []
+
+    def counting(key):
+        def run_chunk(*args):
+            out = kernels[key](*args)
+            ran.append(out[1])
+            return out
+
+        return run_chunk
+
+    monkeypatch.setattr(engine_simulate, "ENTRY_POINTS", {key: counting(key) for key in kernels})
+    timer = threading.Timer(0.3, _thread.interrupt_main)
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sl.simulate(cfg.model, cfg.initial, limits.MAX_STRIDES)
+    finally:
+        timer.cancel()
+    assert ran and sum(ran) < limits.MAX_STRIDES
+
+
+def test_solver_table_reaches_every_analysis(folder):
+    """A [solver] on which no stance can end (max_stance_time far below a stance) must not
+    give a gait anywhere: simulate ends no_liftoff, and the analyses find nothing."""
+    text = config_text(CONSERVATIVE, solver={"max_stance_time": 1e-4})
+    path = write(folder, text)
+    cfg = sl.parse_config(text)
+    assert sl.simulate(cfg.model, cfg.initial, 3, settings=cfg.settings).outcome is (
+        sl.Outcome.NO_LIFTOFF
+    )
+    # the analyses' defaults, with the config's keys taking the config's values
+    combined = cfg.analysis_settings()
+    assert combined.max_stance_time == 1e-4 and combined.rtol == 1e-12 and combined.atol == 1e-14
+    code, out, err = run(["fixed-point", path, "--json"])
+    assert code == 1 and json.loads(out)["converged"] is False
+    code, out, err = run(["fixed-points", path, "--json", "--mesh", "8"])
+    assert code == 0 and json.loads(out)["fixed_points"] == []
+    code, out, err = run(
+        ["continue", path, "--param", "stiffness", "--from", "2e4", "--to", "2.1e4", "--json"]
+    )
+    assert code == 1 and json.loads(out)["points"] == 0
+    # and the same config without the [solver] table has the gait
+    code, out, err = run(["fixed-point", write(folder, config_text(CONSERVATIVE)), "--json"])
+    assert code == 0 and json.loads(out)["converged"] is True
+
+
+def test_solver_table_reaches_the_stability_map(folder):
+    text = config_text(CONSERVATIVE, solver={"max_stance_time": 1e-4})
+    cfg = sl.parse_config(text)
+    ds = stability_map(
+        cfg.model,
+        (1.0, 5.0),
+        Axis("stiffness", 1.9e4, 2.1e4, 2),
+        Axis("touchdown_angle_deg", 21, 23, 2),
+        mesh=5,
+        executor="serial",
+        settings=cfg.analysis_settings(),
+    )
+    assert int(ds["fixed_points"].sum()) == 0
+    fell = list(ds["class"].attrs["flag_meanings"].split()).index("fell")
+    assert np.all(ds["class"].values == fell)
+
+
+def test_two_axes_setting_the_energy_level_are_refused():
+    model, _ = human()
+    with pytest.raises(sl.SpringlegError, match="both set the energy level"):
+        stability_map(
+            model,
+            (1.0, 5.0),
+            Axis("energy", 1500, 2000, 2),
+            Axis("speed", 4, 5, 2),
+            executor="serial",
+        )
+    with pytest.raises(sl.SpringlegError, match="both set the energy level"):
+        stability_map(
+            model,
+            (1.0, 5.0),
+            Axis("speed", 4, 5, 2),
+            Axis("stiffness", 1e4, 2e4, 2),
+            energy=1800.0,
+            executor="serial",
+        )
+
+
+def test_unknown_jacobian_is_refused():
+    model, _ = human()
+    for call in (
+        lambda: find_fixed_point(model, (1.0, 5.0), jacobian="bogus"),
+        lambda: find_fixed_points(model, [(0.95, 1.2)], energy=1784.8, jacobian="bogus"),
+    ):
+        with pytest.raises(sl.SpringlegError, match="jacobian must be one of 'exact', 'fd'"):
+            call()
+
+
+@pytest.mark.parametrize(
+    ("config", "strides"),
+    [
+        (config_text(CONSERVATIVE, model={"gravity": 1e-300}), 1),  # the second apex: inf
+        (config_text(CONSERVATIVE, initial={"height": 1e308}), 0),  # the first fall: inf
+        (config_text(CONSERVATIVE, model={"gravity": 5e-324}), 0),
+    ],
+)
+def test_non_finite_values_end_the_run_with_a_named_outcome(folder, config, strides):
+    cfg = sl.parse_config(config)
+    res = sl.simulate(cfg.model, cfg.initial, 5, settings=cfg.settings)
+    assert res.outcome is sl.Outcome.NON_FINITE and res.n_strides == strides
+    assert np.all(np.isfinite(res.strides.records))
+    assert all(math.isfinite(getattr(res.final, k)) for k in ("t", "x", "y", "vx", "vy"))
+    code, out, err = run(["simulate", write(folder, config), "--json"])
+    assert code == 0
+    doc = json.loads(out)
+    numbers_finite(doc)
+    assert doc["outcome"] == "non_finite" and doc["strides_completed"] == strides
+
+
+@pytest.mark.parametrize(
+    ("call", "match"),
+    [
+        (lambda m, i: sl.simulate(m, (1.0, 5.0), 3), "initial must be a springleg.InitialState"),
+        (lambda m, i: sl.simulate(None, i, 3), "model must be a ConservativeSLIP or"),
+        (lambda m, i: sl.simulate(m, i, 3, settings="fast"), "settings must be a"),
+        (lambda m, i: find_fixed_point(m, (1.0, 5.0, 0.0)), r"guess must be 2 numbers .*got 3"),
+        (lambda m, i: find_fixed_point(None, (1.0, 5.0)), "model must be"),
+        (lambda m, i: find_fixed_point(m, (1.0, 5.0), settings="x"), "settings must be"),
+        (lambda m, i: find_fixed_points(None, [(1, 2)]), "model must be"),
+        (lambda m, i: continue_branch(m, (1.0,), "stiffness", 1, 2), "guess must be 2"),
+        (lambda m, i: continue_branch(m, (1.0, 5.0), 7, 1, 2), "name must be"),
+        (
+            lambda m, i: stability_map(
+                m, "guess", Axis("stiffness", 1, 2, 2), Axis("mass", 1, 2, 2)
+            ),
+            "guess must be 2",
+        ),
+        (
+            lambda m, i: stability_map(m, (1, 5), "stiffness=1:2:2", Axis("mass", 1, 2, 2)),
+            "x must be a springleg.sweeps.grid.Axis",
+        ),
+        (lambda m, i: ReturnMap(None), "model must be"),
+        (lambda m, i: ReturnMap(m, settings="x"), "settings must be"),
+        (lambda m, i: ReturnMap(m)(np.array([1.0, 5.0, 3.0])), "2 coordinate"),
+        (lambda m, i: sl.load_config(None), "config path must be"),
+    ],
+)
+def test_api_wrong_types_raise_springleg_error_with_the_fix(call, match):
+    model, initial = human()
+    with pytest.raises(sl.SpringlegError, match=match):
+        call(model, initial)
+
+
+def test_numpy_scalars_in_fixed_point_search():
+    model, _ = human()
+    a = find_fixed_point(model, (np.float32(1.0), np.int64(5)), tol=np.float32(1e-8))
+    b = find_fixed_point(model, (1.0, 5.0), tol=float(np.float32(1e-8)))
+    assert a.converged and a.state == b.state
+    ax = Axis("stiffness", np.float32(1e4), np.int64(20000), np.int64(2))
+    assert ax.values.tolist() == [1e4, 2e4]
+
+
+def test_messages_have_one_prefix_and_bounded_echo(folder):
+    cases = [
+        config_text(CLOCK, model={"sweep_rate": 1.0}).replace('"sweep_rate" = 1.0\n', ""),
+        config_text(CONSERVATIVE, model={"x" * 100_000: 1}),
+        config_text(CONSERVATIVE, model={"type": "y" * 100_000}),
+        config_text(CONSERVATIVE, leg={"stiffness": "k" * 100_000}),
+    ]
+    for text in cases:
+        code, out, err = run(["simulate", write(folder, text)])
+        check_contract(code, out, err, json_out=False)
+        assert code == 2 and len(err) < 300, err
+    code, out, err = run(["simulate", "z" * 5000])
+    check_contract(code, out, err, json_out=False)
+
+
+def test_exit_codes_documented_and_kept(folder):
+    from springleg.cli import build_parser
+
+    text = build_parser().format_help()
+    for line in ("0    a result", "1    no periodic gait found", "2    bad input", "130"):
+        assert line in text
+    readme = (ROOT / "README.md").read_text()
+    assert "## Exit codes" in readme and "## Limits" in readme
+    for value in (limits.MAX_STRIDES, limits.MAX_DENSE_STRIDES, limits.MAX_GRID_POINTS):
+        assert f"{value:,}" in readme
+    good = write(folder, config_text(CONSERVATIVE))
+    assert run(["simulate", good, "--strides", "2"])[0] == 0
+    assert run(["fixed-point", good])[0] == 0
+    no_gait = config_text(CONSERVATIVE, solver={"max_stance_time": 1e-4})
+    assert run(["fixed-point", write(folder, no_gait)])[0] == 1
+    assert run(["simulate", folder / "none.toml"])[0] == 2
