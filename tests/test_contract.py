@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, event, given, note, settings
 from hypothesis import strategies as st
+from hypothesis.errors import InvalidArgument
 
 import springleg as sl
 from springleg import limits
@@ -232,7 +233,8 @@ def numbers_finite(obj, where="result") -> None:
 
 def check_contract(code: int, out: str, err: str, json_out: bool) -> None:
     assert code in (0, 1, 2), code
-    event(f"exit {code}")
+    with contextlib.suppress(InvalidArgument):  # outside a hypothesis test
+        event(f"exit {code}")
     assert "Traceback" not in err and "Traceback" not in out
     if code == 2:
         assert err.endswith("\n") and err.count("\n") == 1, err

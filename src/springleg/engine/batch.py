@@ -6,6 +6,9 @@ import numpy as np
 
 from springleg._kernels.batch import APEX_MAPS
 from springleg.engine.settings import SolverSettings
+from springleg.errors import SpringlegError
+
+_BLOCK = 4096  # states per compiled call
 
 
 def apex_map_batch(
@@ -40,11 +43,16 @@ def apex_map_batch(
     states = np.ascontiguousarray(states, dtype=float).reshape(-1, 2)
     Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
     if Ps.shape[0] not in (1, states.shape[0]):
-        raise ValueError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
+        raise SpringlegError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
     S = settings.pack(model.mass, model.leg.nominal_stiffness)
     out = np.empty_like(states)
     codes = np.empty(states.shape[0], dtype=np.int64)
-    APEX_MAPS[(model.FAMILY, model.leg.law_kind)](
-        Ps, model.leg.kernel_table(), S, states, int(strides), out, codes
-    )
+    run = APEX_MAPS[(model.FAMILY, model.leg.law_kind)]
+    T = model.leg.kernel_table()
+    one = Ps.shape[0] == 1
+    # blocks of states, so that Ctrl-C (raised when control returns to Python) stops a large
+    # mesh between blocks; each state's run is independent of the blocking
+    for i in range(0, states.shape[0], _BLOCK):
+        j = min(i + _BLOCK, states.shape[0])
+        run(Ps if one else Ps[i:j], T, S, states[i:j], int(strides), out[i:j], codes[i:j])
     return out, codes
