@@ -54,5 +54,6 @@ def apex_map_batch(
     # mesh between blocks; each state's run is independent of the blocking
     for i in range(0, states.shape[0], _BLOCK):
         j = min(i + _BLOCK, states.shape[0])
-        run(Ps if one else Ps[i:j], T, S, states[i:j], int(strides), out[i:j], codes[i:j])
+        with np.errstate(all="ignore"):  # overflows are outcomes (plain-Python kernels warn)
+            run(Ps if one else Ps[i:j], T, S, states[i:j], int(strides), out[i:j], codes[i:j])
     return out, codes

@@ -109,10 +109,13 @@ def simulate(
         k = min(chunk, n - done)
         buf = np.empty((k * 400 + 16 if dense else 0, L.N_DENSE))
         t_start = time.perf_counter()
-        code, k_done, nd = run(P, T, S, section, z0, k, rec[done:], buf, final, h)
-        if dense and nd > buf.shape[0]:
-            buf = np.empty((nd + 1, L.N_DENSE))
+        # an overflow ends the run as Outcome.NON_FINITE; numpy's warnings (raised when the
+        # kernels run as plain Python) would only repeat it on stderr
+        with np.errstate(all="ignore"):
             code, k_done, nd = run(P, T, S, section, z0, k, rec[done:], buf, final, h)
+            if dense and nd > buf.shape[0]:
+                buf = np.empty((nd + 1, L.N_DENSE))
+                code, k_done, nd = run(P, T, S, section, z0, k, rec[done:], buf, final, h)
         done += k_done
         if dense:
             # a chunk that ran to its end closes with the apex, where the next one starts
