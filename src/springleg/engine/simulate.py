@@ -120,7 +120,7 @@ def simulate(
         if dense:
             # a chunk that ran to its end closes with the apex, where the next one starts
             last = code != L.OUT_STRIDE_LIMIT or done >= n
-            pieces.append(buf[: nd if last else nd - 1])
+            pieces.append(buf[: nd if last else nd - 1].copy())  # frees the spare rows
         if code != L.OUT_STRIDE_LIMIT:
             break
         z0 = final[: L.F_PHASE].copy()
