@@ -9,8 +9,8 @@ import pytest
 
 import springleg as sl
 from springleg.analysis.continuation import continue_branch
-from springleg.analysis.fixedpoints import find_fixed_points
-from springleg.analysis.parameters import level_energy
+from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
+from springleg.analysis.parameters import level_energy, with_parameter
 
 
 @pytest.fixture(scope="module")
@@ -67,3 +67,18 @@ def test_continuation_in_a_model_parameter(tripod_config):
 def test_bad_continuation_input(human, name, a, b, match):
     with pytest.raises(ValueError, match=match):
         continue_branch(human, (0.94, 5.1), name, a, b)
+
+
+def test_branch_from_a_parameter_bound_and_past_the_valid_range(tripod_config):
+    """Damping starts at its bound 0 (the parameter derivative is one-sided there) and the
+    branch follows the gait continued by simulation; a range absurdly beyond the model's
+    valid values ends the branch with a message, never as bad input."""
+    model = tripod_config.model
+    br = continue_branch(model, (0.14, 0.5), "damping", 0.0, 20.0, max_points=60)
+    assert len(br) > 3 and br.parameter[0] == 0.0
+    for k in (1, len(br) // 2):
+        m = with_parameter(model, "damping", float(br.parameter[k]))
+        fp = find_fixed_point(m, (br.apex_height[k] + 1e-3, br.apex_speed[k]))
+        assert fp.apex_height == pytest.approx(br.apex_height[k], abs=1e-8)
+    wild = continue_branch(model, (0.14, 0.5), "gravity", 9.81, 1e300, max_points=10)
+    assert wild.message and len(wild) >= 1

@@ -83,9 +83,18 @@ class _Family:
     def jac(self, x, p, dp_scale):
         r = self.rmap(p)
         Gx = fd_jacobian(r, x) - np.eye(x.size)
-        dp = 1e-6 * max(abs(p), dp_scale)
-        Gp = (self.G(x, p + dp) - self.G(x, p - dp)) / (2 * dp)
-        return Gx, Gp
+        dp = 1e-6 * max(abs(p), 1e-6 * dp_scale)
+        # central differences; one-sided where a side leaves the parameter's valid range
+        # (damping 0, or a range far larger than the parameter)
+        try:
+            lower = self.G(x, p - dp)
+        except SpringlegError:
+            return Gx, (self.G(x, p + dp) - self.G(x, p)) / dp
+        try:
+            upper = self.G(x, p + dp)
+        except SpringlegError:
+            return Gx, (self.G(x, p) - lower) / dp
+        return Gx, (upper - lower) / (2 * dp)
 
 
 def _null(Gx, Gp):
@@ -171,7 +180,13 @@ def continue_branch(
     scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
 
     def tangent(x, p, prev=None):
-        Gx, Gp = fam.jac(x, p, span)
+        """Unit tangent of the branch at (x, p) and G_x there; None where undefined."""
+        try:
+            Gx, Gp = fam.jac(x, p, span)
+        except SpringlegError:
+            return None
+        if not (np.all(np.isfinite(Gx)) and np.all(np.isfinite(Gp))):
+            return None
         t = _null(Gx * sx[None, :], Gp * span)
         if prev is None:
             t = t if t[-1] * (stop - start) > 0 else -t
@@ -179,7 +194,19 @@ def continue_branch(
             t = -t
         return t, Gx
 
-    t, Gx = tangent(x, p)
+    first = tangent(x, p)
+    if first is None:
+        return Branch(
+            name,
+            np.array([p]),
+            x[None, :].copy(),
+            np.array([fp.apex_height]),
+            np.array([fp.apex_speed]),
+            np.array([fp.multipliers], dtype=complex),
+            message=f"the map is undefined next to the start: no branch leaves {name} = {p:g}",
+            state_names=r0.names,
+        )
+    t, Gx = first
     params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
     ds = step
     message = "reached the end of the range"
@@ -188,31 +215,45 @@ def continue_branch(
         up = u + ds * t
         v = up.copy()
         ok = False
+        invalid = ""
         test = ResidualTest(scale=1.0, rtol=tol, accept=ACCEPT_FLOOR)
         for _ in range(CORRECTOR_ITERATIONS):
             xv, pv = v[:-1] * sx, v[-1] * span
-            G = fam.G(xv, pv)
+            try:
+                G = fam.G(xv, pv)
+            except SpringlegError as exc:  # the step left the parameter's valid range
+                invalid = str(exc)
+                break
             if not np.all(np.isfinite(G)):
                 break
             # max|G| <= tol, or stagnation at the map's rounding floor within ACCEPT_FLOOR tol
             if test.update(np.max(np.abs(G))) == CONVERGED:
                 ok = True
                 break
-            Gx_v, Gp_v = fam.jac(xv, pv, span)
+            try:
+                Gx_v, Gp_v = fam.jac(xv, pv, span)
+            except SpringlegError as exc:
+                invalid = str(exc)
+                break
             J = np.vstack([np.column_stack([Gx_v * sx[None, :], Gp_v * span]), t[None, :]])
             rhs = -np.concatenate([G, [t @ (v - up)]])
             try:
                 v = v + np.linalg.solve(J, rhs)
             except np.linalg.LinAlgError:
                 break
-        if not ok:
+        nxt = tangent(v[:-1] * sx, float(v[-1] * span), prev=t) if ok else None
+        if nxt is None:
             ds *= 0.5
             if ds < 1e-7:
-                message = "step underflow: the branch ends (the map fails beyond it)"
+                message = (
+                    f"the branch ends where {name} leaves the range the model accepts ({invalid})"
+                    if invalid
+                    else "step underflow: the branch ends (the map fails beyond it)"
+                )
                 break
             continue
         x, p = v[:-1] * sx, float(v[-1] * span)
-        t, Gx = tangent(x, p, prev=t)
+        t, Gx = nxt
         params.append(p)
         states.append(x.copy())
         mults.append(_multipliers(Gx + np.eye(x.size)))
