@@ -15,12 +15,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from springleg import _validate
 from springleg._solvers import CONVERGED, ResidualTest
 from springleg.analysis.fixedpoints import ACCEPT_FLOOR, _multipliers, find_fixed_point
 from springleg.analysis.jacobian import fd_jacobian
 from springleg.analysis.parameters import canonical, check_applies, level_energy, with_parameter
 from springleg.analysis.returnmap import ReturnMap
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_BRANCH_POINTS
 
 # Newton iterations of the corrector at one arclength step before the step is halved
 CORRECTOR_ITERATIONS = 10
@@ -54,20 +56,24 @@ class Branch:
 class _Family:
     """P(x; p) for one parameter: model copies, or energy levels of the conservative model."""
 
-    def __init__(self, model, name, section, level_default):
+    def __init__(self, model, name, section, level_default, settings=None):
         self.model, self.name, self.section = model, name, section
         self.base, _ = canonical(name)
         self.level = self.base in ("energy", "speed")
         self.level_default = level_default
+        self.kw = {"settings": settings} if settings is not None else {}
 
     def rmap(self, p: float) -> ReturnMap:
         if self.level:
             return ReturnMap(
-                self.model, section=self.section, energy=level_energy(self.model, self.base, p)
+                self.model,
+                section=self.section,
+                energy=level_energy(self.model, self.base, p),
+                **self.kw,
             )
         m = with_parameter(self.model, self.name, p)
         energy = self.level_default if m.type_name == "conservative" else None
-        return ReturnMap(m, section=self.section, energy=energy)
+        return ReturnMap(m, section=self.section, energy=energy, **self.kw)
 
     def G(self, x, p):
         r = self.rmap(p)
@@ -77,9 +83,18 @@ class _Family:
     def jac(self, x, p, dp_scale):
         r = self.rmap(p)
         Gx = fd_jacobian(r, x) - np.eye(x.size)
-        dp = 1e-6 * max(abs(p), dp_scale)
-        Gp = (self.G(x, p + dp) - self.G(x, p - dp)) / (2 * dp)
-        return Gx, Gp
+        dp = 1e-6 * max(abs(p), 1e-6 * dp_scale)
+        # central differences; one-sided where a side leaves the parameter's valid range
+        # (damping 0, or a range far larger than the parameter)
+        try:
+            lower = self.G(x, p - dp)
+        except SpringlegError:
+            return Gx, (self.G(x, p + dp) - self.G(x, p)) / dp
+        try:
+            upper = self.G(x, p + dp)
+        except SpringlegError:
+            return Gx, (self.G(x, p) - lower) / dp
+        return Gx, (upper - lower) / (2 * dp)
 
 
 def _null(Gx, Gp):
@@ -109,6 +124,7 @@ def continue_branch(
     max_points: int = 300,
     tol: float = 1e-10,
     step: float = 0.02,
+    settings=None,
 ) -> Branch:
     """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
 
@@ -116,21 +132,44 @@ def continue_branch(
     For the conservative model a model parameter is continued at the energy of ``guess``;
     ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
     step as a fraction of the range.  The branch goes round folds; it ends when it leaves
-    [start, stop], after ``max_points``, or when the step underflows (the message says which).
+    [start, stop], after ``max_points`` (1 to ``MAX_BRANCH_POINTS``, 10^4), or when the step
+    underflows (the message says which).  ``settings`` are the engine settings of the maps
+    (default ``returnmap.analysis_settings()``).  Bad input raises ``SpringlegError``.
     """
+    _validate.model(model)
+    _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
     canonical(name)
     check_applies(model, name)
-    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
+    start, stop = _validate.finite("start", start), _validate.finite("stop", stop)
+    if start == stop:
         raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
-    guess = np.asarray(guess, dtype=float).ravel()
+    max_points = _validate.whole(
+        "max_points",
+        max_points,
+        1,
+        MAX_BRANCH_POINTS,
+        "(springleg.limits.MAX_BRANCH_POINTS)",
+    )
+    _validate.positive("tol", tol)
+    _validate.positive("step", step)
+    _validate.settings(settings)
+    guess = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
     base, _ = canonical(name)
     level_default = None
     if model.type_name == "conservative" and base not in ("energy", "speed"):
-        level_default = model.energy(0.0, guess[0], guess[1], 0.0)
-    fam = _Family(model, name, section, level_default)
+        level_default = _validate.derived(
+            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
+        )
+    fam = _Family(model, name, section, level_default, settings)
     r0 = fam.rmap(start)
     fp = find_fixed_point(
-        r0.model, guess, section=section, energy=r0.energy, tol=tol, jacobian="fd"
+        r0.model,
+        guess,
+        section=section,
+        energy=r0.energy,
+        tol=tol,
+        jacobian="fd",
+        settings=r0.settings,
     )
     if not fp.converged:
         return Branch(
@@ -151,7 +190,13 @@ def continue_branch(
     scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
 
     def tangent(x, p, prev=None):
-        Gx, Gp = fam.jac(x, p, span)
+        """Unit tangent of the branch at (x, p) and G_x there; None where undefined."""
+        try:
+            Gx, Gp = fam.jac(x, p, span)
+        except SpringlegError:
+            return None
+        if not (np.all(np.isfinite(Gx)) and np.all(np.isfinite(Gp))):
+            return None
         t = _null(Gx * sx[None, :], Gp * span)
         if prev is None:
             t = t if t[-1] * (stop - start) > 0 else -t
@@ -159,7 +204,19 @@ def continue_branch(
             t = -t
         return t, Gx
 
-    t, Gx = tangent(x, p)
+    first = tangent(x, p)
+    if first is None:
+        return Branch(
+            name,
+            np.array([p]),
+            x[None, :].copy(),
+            np.array([fp.apex_height]),
+            np.array([fp.apex_speed]),
+            np.array([fp.multipliers], dtype=complex),
+            message=f"the map is undefined next to the start: no branch leaves {name} = {p:g}",
+            state_names=r0.names,
+        )
+    t, Gx = first
     params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
     ds = step
     message = ""  # set below once the folds are known, unless the loop says why it ended
@@ -168,31 +225,45 @@ def continue_branch(
         up = u + ds * t
         v = up.copy()
         ok = False
+        invalid = ""
         test = ResidualTest(scale=1.0, rtol=tol, accept=ACCEPT_FLOOR)
         for _ in range(CORRECTOR_ITERATIONS):
             xv, pv = v[:-1] * sx, v[-1] * span
-            G = fam.G(xv, pv)
+            try:
+                G = fam.G(xv, pv)
+            except SpringlegError as exc:  # the step left the parameter's valid range
+                invalid = str(exc)
+                break
             if not np.all(np.isfinite(G)):
                 break
             # max|G| <= tol, or stagnation at the map's rounding floor within ACCEPT_FLOOR tol
             if test.update(np.max(np.abs(G))) == CONVERGED:
                 ok = True
                 break
-            Gx_v, Gp_v = fam.jac(xv, pv, span)
+            try:
+                Gx_v, Gp_v = fam.jac(xv, pv, span)
+            except SpringlegError as exc:
+                invalid = str(exc)
+                break
             J = np.vstack([np.column_stack([Gx_v * sx[None, :], Gp_v * span]), t[None, :]])
             rhs = -np.concatenate([G, [t @ (v - up)]])
             try:
                 v = v + np.linalg.solve(J, rhs)
             except np.linalg.LinAlgError:
                 break
-        if not ok:
+        nxt = tangent(v[:-1] * sx, float(v[-1] * span), prev=t) if ok else None
+        if nxt is None:
             ds *= 0.5
             if ds < 1e-7:
-                message = "step underflow: the branch ends (the map fails beyond it)"
+                message = (
+                    f"the branch ends where {name} leaves the range the model accepts ({invalid})"
+                    if invalid
+                    else "step underflow: the branch ends (the map fails beyond it)"
+                )
                 break
             continue
         x, p = v[:-1] * sx, float(v[-1] * span)
-        t, Gx = tangent(x, p, prev=t)
+        t, Gx = nxt
         params.append(p)
         states.append(x.copy())
         mults.append(_multipliers(Gx + np.eye(x.size)))
