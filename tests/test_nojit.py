@@ -18,7 +18,7 @@ from springleg._kernels import _jit
 cfg = sl.load_config("examples/edubot-tripod.toml")
 res = sl.simulate(cfg.model, cfg.initial, 3)
 print(json.dumps({"disabled": _jit.DISABLED, "apex": list(res.strides["apex_height"]),
-                  "speed": list(res.strides["apex_speed"]), "outcome": res.outcome.label}))
+                  "apex_speed": list(res.strides["apex_speed"]), "outcome": res.outcome.label}))
 """
 
 
@@ -39,4 +39,4 @@ def test_uncompiled_kernels_match_compiled():
     res = sl.simulate(cfg.model, cfg.initial, 3)
     assert doc["outcome"] == res.outcome.label
     np.testing.assert_allclose(doc["apex"], res.strides["apex_height"], rtol=1e-12)
-    np.testing.assert_allclose(doc["speed"], res.strides["apex_speed"], rtol=1e-12)
+    np.testing.assert_allclose(doc["apex_speed"], res.strides["apex_speed"], rtol=1e-12)
