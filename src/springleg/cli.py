@@ -579,7 +579,7 @@ def _fixed_point(args) -> int:
 
             # the report's metrics of the gait (mean speed, cost of transport, duty factor,
             # stance and flight time, ...); its multipliers are the fixed point's, above
-            met = gait_metrics(cfg.model, fp).to_dict()
+            met = gait_metrics(cfg.model, fp, settings=cfg.analysis_settings()).to_dict()
             doc["metrics"] = {k: v for k, v in met.items() if k not in ("multipliers", "stable")}
         print(_dumps(doc))
     elif fp.converged:

@@ -102,14 +102,15 @@ def stride_metrics(model, result, multipliers=(), spectral_radius=float("nan"), 
     )
 
 
-def gait_metrics(model, fp: FixedPoint) -> GaitMetrics:
-    """Metrics of the periodic gait ``fp`` (one stride simulated from its apex)."""
+def gait_metrics(model, fp: FixedPoint, settings=None) -> GaitMetrics:
+    """Metrics of the periodic gait ``fp`` (one stride simulated from its apex, with
+    ``settings``: by default the analyses' rtol = 1e-12, atol = 1e-14)."""
     if not fp.converged:
         raise SpringlegError(f"no periodic gait to measure: {fp.message}")
     res = simulate(
         model,
         InitialState(height=fp.apex_height, speed=fp.apex_speed),
         1,
-        settings=analysis_settings(),
+        settings=analysis_settings() if settings is None else settings,
     )
     return stride_metrics(model, res, fp.multipliers, fp.spectral_radius, fp.stable)
