@@ -109,7 +109,6 @@ def test_stiffness_scales_with_the_bending_stiffness():
     assert b == pytest.approx(2 * a, rel=1e-6)
 
 
-@pytest.mark.slow
 def test_prbm_leg_against_scipy_and_energy_balance():
     model = prbm_model()
     ini = sl.InitialState(height=0.15, speed=0.5)

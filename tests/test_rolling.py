@@ -68,10 +68,7 @@ def test_rigid_rolling_matches_the_elastica_legs_unloaded_kinematics():
             assert phid == pytest.approx(w)
 
 
-@pytest.mark.parametrize(
-    ("rest", "law"),
-    [pytest.param("c-leg-toe", "cosine", marks=pytest.mark.slow), ("c-leg", "constant")],
-)
+@pytest.mark.parametrize(("rest", "law"), [("c-leg-toe", "cosine"), ("c-leg", "constant")])
 def test_compiled_rolling_agrees_with_scipy(rest, law):
     m = rolling_model(rest, law)
     ini = sl.InitialState(height=0.16, speed=0.7)
