@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -226,3 +227,51 @@ def test_api_rejects_apex_below_touchdown(human):
         sl.simulate(human, sl.InitialState(height=0.9, speed=5.0), 3)
     with pytest.raises(ValueError, match="strides"):
         sl.simulate(human, sl.InitialState(height=1.0, speed=5.0), 0)
+
+
+# every command that takes --out refuses an unusable one before any work (reproduce would
+# otherwise run for a minute), with one line and exit 2
+OUT_COMMANDS = [
+    ["simulate", str(EXAMPLES / "edubot-tripod.toml"), "--strides", "2"],
+    [
+        "stability-map",
+        str(EXAMPLES / "human.toml"),
+        "--x",
+        "touchdown_angle_deg=20:24:3",
+        "--y",
+        "stiffness=1.8e4:2.2e4:3",
+        "--executor",
+        "serial",
+    ],
+    ["continue", str(EXAMPLES / "human.toml"), "--param", "speed", "--from", "5", "--to", "4"],
+    ["leg-stiffness", str(EXAMPLES / "edubot-prbm.toml")],
+    ["reproduce", "--quick"],
+]
+
+
+def _bad_out(tmp_path, kind):
+    afile = tmp_path / "afile"
+    afile.write_text("x")
+    return {
+        "empty": ("", "give a folder name"),
+        "blank": ("  ", "give a folder name"),
+        "file": (str(afile), "is a file"),
+        "under a file": (str(afile / "sub"), "is a file"),
+        # root writes through any mode bits: /proc refuses everyone
+        "unwritable": ("/proc/self", "cannot write"),
+        "unwritable parent": ("/proc/self/sub", "cannot write"),
+    }[kind]
+
+
+@pytest.mark.parametrize("argv", OUT_COMMANDS, ids=lambda a: a[0])
+@pytest.mark.parametrize(
+    "kind", ["empty", "blank", "file", "under a file", "unwritable", "unwritable parent"]
+)
+def test_unusable_out_is_one_line_exit_2(capsys, tmp_path, argv, kind):
+    if kind.startswith("unwritable") and not Path("/proc/self/stat").exists():
+        pytest.skip("needs /proc")
+    out, expected = _bad_out(tmp_path, kind)
+    code, stdout, err = _run(capsys, *argv, "--out", out)
+    assert code == 2 and stdout == ""
+    assert err.count("\n") == 1 and expected in err and "Traceback" not in err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]

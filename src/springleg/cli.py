@@ -14,6 +14,7 @@ falls is a result (exit 0), reported by outcome.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import math
 import sys
@@ -42,6 +43,20 @@ def _positive_int(text: str) -> int:
     return n
 
 
+def _out_dir(text: str) -> Path:
+    if not text.strip():  # Path("") is the current folder: never write there by accident
+        raise argparse.ArgumentTypeError("is empty: give a folder name")
+    return Path(text)
+
+
+_FORCE_HELP = "replace a folder that holds a different run (its files are removed first)"
+_RUN_EPILOG = (
+    "Files are written atomically.  Interrupted (Ctrl-C, SIGTERM, kill -9), the same command "
+    "resumes from the completed %s recorded in --out; a finished run is not redone.  Exit "
+    "codes: 0 result, 1 no gait found, 2 bad input, 130 interrupted by SIGINT, 143 by SIGTERM."
+)
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="springleg", description="Spring-mass models of running robot legs.")
     p.add_argument("--version", action="version", version=f"springleg {__version__}")
@@ -57,10 +72,11 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     s.add_argument(
         "--out",
-        type=Path,
+        type=_out_dir,
         default=None,
         help="folder for strides.csv, trajectory.csv and figure4.png",
     )
+    s.add_argument("--force", action="store_true", help=_FORCE_HELP)
 
     f = sub.add_parser("fixed-point", help="the periodic gait nearest the config's initial state")
     f.add_argument("config")
@@ -84,7 +100,11 @@ def build_parser() -> argparse.ArgumentParser:
     fs.add_argument("--mesh", type=_positive_int, default=40)
     fs.add_argument("--json", action="store_true")
 
-    c = sub.add_parser("continue", help="follow a branch of periodic gaits along a parameter")
+    c = sub.add_parser(
+        "continue",
+        help="follow a branch of periodic gaits along a parameter",
+        epilog=_RUN_EPILOG % "branch points",
+    )
     c.add_argument("config")
     c.add_argument(
         "--param",
@@ -94,14 +114,22 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--from", dest="start", type=float, required=True)
     c.add_argument("--to", dest="stop", type=float, required=True)
     c.add_argument("--max-points", type=_positive_int, default=300)
-    c.add_argument("--out", type=Path, default=None, help="folder for branch.csv and branch.png")
+    c.add_argument(
+        "--out", type=_out_dir, default=None, help="folder for branch.csv and branch.png"
+    )
+    c.add_argument("--force", action="store_true", help=_FORCE_HELP)
     c.add_argument("--json", action="store_true")
 
-    m = sub.add_parser("stability-map", help="fixed points and their class over a 2-D grid")
+    m = sub.add_parser(
+        "stability-map",
+        help="fixed points and their class over a 2-D grid",
+        epilog=_RUN_EPILOG % "rows of the map",
+    )
     m.add_argument("config")
     m.add_argument("--x", required=True, help="NAME=START:STOP:NUM")
     m.add_argument("--y", required=True, help="NAME=START:STOP:NUM")
-    m.add_argument("--out", type=Path, required=True, help="folder for map.nc and map.png")
+    m.add_argument("--out", type=_out_dir, required=True, help="folder for map.nc and map.png")
+    m.add_argument("--force", action="store_true", help=_FORCE_HELP)
     m.add_argument(
         "--mesh",
         type=_positive_int,
@@ -148,7 +176,8 @@ def build_parser() -> argparse.ArgumentParser:
 
     ls = sub.add_parser("leg-stiffness", help="PRBM C-leg stiffness: slider (Fig. 8) and stance")
     ls.add_argument("config", help="a config whose [leg] has stiffness_law = 'prbm'")
-    ls.add_argument("--out", type=Path, required=True)
+    ls.add_argument("--out", type=_out_dir, required=True)
+    ls.add_argument("--force", action="store_true", help=_FORCE_HELP)
     ls.add_argument(
         "--measured",
         type=Path,
@@ -164,9 +193,14 @@ def build_parser() -> argparse.ArgumentParser:
     ls.add_argument("--slider-from", type=float, default=None, help="d at position 0 (m)")
     ls.add_argument("--slider-to", type=float, default=None, help="d at position 10 (m)")
 
-    q = sub.add_parser("reproduce", help="the study's leg comparison on periodic gaits: a report")
+    q = sub.add_parser(
+        "reproduce",
+        help="the study's leg comparison on periodic gaits: a report",
+        epilog=_RUN_EPILOG % "steps of the study",
+    )
     q.add_argument("--quick", action="store_true", help="coarser grids, under a minute")
-    q.add_argument("--out", type=Path, default=Path("out/reproduce"))
+    q.add_argument("--out", type=_out_dir, default=Path("out/reproduce"))
+    q.add_argument("--force", action="store_true", help=_FORCE_HELP)
     return p
 
 
@@ -190,14 +224,13 @@ def _read_measured(path: Path):
 
 
 def _leg_stiffness(args) -> int:
-    import csv as _csv
-
     import numpy as np
 
     from springleg.analysis import legstiffness as ls
     from springleg.io.config import load_config
-    from springleg.plots.figures import leg_stiffness_figure
+    from springleg.io.runs import check_out
 
+    check_out(args.out)
     cfg = load_config(args.config)
     leg = cfg.model.leg
     if leg.stiffness_law != "prbm":
@@ -215,11 +248,45 @@ def _leg_stiffness(args) -> int:
     # the same leg as an elastica, held by the slider at the same point (beyond the study)
     k_slider_el = ls.elastica_stiffness_vs_deflection(leg, d, phi)
     k_stance_el = ls.elastica_stiffness_vs_deflection(leg, leg.deflection_point, phis)
+    fit = measured = None
+    if args.measured is not None:
+        mpos, mk = _read_measured(args.measured)
+        md = np.interp(mpos, pos, d)
+        fit = ls.fit_bending_stiffness(leg, md, mk, phi)
+        measured = (np.array(mpos), np.array(mk))
     el = ls.elastica_stance(
         leg, phis, np.linspace(0.0, 0.2 * leg.radius, 5), clamp=leg.deflection_point
     )
-    _mkdir(args.out)
-    with (args.out / "slider.csv").open("w", newline="") as fh:
+    with _out_run(
+        args,
+        "leg-stiffness",
+        ("angle_deg", "slider_from", "slider_to"),
+        {"config": args.config, "measured": args.measured},
+    ) as run:
+        _write_leg_stiffness(
+            run, pos, d, phis, k_slider, k_slider_el, k_stance, k_stance_el, el, fit, measured
+        )
+        run.complete()
+    print(f"wrote {args.out}/slider.csv, stance.csv, elastica-stance.csv, leg-stiffness.png")
+    if fit is not None:
+        print(
+            f"fitted E I = {fit.bending_stiffness:.6g} N m^2 (E = {fit.youngs_modulus:.6g} Pa), "
+            f"rms residual {fit.rms_residual:.4g} N/m ({fit.relative_rms:.2%})"
+        )
+    return 0
+
+
+def _write_leg_stiffness(
+    run, pos, d, phis, k_slider, k_slider_el, k_stance, k_stance_el, el, fit, measured
+) -> None:
+    import csv as _csv
+
+    import numpy as np
+
+    from springleg.io.runs import atomic_open, put, write_text
+    from springleg.plots.figures import leg_stiffness_figure
+
+    with atomic_open(run.path("slider.csv"), newline="") as fh:
         w = _csv.writer(fh)
         w.writerow(["slider", "deflection_point", "k", "k_elastica"])
         w.writerows(
@@ -228,7 +295,7 @@ def _leg_stiffness(args) -> int:
                 for p, x, k, ke in zip(pos, d, k_slider, k_slider_el, strict=True)
             ]
         )
-    with (args.out / "stance.csv").open("w", newline="") as fh:
+    with atomic_open(run.path("stance.csv"), newline="") as fh:
         w = _csv.writer(fh)
         w.writerow(["leg_angle_deg", "k", "k_elastica"])
         w.writerows(
@@ -237,7 +304,7 @@ def _leg_stiffness(args) -> int:
                 for p, k, ke in zip(phis, k_stance, k_stance_el, strict=True)
             ]
         )
-    with (args.out / "elastica-stance.csv").open("w", newline="") as fh:
+    with atomic_open(run.path("elastica-stance.csv"), newline="") as fh:
         w = _csv.writer(fh)
         cols = (
             "force",
@@ -255,31 +322,22 @@ def _leg_stiffness(args) -> int:
                 [repr(math.degrees(el.leg_angle[i, j])), repr(float(el.compression[i, j]))]
                 + [repr(float(getattr(el, c)[i, j])) for c in cols]
             )
-    fit = measured = None
-    if args.measured is not None:
-        mpos, mk = _read_measured(args.measured)
-        md = np.interp(mpos, pos, d)
-        fit = ls.fit_bending_stiffness(leg, md, mk, phi)
-        measured = (np.array(mpos), np.array(mk))
-        (args.out / "fit.json").write_text(json.dumps(fit.to_dict(), indent=2))
-    leg_stiffness_figure(
-        pos,
-        k_slider,
-        phis,
-        k_stance,
-        args.out / "leg-stiffness.png",
-        measured=measured,
-        scale=None if fit is None else fit.scale,
-        k_slider_elastica=k_slider_el,
-        k_stance_elastica=k_stance_el,
-    )
-    print(f"wrote {args.out}/slider.csv, stance.csv, elastica-stance.csv, leg-stiffness.png")
     if fit is not None:
-        print(
-            f"fitted E I = {fit.bending_stiffness:.6g} N m^2 (E = {fit.youngs_modulus:.6g} Pa), "
-            f"rms residual {fit.rms_residual:.4g} N/m ({fit.relative_rms:.2%})"
-        )
-    return 0
+        write_text(run.path("fit.json"), json.dumps(fit.to_dict(), indent=2))
+    put(
+        run.path("leg-stiffness.png"),
+        lambda tmp: leg_stiffness_figure(
+            pos,
+            k_slider,
+            phis,
+            k_stance,
+            tmp,
+            measured=measured,
+            scale=None if fit is None else fit.scale,
+            k_slider_elastica=k_slider_el,
+            k_stance_elastica=k_stance_el,
+        ),
+    )
 
 
 def _reproduce(args) -> int:
@@ -289,16 +347,21 @@ def _reproduce(args) -> int:
 
     from springleg import reproduce
 
-    _mkdir(args.out)
     con = Console(stderr=True)
     t0 = time.perf_counter()
-    with con.status("reproducing the study") as status:
-        summary = reproduce.run(
-            args.out,
-            quick=args.quick,
-            progress=lambda msg: status.update(f"{msg} ({time.perf_counter() - t0:.0f} s)"),
-        )
-    print(f"wrote {args.out}/report.md in {time.perf_counter() - t0:.0f} s")
+    with _out_run(args, "reproduce", ("quick",), {}) as run:
+        if run.finished:
+            summary = run.result()
+        else:
+            with con.status("reproducing the study") as status:
+                summary = reproduce.run(
+                    args.out,
+                    quick=args.quick,
+                    progress=lambda msg: status.update(f"{msg} ({time.perf_counter() - t0:.0f} s)"),
+                    checkpoint=run,
+                )
+            run.complete(result=summary)
+            print(f"wrote {args.out}/report.md in {time.perf_counter() - t0:.0f} s")
     for name, leg in summary["legs"].items():
         print(
             f"  leg {name}: {leg['speed']:.4f} m/s, max height {leg['max_height']:.4f} m, "
@@ -421,24 +484,28 @@ def _simulate(args) -> int:
     from springleg.engine.simulate import simulate
     from springleg.io.config import load_config
 
+    if args.out is not None:
+        from springleg.io.runs import check_out
+
+        check_out(args.out)
     cfg = load_config(args.config)
     n = args.strides or cfg.strides
+    args.strides_run = n  # the identity of the run: strides run, however they were given
     result = simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=args.out is not None)
     if args.out is not None:
         from springleg.io.output import write_strides_csv, write_trajectory_csv
+        from springleg.io.runs import put
         from springleg.plots.figures import apex_series, figure4
 
-        try:
-            args.out.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise SpringlegError(
-                f"cannot create output folder {args.out}: {exc.strerror}"
-            ) from None
-        write_strides_csv(result, args.out / "strides.csv")
-        write_trajectory_csv(result, args.out / "trajectory.csv")
-        figure4(result, args.out / "figure4.png", title=Path(args.config).name)
-        if result.n_strides:
-            apex_series(result, args.out / "apex.png", title=Path(args.config).name)
+        title = Path(args.config).name
+        with _out_run(args, "simulate", ("strides_run",), {"config": args.config}) as run:
+            # a rerun over its own finished folder rewrites the same bytes
+            put(run.path("strides.csv"), lambda tmp: write_strides_csv(result, tmp))
+            put(run.path("trajectory.csv"), lambda tmp: write_trajectory_csv(result, tmp))
+            put(run.path("figure4.png"), lambda tmp: figure4(result, tmp, title=title))
+            if result.n_strides:
+                put(run.path("apex.png"), lambda tmp: apex_series(result, tmp, title=title))
+            run.complete()
     if args.json:
         print(json.dumps(_finite(result.to_dict())))
     else:
@@ -456,11 +523,26 @@ def _guess(cfg):
     return (model.touchdown_height + ini.vertical_speed**2 / (2 * model.gravity), ini.speed)
 
 
-def _mkdir(path: Path) -> None:
+def _say(text: str) -> None:
+    print(f"springleg: {text}", file=sys.stderr)
+
+
+@contextlib.contextmanager
+def _out_run(args, command: str, keys: tuple[str, ...], inputs: dict):
+    """Open ``args.out`` as the run folder of this command (springleg.io.runs): the run is
+    named by ``keys`` of ``args`` and the content of the ``inputs`` files.  If the command
+    fails or is interrupted before it records a chunk, the folder it made is removed."""
+    from springleg.io.runs import open_run, run_identity
+
+    identity = run_identity(command, {k: getattr(args, k) for k in keys}, inputs)
+    run = open_run(args.out, identity, force=args.force)
+    if run.finished and command not in ("simulate", "leg-stiffness"):
+        _say(f"{args.out} holds this run, finished: nothing to redo (--force runs it again)")
     try:
-        path.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise SpringlegError(f"cannot create output folder {path}: {exc.strerror}") from None
+        yield run
+    except BaseException:
+        run.abandon()
+        raise
 
 
 def _fmt_mult(mults) -> str:
@@ -548,71 +630,134 @@ def _continue(args) -> int:
     from springleg.analysis.continuation import continue_branch
     from springleg.io.config import load_config
 
+    if args.out is not None:
+        from springleg.io.runs import check_out
+
+        check_out(args.out)
     cfg = load_config(args.config)
     for v in (args.start, args.stop):
         if not math.isfinite(v):
             raise SpringlegError(f"--from and --to must be finite numbers, got {v!r}")
     if args.start == args.stop:
         raise SpringlegError(f"the range {args.start:g}:{args.stop:g} is empty")
-    br = continue_branch(
-        cfg.model, _guess(cfg), args.param, args.start, args.stop, max_points=args.max_points
-    )
-    if args.out is not None:
-        from springleg.io.tables import write_branch_csv
-        from springleg.plots.figures import branch_figure
+    if args.out is None:
+        br = continue_branch(
+            cfg.model, _guess(cfg), args.param, args.start, args.stop, max_points=args.max_points
+        )
+        doc = _branch_doc(args, br)
+    else:
+        doc = _continue_into(args, cfg, continue_branch)
+    if args.json:
+        print(json.dumps(_finite(doc)))
+    else:
+        print(f"{doc['points']} points along {args.param}: {doc['message']}")
+        print(f"folds at {doc['folds'] or 'none'}; period doublings at {doc['flips'] or 'none'}")
+        if args.out is not None:
+            print(f"wrote {args.out}/branch.csv" + (", branch.png" if doc["points"] else ""))
+    return 0 if doc["points"] else 1
 
-        _mkdir(args.out)
-        write_branch_csv(br, args.out / "branch.csv")
-        if len(br):
-            branch_figure(br, args.out / "branch.png", title=Path(args.config).name)
-    doc = {
+
+def _branch_doc(args, br) -> dict:
+    return {
         "parameter": args.param,
         "points": len(br),
         "message": br.message,
         "folds": [float(br.parameter[i]) for i in br.folds],
         "flips": [float(br.parameter[i]) for i in br.flips],
     }
-    if args.json:
-        print(json.dumps(_finite(doc)))
-    else:
-        print(f"{len(br)} points along {args.param}: {br.message}")
-        print(f"folds at {doc['folds'] or 'none'}; period doublings at {doc['flips'] or 'none'}")
-        if args.out is not None:
-            print(f"wrote {args.out}/branch.csv" + (", branch.png" if len(br) else ""))
-    return 0 if len(br) else 1
+
+
+def _continue_into(args, cfg, continue_branch) -> dict:
+    """``continue --out``: one chunk per branch point (the whole continuation state, exact),
+    so that a resumed run follows the branch an uninterrupted one would."""
+    from springleg.io.runs import put
+    from springleg.io.tables import write_branch_csv
+    from springleg.plots.figures import branch_figure
+
+    keys = ("param", "start", "stop", "max_points")
+    with _out_run(args, "continue", keys, {"config": args.config}) as run:
+        if run.finished:
+            return run.result()
+        points = []
+        for name in run.chunk_names("point-"):
+            point = run.load_arrays(name.removesuffix(".npz"))
+            if point is None or name != f"point-{len(points):06d}.npz":
+                break  # a resumed branch goes on from the last of the contiguous points
+            points.append(point)
+        if points:
+            _say(f"resuming {args.out}: {len(points)} branch points done")
+        br = continue_branch(
+            cfg.model,
+            _guess(cfg),
+            args.param,
+            args.start,
+            args.stop,
+            max_points=args.max_points,
+            resume=points or None,
+            on_point=lambda i, point: run.save_arrays(f"point-{i:06d}", point),
+        )
+        put(run.path("branch.csv"), lambda tmp: write_branch_csv(br, tmp))
+        if len(br):
+            title = Path(args.config).name
+            put(run.path("branch.png"), lambda tmp: branch_figure(br, tmp, title=title))
+        doc = _branch_doc(args, br)
+        run.complete(result=doc)
+    return doc
 
 
 def _stability_map(args) -> int:
     from rich.progress import Progress
 
     from springleg.io.config import load_config
+    from springleg.io.runs import check_out, put
     from springleg.io.tables import write_netcdf
     from springleg.plots.figures import stability_map_figure
     from springleg.sweeps.grid import parse_axis
     from springleg.sweeps.stability import stability_map
 
+    check_out(args.out)
     cfg = load_config(args.config)
     xa, ya = parse_axis(args.x), parse_axis(args.y)
-    _mkdir(args.out)
-    with Progress(transient=True) as bar:
-        task = bar.add_task(f"stability map {xa.num} x {ya.num}", total=xa.num)
-        ds = stability_map(
-            cfg.model,
-            _guess(cfg),
-            xa,
-            ya,
-            mesh=args.mesh,
-            jacobian=args.jacobian,
-            executor=args.executor,
-            workers=args.workers,
-            progress=lambda: bar.advance(task),
-        )
-    write_netcdf(ds, args.out / "map.nc")
-    stability_map_figure(ds, args.out / "map.png", title=Path(args.config).name)
-    counts = {
-        name: int((ds["class"].values == k).sum())
-        for k, name in enumerate(ds["class"].attrs["flag_meanings"].split())
-    }
+    # axes by value, so that 1e4 and 10000 name the same run
+    args.x_axis = [xa.name, xa.start, xa.stop, xa.num]
+    args.y_axis = [ya.name, ya.start, ya.stop, ya.num]
+    keys = ("x_axis", "y_axis", "mesh", "jacobian")
+    with _out_run(args, "stability-map", keys, {"config": args.config}) as run:
+        if run.finished:
+            counts = run.result()["counts"]
+        else:
+            # one chunk per row of the map, recorded as it arrives from any executor
+            done = {}
+            for name in run.chunk_names("row-"):
+                row = run.load_arrays(name.removesuffix(".npz"))
+                if row is not None:
+                    done[int(name[4:-4])] = row
+            if done:
+                _say(f"resuming {args.out}: {len(done)} of {xa.num} rows done")
+            with Progress(transient=True) as bar:
+                task = bar.add_task(f"stability map {xa.num} x {ya.num}", total=xa.num)
+                bar.advance(task, len(done))
+                ds = stability_map(
+                    cfg.model,
+                    _guess(cfg),
+                    xa,
+                    ya,
+                    mesh=args.mesh,
+                    jacobian=args.jacobian,
+                    executor=args.executor,
+                    workers=args.workers,
+                    progress=lambda: bar.advance(task),
+                    done=done,
+                    on_row=lambda i, row: run.save_arrays(f"row-{i:05d}", row),
+                )
+            put(run.path("map.nc"), lambda tmp: write_netcdf(ds, tmp))
+            title = Path(args.config).name
+            put(run.path("map.png"), lambda tmp: stability_map_figure(ds, tmp, title=title))
+            counts = {
+                name: int((ds["class"].values == k).sum())
+                for k, name in enumerate(ds["class"].attrs["flag_meanings"].split())
+            }
+            run.complete(result={"counts": counts})
     print(
         f"wrote {args.out}/map.nc and map.png; " + ", ".join(f"{v} {k}" for k, v in counts.items())
     )
@@ -632,24 +777,55 @@ COMMANDS = {
 }
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point; returns the exit code."""
-    parser = build_parser()
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM, raised like Ctrl-C so that the same clean-up runs (workers stopped, files
+    whole, chunks kept)."""
+
+
+def _on_sigterm(signum, frame):
+    raise _Terminated
+
+
+@contextlib.contextmanager
+def _sigterm_raises():
+    import signal
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _on_sigterm)
     try:
-        args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return 2
-        return COMMANDS[args.command](args)
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point; returns the exit code (0 result, 1 no gait found, 2 bad input, 130
+    interrupted by SIGINT, 143 by SIGTERM)."""
+    parser = build_parser()
+    args = None
+    try:
+        with _sigterm_raises():
+            args = parser.parse_args(argv)
+            if args.command is None:
+                parser.print_help()
+                return 2
+            return COMMANDS[args.command](args)
     except _UsageError as exc:
         print(f"springleg: error: {exc} (see 'springleg --help')", file=sys.stderr)
         return 2
     except SpringlegError as exc:
         print(f"springleg: error: {exc}", file=sys.stderr)
         return 2
-    except KeyboardInterrupt:
-        print("springleg: interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        resumable = getattr(args, "out", None) is not None
+        print(
+            "springleg: interrupted" + ("; rerun the same command to resume" if resumable else ""),
+            file=sys.stderr,
+        )
+        return 143 if isinstance(exc, _Terminated) else 130
     return 2
 
 

@@ -15,6 +15,11 @@ one), ``figure10.png``, ``readings_map.png``, ``trends.png``; tables ``legs.csv`
 ``trends.csv``, ``optimisation.csv``, ``robustness.csv``; ``readings_map.nc``;
 ``summary.json``; and ``legs/NAME.toml``, each leg's periodic gait as a config that
 ``springleg fixed-point`` reads.
+
+Every file is written atomically.  Given a ``checkpoint`` (the run folder of
+``springleg.io.runs``), each unit of work is recorded as it completes: each leg's gait, each
+point of the trends grid, each row of the two readings maps, each reading, each leg's
+optimisation and robustness; an interrupted run resumes from them and writes the same files.
 """
 
 from __future__ import annotations
@@ -35,6 +40,7 @@ from springleg.analysis.robustness import basin_share, step_tolerance
 from springleg.engine.initial import InitialState
 from springleg.engine.simulate import simulate
 from springleg.io.config import dump_config
+from springleg.io.runs import put, write_text
 from springleg.io.tables import write_netcdf
 from springleg.legs import LegParameters
 from springleg.models import ClockDrivenSLIP
@@ -161,13 +167,18 @@ def _reading_gait(model, grid: int, strides: int):
     return bool(met.stable), met.speed, met.max_height, share, met
 
 
-def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
+def readings_study(legs: dict, grid: int, strides: int, *, checkpoint=None) -> list[dict]:
     """Each open reading changed alone: per leg of Figure 10 its periodic gait (from the base
     start), whether it is stable, and the share of a grid of initial apex states (height x
-    speed) that settles on it; and whether the study's trends hold."""
+    speed) that settles on it; and whether the study's trends hold.  With a ``checkpoint``,
+    each reading's row is recorded as it completes and not computed again."""
     rows = []
     memo: dict[int, tuple] = {}  # a leg the reading leaves as at base: computed once
-    for label, change in READINGS:
+    for k, (label, change) in enumerate(READINGS):
+        chunk = f"reading-{k:02d}"
+        if checkpoint is not None and checkpoint.has_object(chunk):
+            rows.append(checkpoint.load_object(chunk))
+            continue
         row: dict = {"reading": label}
         ms = {}
         for name in ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both"):
@@ -185,9 +196,11 @@ def readings_study(legs: dict, grid: int, strides: int) -> list[dict]:
                 ms[name] = met
         row["all stable"] = len(ms) == 4
         checks = _trend_checks(ms) if len(ms) == 4 else {}
-        for k in TRENDS:
-            row[k] = checks.get(k, "")
+        for key in TRENDS:
+            row[key] = checks.get(key, "")
         rows.append(row)
+        if checkpoint is not None:
+            checkpoint.save_object(chunk, row)
     return rows
 
 
@@ -198,8 +211,12 @@ def _gait(model, seed=START):
 
 def _write_csv(path: Path, rows: list[dict]) -> None:
     if not rows:
-        path.write_text("")
+        write_text(path, "")
         return
+    put(path, lambda tmp: _write_csv_to(tmp, rows))
+
+
+def _write_csv_to(path: Path, rows: list[dict]) -> None:
     keys = list(rows[0])
     with path.open("w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys)
@@ -226,8 +243,49 @@ def _trend_checks(m: dict) -> dict[str, bool]:
     }
 
 
-def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | None = None) -> dict:
-    """Run the whole study into ``out``; returns the summary."""
+def _step(checkpoint, name: str, compute: Callable[[], object]):
+    """``compute()``, or its value recorded by an interrupted run (chunk ``name``)."""
+    if checkpoint is not None and checkpoint.has_object(name):
+        return checkpoint.load_object(name)
+    value = compute()
+    if checkpoint is not None:
+        checkpoint.save_object(name, value)
+    return value
+
+
+def _map(checkpoint, name: str, *args, **kw):
+    """A stability map whose rows are chunks ``NAME-row-I``."""
+    done, on_row = {}, None
+    if checkpoint is not None:
+        for chunk in checkpoint.chunk_names(f"{name}-row-"):
+            row = checkpoint.load_arrays(chunk.removesuffix(".npz"))
+            if row is not None:
+                done[int(chunk.removesuffix(".npz").rpartition("-")[2])] = row
+
+        def on_row(i, row):
+            checkpoint.save_arrays(f"{name}-row-{i:05d}", row)
+
+    return stability_map(*args, **kw, done=done, on_row=on_row)
+
+
+def _figure(draw, *args, **kw) -> None:
+    """Draw a figure to its path (the second argument) atomically."""
+    *head, path = args[:2]
+    put(path, lambda tmp: draw(*head, tmp, *args[2:], **kw))
+
+
+def run(
+    out: Path,
+    *,
+    quick: bool = False,
+    progress: Callable[[str], None] | None = None,
+    checkpoint=None,
+) -> dict:
+    """Run the whole study into ``out``; returns the summary.
+
+    ``checkpoint``: a run folder (``springleg.io.runs.RunFolder``) of ``out`` that records
+    each completed unit of work and hands it back to a rerun.
+    """
     say = progress or (lambda msg: None)
     out.mkdir(parents=True, exist_ok=True)
     (out / "legs").mkdir(exist_ok=True)
@@ -237,18 +295,24 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
     say("figure 4")
     base = legs["1-linear"]
     res = simulate(base, InitialState(height=START[0], speed=START[1]), 30, dense=True)
-    figures.figure4(res, out / "figure4.png", title="leg 1, k = 4200 N/m, b = 10 N s/m")
+    _figure(figures.figure4, res, out / "figure4.png", title="leg 1, k = 4200 N/m, b = 10 N s/m")
     literal = dataclasses.replace(
         base, damping=5.0, leg=dataclasses.replace(base.leg, stiffness=1400.0)
     )
     lit = simulate(literal, InitialState(height=START[0], speed=START[1]), 30, dense=True)
-    figures.figure4(lit, out / "figure4-literal.png", title="the study's gait as given (k = 1400)")
+    _figure(
+        figures.figure4,
+        lit,
+        out / "figure4-literal.png",
+        title="the study's gait as given (k = 1400)",
+    )
 
     # ---- Figure 10 on periodic gaits
     say("figure 10: periodic gaits of the four legs")
     metrics, rows, summary_legs, gaits = {}, [], {}, {}
     for name, model in legs.items():
-        fp, met = _gait(model, SEEDS.get(name, START))
+        seed = SEEDS.get(name, START)
+        fp, met = _step(checkpoint, f"gait-{name}", lambda m=model, s=seed: _gait(m, s))
         gaits[name] = (fp, met)
         if met is None:
             rows.append({"leg": name, "converged": False})
@@ -264,72 +328,89 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
             "duty_factor": met.duty_factor,
             "stance_time": met.stance_time,
         }
-        (out / "legs" / f"{name}.toml").write_text(
+        write_text(
+            out / "legs" / f"{name}.toml",
             dump_config(
                 model,
                 InitialState(height=fp.apex_height, speed=fp.apex_speed),
                 comment=f"leg {name}: its periodic gait (springleg reproduce)",
-            )
+            ),
         )
     _write_csv(out / "legs.csv", rows)
-    figures.figure10(metrics, out / "figure10.png")
+    _figure(figures.figure10, metrics, out / "figure10.png")
 
     # ---- trends across the plausible region of b and C2
     say("trends across damping and C2")
     bs = np.linspace(4.0, 20.0, 3 if quick else 7)
     c2s = np.linspace(0.25, 1.5, 3 if quick else 6)
     trend_rows = []
-    for b in bs:
-        for c2 in c2s:
-            ms = {}
-            for name, model in leg_models(float(b), float(c2), physical=False).items():
-                _, met = _gait(model)
-                if met is not None and met.stable:
-                    ms[name] = met
-            row = {"damping": float(b), "stiffness_decay": float(c2), "stable_legs": len(ms)}
-            if len(ms) == 4:
-                row.update(_trend_checks(ms))
-            trend_rows.append(row)
+
+    def trend_point(b, c2):
+        ms = {}
+        for name, model in leg_models(float(b), float(c2), physical=False).items():
+            _, met = _gait(model)
+            if met is not None and met.stable:
+                ms[name] = met
+        row = {"damping": float(b), "stiffness_decay": float(c2), "stable_legs": len(ms)}
+        if len(ms) == 4:
+            row.update(_trend_checks(ms))
+        return row
+
+    for i, b in enumerate(bs):
+        for j, c2 in enumerate(c2s):
+            trend_rows.append(
+                _step(checkpoint, f"trend-{i:02d}-{j:02d}", lambda b=b, c2=c2: trend_point(b, c2))
+            )
     _write_csv(out / "trends.csv", trend_rows)
     complete = [r for r in trend_rows if r["stable_legs"] == 4]
     trend_share = {
         k: (sum(r[k] for r in complete) / len(complete) if complete else float("nan"))
         for k in TRENDS
     }
-    figures.trend_maps(trend_rows, out / "trends.png")
+    _figure(figures.trend_maps, trend_rows, out / "trends.png")
 
     # ---- which readings make Figure 4 true: a stable gait over damping x stiffness
     say("readings map: damping x stiffness")
     n = 5 if quick else 12
-    ds = stability_map(
+    ds = _map(
+        checkpoint,
+        "readings_map",
         base,
         START,
         Axis("damping", 1.0, 20.0, n),
         Axis("stiffness", 1000.0, 6000.0, n),
         executor="serial" if quick else "processes",
     )
-    write_netcdf(ds, out / "readings_map.nc")
-    figures.stability_map_figure(
-        ds, out / "readings_map.png", title="leg 1: periodic gait over damping and stiffness"
+    put(out / "readings_map.nc", lambda tmp: write_netcdf(ds, tmp))
+    _figure(
+        figures.stability_map_figure,
+        ds,
+        out / "readings_map.png",
+        title="leg 1: periodic gait over damping and stiffness",
     )
     stable_share = float((ds["class"].values == 0).mean())
     say("readings map: foot slide x straight-leg rest length")
-    foot = stability_map(
+    foot = _map(
+        checkpoint,
+        "readings_map_foot",
         base,
         START,
         Axis("roll_speed", 0.0, 0.3, 4 if quick else 10),
         Axis("rest_length", 0.11, 0.16, 4 if quick else 10),
         executor="serial" if quick else "processes",
     )
-    write_netcdf(foot, out / "readings_map_foot.nc")
-    figures.stability_map_figure(
+    put(out / "readings_map_foot.nc", lambda tmp: write_netcdf(foot, tmp))
+    _figure(
+        figures.stability_map_figure,
         foot,
         out / "readings_map_foot.png",
         title="leg 1: periodic gait over foot slide speed and rest length",
     )
     foot_share = float((foot["class"].values == 0).mean())
     say("readings one at a time, with basins of initial states")
-    reading_rows = readings_study(legs, 5 if quick else 10, 50 if quick else 100)
+    reading_rows = readings_study(
+        legs, 5 if quick else 10, 50 if quick else 100, checkpoint=checkpoint
+    )
     _write_csv(out / "readings.csv", reading_rows)
 
     # ---- per-leg optimisation of what the robot controls
@@ -343,19 +424,24 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
             "starts": 2 if quick else 3,
         }
         seed = SEEDS.get(name, START)
-        optima = optimise_gaits(model, seed, ("speed", "cost_of_transport"), bounds, **common)
-        # stability optima are narrow (deadbeat gaits between grid points): a global search
-        optima.update(
-            optimise_gaits(
-                model,
-                seed,
-                ("stability",),
-                bounds,
-                **common,
-                search="local" if quick else "global",
-                generations=15,
+
+        def optimise(model=model, seed=seed, common=common):
+            optima = optimise_gaits(model, seed, ("speed", "cost_of_transport"), bounds, **common)
+            # stability optima are narrow (deadbeat gaits between grid points): a global search
+            optima.update(
+                optimise_gaits(
+                    model,
+                    seed,
+                    ("stability",),
+                    bounds,
+                    **common,
+                    search="local" if quick else "global",
+                    generations=15,
+                )
             )
-        )
+            return optima
+
+        optima = _step(checkpoint, f"optimisation-{name}", optimise)
         for objective in OBJECTIVES:
             o = optima[objective]
             if o is None:
@@ -374,12 +460,13 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
                     "stable": o.metrics.stable,
                 }
             )
-            (out / "legs" / f"{name}-best-{objective}.toml").write_text(
+            write_text(
+                out / "legs" / f"{name}-best-{objective}.toml",
                 dump_config(
                     o.model,
                     InitialState(height=o.fixed_point.apex_height, speed=o.fixed_point.apex_speed),
                     comment=f"leg {name} at its optimum for {objective} (springleg reproduce)",
-                )
+                ),
             )
     _write_csv(out / "optimisation.csv", opt_rows)
 
@@ -391,21 +478,24 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
         fp, met = gaits[name]
         if met is None:
             continue
-        share, _ = basin_share(
-            model,
-            fp,
-            np.linspace(model.touchdown_height + 0.002, 0.3, g),
-            np.linspace(0.1, 1.5, g),
-            strides=60 if quick else 100,
-        )
-        rob_rows.append(
-            {
+
+        def robustness(model=model, fp=fp, name=name):
+            share, _ = basin_share(
+                model,
+                fp,
+                np.linspace(model.touchdown_height + 0.002, 0.3, g),
+                np.linspace(0.1, 1.5, g),
+                strides=60 if quick else 100,
+            )
+            return {
                 "leg": name,
                 "step_down": step_tolerance(model, fp, "down"),
                 "step_up": step_tolerance(model, fp, "up"),
                 "basin_share": share,
             }
-        )
+
+        rob_rows.append(_step(checkpoint, f"robustness-{name}", robustness))
+        share = rob_rows[-1]["basin_share"]
         summary_legs[name].update(
             {
                 "step_down": rob_rows[-1]["step_down"],
@@ -424,7 +514,7 @@ def run(out: Path, *, quick: bool = False, progress: Callable[[str], None] | Non
         "quick": quick,
         "readings": {"stiffness": 4200.0, "damping": 10.0, "stiffness_decay": DECAY},
     }
-    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+    write_text(out / "summary.json", json.dumps(summary, indent=2))
     _report(
         out,
         rows,
@@ -575,4 +665,4 @@ search bound), and the share of a grid of apex states (height x speed) that conv
 
 {_table(rob_rows, ["leg", "step_down", "step_up", "basin_share"])}
 """
-    (out / "report.md").write_text(text)
+    write_text(out / "report.md", text)

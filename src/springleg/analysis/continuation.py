@@ -11,6 +11,7 @@ points merge there and vanish beyond it; a multiplier passes through +1), a peri
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -95,6 +96,8 @@ def continue_branch(
     max_points: int = 300,
     tol: float = 1e-10,
     step: float = 0.02,
+    resume: Sequence[dict] | None = None,
+    on_point: Callable[[int, dict], None] | None = None,
 ) -> Branch:
     """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
 
@@ -103,6 +106,12 @@ def continue_branch(
     ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
     step as a fraction of the range.  The branch goes round folds; it ends when it leaves
     [start, stop], after ``max_points``, or when the step underflows (the message says which).
+
+    ``on_point(i, point)`` is called as each point ``i`` is accepted, with the whole state
+    the continuation needs to go on from it (arrays: ``parameter``, ``state``,
+    ``multipliers``, ``tangent``, ``step``, ``scale``); ``resume``, the points 0..n-1 so
+    recorded by an interrupted run of the same call, continues from the last of them and
+    gives exactly the branch of an uninterrupted run.
     """
     canonical(name)
     check_applies(model, name)
@@ -115,6 +124,8 @@ def continue_branch(
         level_default = model.energy(0.0, guess[0], guess[1], 0.0)
     fam = _Family(model, name, section, level_default)
     r0 = fam.rmap(start)
+    if resume:
+        return _continue_from(fam, r0, name, start, stop, max_points, tol, resume, on_point)
     fp = find_fixed_point(
         r0.model, guess, section=section, energy=r0.energy, tol=tol, jacobian="fd"
     )
@@ -130,11 +141,27 @@ def continue_branch(
             state_names=r0.names,
         )
     x = np.array(fp.state)
-    p = float(start)
+    sx = np.maximum(np.abs(x), 0.1)
+    return _continue_from(fam, r0, name, start, stop, max_points, tol, None, on_point, x, sx, step)
+
+
+def _point(p, x, mu, t, ds, sx) -> dict:
+    """Everything the continuation needs to go on from an accepted point (exact arrays)."""
+    return {
+        "parameter": np.array(p, dtype=float),
+        "state": np.array(x, dtype=float),
+        "multipliers": np.array(mu, dtype=complex),
+        "tangent": np.array(t, dtype=float),
+        "step": np.array(ds, dtype=float),
+        "scale": np.array(sx, dtype=float),
+    }
+
+
+def _continue_from(
+    fam, r0, name, start, stop, max_points, tol, resume, on_point, x=None, sx=None, step=None
+) -> Branch:
     span = abs(stop - start)
     lo, hi = min(start, stop), max(start, stop)
-    sx = np.maximum(np.abs(x), 0.1)
-    scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
 
     def tangent(x, p, prev=None):
         Gx, Gp = fam.jac(x, p, span)
@@ -145,11 +172,28 @@ def continue_branch(
             t = -t
         return t, Gx
 
-    t, Gx = tangent(x, p)
-    params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
-    ds = step
+    ended = False
+    if resume:
+        last = resume[-1]
+        sx = np.array(last["scale"], dtype=float)
+        x, p = np.array(last["state"], dtype=float), float(last["parameter"])
+        t, ds = np.array(last["tangent"], dtype=float), float(last["step"])
+        params = [float(r["parameter"]) for r in resume]
+        states = [np.array(r["state"], dtype=float) for r in resume]
+        mults = [np.array(r["multipliers"], dtype=complex) for r in resume]
+        # the uninterrupted run stopped right after this point if it left the range
+        ended = len(params) > 1 and not lo - 1e-12 * span <= p <= hi + 1e-12 * span
+    else:
+        p = float(start)
+    scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
+    if not resume:
+        t, Gx = tangent(x, p)
+        params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
+        ds = step
+        if on_point is not None:
+            on_point(0, _point(p, x, mults[0], t, ds, sx))
     message = "reached the end of the range"
-    while len(params) < max_points:
+    while not ended and len(params) < max_points:
         u = np.concatenate([x, [p]]) / scale
         up = u + ds * t
         v = up.copy()
@@ -181,10 +225,13 @@ def continue_branch(
         states.append(x.copy())
         mults.append(_multipliers(Gx + np.eye(x.size)))
         ds = min(ds * 1.3, 0.1)
+        if on_point is not None:
+            on_point(len(params) - 1, _point(p, x, mults[-1], t, ds, sx))
         if not lo - 1e-12 * span <= p <= hi + 1e-12 * span:
             break
     else:
-        message = "reached the point limit"
+        if not ended:
+            message = "reached the point limit"
     P = np.array(params)
     X = np.array(states)
     Mu = np.array(mults, dtype=complex)

@@ -16,9 +16,12 @@ its results, not 10^4 simulations.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import os
-from collections.abc import Callable
+import signal
+import sys
+from collections.abc import Callable, Mapping
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
 import numpy as np
@@ -124,38 +127,93 @@ def _row_task(args):
     return compute_row(*args)
 
 
-def _run_rows(tasks, executor: str, workers: int | None, progress: Callable | None):
-    results = {}
+def _worker_init(parent: int) -> None:
+    """Workers leave SIGINT to the parent (a Ctrl-C reaches the whole process group: the
+    parent stops them) and die of SIGTERM without a traceback; on Linux they also die with
+    the parent, so that even a ``kill -9`` of the parent leaves no orphan computing on."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+            if os.getppid() != parent:  # the parent died before prctl took effect
+                os._exit(1)
+        except (OSError, AttributeError):
+            pass
+
+
+def _stop_pool(pool: ProcessPoolExecutor) -> None:
+    """Terminate the pool's workers now (shutdown() alone waits for the running rows)."""
+    procs = list((getattr(pool, "_processes", None) or {}).values())
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.terminate()
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.join(5.0)
+            if proc.is_alive():
+                proc.kill()
+                proc.join(1.0)
+    with contextlib.suppress(Exception):
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _pool(workers: int | None) -> ProcessPoolExecutor:
+    methods = multiprocessing.get_all_start_methods()
+    ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
+    return ProcessPoolExecutor(
+        max_workers=workers or os.cpu_count(),
+        mp_context=ctx,
+        initializer=_worker_init,
+        initargs=(os.getpid(),),
+    )
+
+
+def _run_rows(tasks, executor: str, workers: int | None, on_row: Callable[[int, dict], None]):
     if executor == "serial":
         for t in tasks:
-            i, row = _row_task(t)
-            results[i] = row
-            if progress:
-                progress()
-        return results
+            on_row(*_row_task(t))
+        return
     if executor == "dask":
         try:
             import dask
+            from dask.callbacks import Callback
         except ImportError:
             raise SpringlegError(
                 "executor 'dask' needs dask: pip install 'springleg[dask]'"
             ) from None
-        delayed = [dask.delayed(_row_task)(t) for t in tasks]
-        for i, row in dask.compute(*delayed, scheduler="processes", num_workers=workers):
-            results[i] = row
-            if progress:
-                progress()
-        return results
-    methods = multiprocessing.get_all_start_methods()
-    ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
-    with ProcessPoolExecutor(max_workers=workers or os.cpu_count(), mp_context=ctx) as pool:
+
+        def posttask(key, result, dsk, state, worker_id):
+            # called in this process as each row arrives: rows are recorded as they finish
+            if isinstance(key, str) and key.startswith("stability-row-"):
+                on_row(*result)
+
+        delayed = [
+            dask.delayed(_row_task, pure=False)(t, dask_key_name=f"stability-row-{t[4]}")
+            for t in tasks
+        ]
+        pool = _pool(workers)
+        try:
+            with Callback(posttask=posttask):
+                dask.compute(*delayed, scheduler="processes", pool=pool)
+        except BaseException:
+            _stop_pool(pool)
+            raise
+        pool.shutdown(wait=True)
+        return
+    pool = _pool(workers)
+    try:
         futures = [pool.submit(_row_task, t) for t in tasks]
         for fut in as_completed(futures):
-            i, row = fut.result()
-            results[i] = row
-            if progress:
-                progress()
-    return results
+            on_row(*fut.result())
+    except BaseException:
+        # Ctrl-C, SIGTERM or a failed row: no worker outlives the parent's decision
+        _stop_pool(pool)
+        raise
+    pool.shutdown(wait=True)
 
 
 def stability_map(
@@ -170,6 +228,8 @@ def stability_map(
     executor: str = "processes",
     workers: int | None = None,
     progress: Callable[[], None] | None = None,
+    done: Mapping[int, Mapping[str, np.ndarray]] | None = None,
+    on_row: Callable[[int, dict], None] | None = None,
 ) -> xr.Dataset:
     """Fixed point, multipliers and class at every point of the grid ``x`` by ``y``.
 
@@ -191,6 +251,12 @@ def stability_map(
         Processes (default: all cores).
     progress : callable, optional
         Called once per finished row.
+    done : mapping, optional
+        Rows already computed (row index -> the arrays ``on_row`` was given for it), from an
+        interrupted run: they are not computed again.
+    on_row : callable, optional
+        ``on_row(i, arrays)`` in this process as each row finishes (any executor), e.g. to
+        record it; rows arrive in any order.
 
     Returns
     -------
@@ -220,8 +286,17 @@ def stability_map(
     )
     if jacobian not in ("fd", "exact"):
         raise SpringlegError(f"jacobian must be 'fd' or 'exact', got {jacobian!r}")
-    tasks = [(model, guess, level, x, i, y, mesh, jacobian) for i in range(x.num)]
-    rows = _run_rows(tasks, executor, workers, progress)
+    rows = {int(i): dict(row) for i, row in (done or {}).items() if 0 <= int(i) < x.num}
+    tasks = [(model, guess, level, x, i, y, mesh, jacobian) for i in range(x.num) if i not in rows]
+
+    def finished(i, row):
+        rows[i] = row
+        if on_row is not None:
+            on_row(i, row)
+        if progress:
+            progress()
+
+    _run_rows(tasks, executor, workers, finished)
 
     def stack(key):
         return np.stack([rows[i][key] for i in range(x.num)])
