@@ -288,7 +288,7 @@ def test_different_run_is_refused_naming_force_then_replaced_whole(tmp_path, cap
     # other arguments of the same command are a different run too
     capsys.readouterr()
     assert _sim(tmp_path, out, "--strides", "4") == 2
-    assert "another strides-run" in capsys.readouterr().err
+    assert "another strides" in capsys.readouterr().err
 
 
 def test_same_simulate_rerun_rewrites_identical_bytes(tmp_path, capsys):

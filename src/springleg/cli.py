@@ -7,8 +7,10 @@
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
 
 A thin layer: it parses, calls the library, and maps errors to exit codes (0 success, 1 no
-periodic gait found by ``fixed-point``, 2 bad input, with one line on stderr).  A run that
-falls is a result (exit 0), reported by outcome.
+periodic gait found by ``fixed-point``, 2 bad input, with one line on stderr; 130 and 143
+interrupted by SIGINT and SIGTERM).  A run that falls is a result (exit 0), reported by
+outcome.  ``--out`` folders are run folders (``springleg.io.runs``): atomic files, resume
+after an interruption, ``--force`` to replace a different run.
 """
 
 from __future__ import annotations
@@ -50,10 +52,17 @@ def _out_dir(text: str) -> Path:
 
 
 _FORCE_HELP = "replace a folder that holds a different run (its files are removed first)"
+_EXIT_CODES = (
+    "Exit codes: 0 result, 1 no gait found, 2 bad input, 130 interrupted by SIGINT, 143 by SIGTERM."
+)
 _RUN_EPILOG = (
     "Files are written atomically.  Interrupted (Ctrl-C, SIGTERM, kill -9), the same command "
-    "resumes from the completed %s recorded in --out; a finished run is not redone.  Exit "
-    "codes: 0 result, 1 no gait found, 2 bad input, 130 interrupted by SIGINT, 143 by SIGTERM."
+    "resumes from the completed %s recorded in --out; a finished run is not redone.  A "
+    "folder of a different run is refused; --force replaces it whole.  " + _EXIT_CODES
+)
+_OUT_EPILOG = (
+    "Files in --out are written atomically; the same command rewrites the same files, a "
+    "folder of a different run is refused and --force replaces it whole.  " + _EXIT_CODES
 )
 
 
@@ -61,7 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="springleg", description="Spring-mass models of running robot legs.")
     p.add_argument("--version", action="version", version=f"springleg {__version__}")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
-    s = sub.add_parser("simulate", help="run strides from a config's initial state")
+    s = sub.add_parser(
+        "simulate", help="run strides from a config's initial state", epilog=_OUT_EPILOG
+    )
     s.add_argument("config", help="TOML config file")
     s.add_argument(
         "--strides",
@@ -174,7 +185,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     r.add_argument("--json", action="store_true")
 
-    ls = sub.add_parser("leg-stiffness", help="PRBM C-leg stiffness: slider (Fig. 8) and stance")
+    ls = sub.add_parser(
+        "leg-stiffness",
+        help="PRBM C-leg stiffness: slider (Fig. 8) and stance",
+        epilog=_OUT_EPILOG,
+    )
     ls.add_argument("config", help="a config whose [leg] has stiffness_law = 'prbm'")
     ls.add_argument("--out", type=_out_dir, required=True)
     ls.add_argument("--force", action="store_true", help=_FORCE_HELP)
@@ -490,7 +505,7 @@ def _simulate(args) -> int:
         check_out(args.out)
     cfg = load_config(args.config)
     n = args.strides or cfg.strides
-    args.strides_run = n  # the identity of the run: strides run, however they were given
+    args.strides = n  # the run is named by the strides run, however they were given
     result = simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=args.out is not None)
     if args.out is not None:
         from springleg.io.output import write_strides_csv, write_trajectory_csv
@@ -498,7 +513,7 @@ def _simulate(args) -> int:
         from springleg.plots.figures import apex_series, figure4
 
         title = Path(args.config).name
-        with _out_run(args, "simulate", ("strides_run",), {"config": args.config}) as run:
+        with _out_run(args, "simulate", ("strides",), {"config": args.config}) as run:
             # a rerun over its own finished folder rewrites the same bytes
             put(run.path("strides.csv"), lambda tmp: write_strides_csv(result, tmp))
             put(run.path("trajectory.csv"), lambda tmp: write_trajectory_csv(result, tmp))

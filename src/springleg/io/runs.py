@@ -388,8 +388,8 @@ def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> 
         if entries:
             # --force replaces runs, never files that no run wrote (--out . holds the config)
             raise SpringlegError(
-                f"--out {root}: the folder holds files that are not a springleg run; give a "
-                "new or empty folder"
+                f"--out {root}: the folder holds files that are not a springleg run (an older "
+                "springleg's output?); give a new or empty folder, or remove them"
             )
         _start(root, identity)
         return RunFolder(root, identity, created=created, status="new")

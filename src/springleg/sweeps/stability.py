@@ -173,6 +173,8 @@ def _pool(workers: int | None) -> ProcessPoolExecutor:
 
 
 def _run_rows(tasks, executor: str, workers: int | None, on_row: Callable[[int, dict], None]):
+    if not tasks:  # every row done already: no pool to start
+        return
     if executor == "serial":
         for t in tasks:
             on_row(*_row_task(t))
