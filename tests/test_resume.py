@@ -291,6 +291,24 @@ def test_different_run_is_refused_naming_force_then_replaced_whole(tmp_path, cap
     assert "another strides" in capsys.readouterr().err
 
 
+def test_finished_map_is_not_redone_unless_forced(tmp_path, capsys):
+    out = tmp_path / "o"
+    tiny = [*MAP, "--x", "touchdown_angle_deg=20:22:2", "--y", "stiffness=1.8e4:2.2e4:2"]
+    argv = [*tiny, "--executor", "serial", "--out", str(out)]
+    assert main(argv) == 0
+    first, err = capsys.readouterr()
+    data, stamp = (out / "map.nc").read_bytes(), (out / "map.nc").stat().st_mtime_ns
+    assert main(argv) == 0
+    again, err = capsys.readouterr()
+    assert again.strip() == first.strip()  # the same summary, from the manifest
+    assert err.count("\n") == 1 and "nothing to redo" in err
+    assert (out / "map.nc").stat().st_mtime_ns == stamp
+    assert main([*argv, "--force"]) == 0  # runs it again, to the same bytes
+    assert "nothing to redo" not in capsys.readouterr().err
+    assert (out / "map.nc").stat().st_mtime_ns != stamp
+    assert (out / "map.nc").read_bytes() == data
+
+
 def test_same_simulate_rerun_rewrites_identical_bytes(tmp_path, capsys):
     out = tmp_path / "o"
     assert _sim(tmp_path, out, "--strides", "3") == 0

@@ -13,8 +13,9 @@ A command that writes into ``--out`` opens the folder as a :class:`RunFolder`:
 - rerunning the same command over an unfinished folder resumes from its chunks; over a
   finished one it does not redo the work; over a folder of a different run it refuses with a
   one-line error, unless ``force`` is given, when the folder's contents are replaced whole
-  (the old files are removed before any new one is written); a folder that holds files but
-  no run is refused even with ``force`` (it may hold the user's own files);
+  (the old files are removed before any new one is written); with ``force`` the same run
+  starts over; a folder that holds files but no run is refused even with ``force`` (it may
+  hold the user's own files);
 - a run that fails before it records a chunk leaves no folder that it created.
 
 Layout of a run folder::
@@ -354,6 +355,8 @@ def _start(root: Path, identity: dict) -> None:
 def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> RunFolder:
     """Open ``out`` for the run ``identity`` (see the module docstring for the rules).
 
+    ``force`` also starts this same run over, discarding its chunks and files.
+
     Returns
     -------
     RunFolder
@@ -395,10 +398,14 @@ def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> 
         return RunFolder(root, identity, created=created, status="new")
     same = doc.get("run") == identity
     status = doc.get("status")
-    if same and status in ("unfinished", "complete"):
+    if same and status in ("unfinished", "complete") and not force:
         for tmp in [*root.glob(f".*{_TMP}*"), *(root / META / CHUNKS).glob(f".*{_TMP}*")]:
             with contextlib.suppress(OSError):
                 tmp.unlink()  # debris of a write that was killed
+        if status == "complete":  # debris of a completion that was killed
+            with contextlib.suppress(OSError):
+                (root / MARKER).unlink()
+            shutil.rmtree(root / META / CHUNKS, ignore_errors=True)
         return RunFolder(
             root,
             identity,

@@ -157,8 +157,13 @@ def _stop_pool(pool: ProcessPoolExecutor) -> None:
             if proc.is_alive():
                 proc.kill()
                 proc.join(1.0)
+    manager = getattr(pool, "_executor_manager_thread", None)
     with contextlib.suppress(Exception):
         pool.shutdown(wait=False, cancel_futures=True)
+    # let the pool's own thread see its dead workers and close its pipes now: left to the
+    # interpreter's exit, its clean-up races with that thread and can print a traceback
+    if manager is not None:
+        manager.join(5.0)
 
 
 def _pool(workers: int | None) -> ProcessPoolExecutor:
