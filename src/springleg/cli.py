@@ -255,6 +255,9 @@ def _leg_stiffness(args) -> int:
         )
     if not math.isfinite(args.angle_deg) or abs(args.angle_deg) >= 90:
         raise SpringlegError(f"--angle-deg must lie in (-90, 90), got {args.angle_deg!r}")
+    run_keys = ("angle_deg", "slider_from", "slider_to")
+    run_inputs = {"config": args.config, "measured": args.measured}
+    _check_run(args, "leg-stiffness", run_keys, run_inputs)
     phi = math.radians(args.angle_deg)
     pos, d = ls.slider_positions(leg, args.slider_from, args.slider_to)
     k_slider = ls.stiffness_vs_deflection(leg, d, phi)
@@ -272,12 +275,7 @@ def _leg_stiffness(args) -> int:
     el = ls.elastica_stance(
         leg, phis, np.linspace(0.0, 0.2 * leg.radius, 5), clamp=leg.deflection_point
     )
-    with _out_run(
-        args,
-        "leg-stiffness",
-        ("angle_deg", "slider_from", "slider_to"),
-        {"config": args.config, "measured": args.measured},
-    ) as run:
+    with _out_run(args, "leg-stiffness", run_keys, run_inputs) as run:
         _write_leg_stiffness(
             run, pos, d, phis, k_slider, k_slider_el, k_stance, k_stance_el, el, fit, measured
         )
@@ -506,6 +504,8 @@ def _simulate(args) -> int:
     cfg = load_config(args.config)
     n = args.strides or cfg.strides
     args.strides = n  # the run is named by the strides run, however they were given
+    if args.out is not None:
+        _check_run(args, "simulate", ("strides",), {"config": args.config})
     result = simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=args.out is not None)
     if args.out is not None:
         from springleg.io.output import write_strides_csv, write_trajectory_csv
@@ -542,15 +542,27 @@ def _say(text: str) -> None:
     print(f"springleg: {text}", file=sys.stderr)
 
 
+def _identity(args, command: str, keys: tuple[str, ...], inputs: dict) -> dict:
+    from springleg.io.runs import run_identity
+
+    return run_identity(command, {k: getattr(args, k) for k in keys}, inputs)
+
+
+def _check_run(args, command: str, keys: tuple[str, ...], inputs: dict) -> None:
+    """Refuse ``--out`` (a different run's folder, ...) before the work, touching nothing."""
+    from springleg.io.runs import check_run
+
+    check_run(args.out, _identity(args, command, keys, inputs), force=args.force)
+
+
 @contextlib.contextmanager
 def _out_run(args, command: str, keys: tuple[str, ...], inputs: dict):
     """Open ``args.out`` as the run folder of this command (springleg.io.runs): the run is
     named by ``keys`` of ``args`` and the content of the ``inputs`` files.  If the command
     fails or is interrupted before it records a chunk, the folder it made is removed."""
-    from springleg.io.runs import open_run, run_identity
+    from springleg.io.runs import open_run
 
-    identity = run_identity(command, {k: getattr(args, k) for k in keys}, inputs)
-    run = open_run(args.out, identity, force=args.force)
+    run = open_run(args.out, _identity(args, command, keys, inputs), force=args.force)
     if run.finished and command not in ("simulate", "leg-stiffness"):
         _say(f"{args.out} holds this run, finished: nothing to redo (--force runs it again)")
     try:

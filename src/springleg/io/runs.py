@@ -352,6 +352,41 @@ def _start(root: Path, identity: dict) -> None:
     _write_manifest(root, identity, "unfinished")
 
 
+def _decide(root: Path, identity: dict, force: bool) -> str:
+    """What opening ``root`` for ``identity`` does: ``start`` (a fresh run, after removing
+    whatever is there), ``resume`` or ``finished``; or a one-line refusal."""
+    if not root.exists():
+        return "start"
+    doc = _read_manifest(root)
+    if doc is None:
+        if any(root.iterdir()):
+            # --force replaces runs, never files that no run wrote (--out . holds the config)
+            raise SpringlegError(
+                f"--out {root}: the folder holds files that are not a springleg run (an older "
+                "springleg's output?); give a new or empty folder, or remove them"
+            )
+        return "start"
+    same = doc.get("run") == identity
+    status = doc.get("status")
+    if same and status in ("unfinished", "complete") and not force:
+        return "finished" if status == "complete" else "resume"
+    if (same and status == "replacing") or force:
+        return "start"
+    state = "a finished" if status == "complete" else "an unfinished"
+    raise SpringlegError(
+        f"--out {root}: holds {state} run {_difference(doc.get('run') or {}, identity)}; "
+        "give another folder, or --force to replace it"
+    )
+
+
+def check_run(out: str | Path | None, identity: dict, *, force: bool = False) -> Path:
+    """Refuse, before any work and without touching anything, what :func:`open_run` would
+    refuse; returns the folder's path."""
+    root = check_out(out)
+    _decide(root, identity, force)
+    return root
+
+
 def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> RunFolder:
     """Open ``out`` for the run ``identity`` (see the module docstring for the rules).
 
@@ -371,6 +406,7 @@ def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> 
         files of no run, and ``force`` is not given.
     """
     root = check_out(out)
+    action = _decide(root, identity, force)
     created: list[Path] = []
     if not root.exists():
         missing = []
@@ -385,44 +421,18 @@ def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> 
                 f"--out {root}: cannot create the folder: {exc.strerror or exc}"
             ) from None
         created = list(reversed(missing))
-    doc = _read_manifest(root)
-    entries = list(root.iterdir())
-    if doc is None:
-        if entries:
-            # --force replaces runs, never files that no run wrote (--out . holds the config)
-            raise SpringlegError(
-                f"--out {root}: the folder holds files that are not a springleg run (an older "
-                "springleg's output?); give a new or empty folder, or remove them"
-            )
+    if action == "start":
         _start(root, identity)
         return RunFolder(root, identity, created=created, status="new")
-    same = doc.get("run") == identity
-    status = doc.get("status")
-    if same and status in ("unfinished", "complete") and not force:
-        for tmp in [*root.glob(f".*{_TMP}*"), *(root / META / CHUNKS).glob(f".*{_TMP}*")]:
-            with contextlib.suppress(OSError):
-                tmp.unlink()  # debris of a write that was killed
-        if status == "complete":  # debris of a completion that was killed
-            with contextlib.suppress(OSError):
-                (root / MARKER).unlink()
-            shutil.rmtree(root / META / CHUNKS, ignore_errors=True)
-        return RunFolder(
-            root,
-            identity,
-            created=created,
-            status="complete" if status == "complete" else "resumed",
-        )
-    if same and status == "replacing":
-        _start(root, identity)
-        return RunFolder(root, identity, created=created, status="new")
-    if not force:
-        state = "a finished" if status == "complete" else "an unfinished"
-        raise SpringlegError(
-            f"--out {root}: holds {state} run {_difference(doc.get('run') or {}, identity)}; "
-            "give another folder, or --force to replace it"
-        )
-    _start(root, identity)
-    return RunFolder(root, identity, created=created, status="new")
+    for tmp in [*root.glob(f".*{_TMP}*"), *(root / META / CHUNKS).glob(f".*{_TMP}*")]:
+        with contextlib.suppress(OSError):
+            tmp.unlink()  # debris of a write that was killed
+    if action == "finished":  # and of a completion that was killed
+        with contextlib.suppress(OSError):
+            (root / MARKER).unlink()
+        shutil.rmtree(root / META / CHUNKS, ignore_errors=True)
+        return RunFolder(root, identity, created=created, status="complete")
+    return RunFolder(root, identity, created=created, status="resumed")
 
 
 def put(path: str | Path, write: Callable[[Path], object]) -> Path:
