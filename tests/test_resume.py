@@ -187,6 +187,13 @@ def test_continue_killed_then_resumed_gives_the_identical_branch(tmp_path):
         (signal.SIGINT, 130, "processes"),
         (signal.SIGTERM, 143, "processes"),
         pytest.param(signal.SIGINT, 130, "dask", marks=pytest.mark.slow),
+        # the parent cannot stop its workers: they are told of its death (Linux only)
+        pytest.param(
+            signal.SIGKILL,
+            -signal.SIGKILL,
+            "processes",
+            marks=pytest.mark.skipif(not sys.platform.startswith("linux"), reason="Linux"),
+        ),
     ],
 )
 def test_signal_stops_the_workers_with_one_line_and_its_exit_code(tmp_path, sig, code, executor):
@@ -204,7 +211,7 @@ def test_signal_stops_the_workers_with_one_line_and_its_exit_code(tmp_path, sig,
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == code
-    assert err == INTERRUPTED
+    assert err == ("" if sig == signal.SIGKILL else INTERRUPTED)
     deadline = time.monotonic() + 5
     while any(_alive(w) for w in workers) and time.monotonic() < deadline:
         time.sleep(0.05)
