@@ -360,6 +360,22 @@ def test_failed_command_leaves_no_folder_it_created(tmp_path, capsys):
     assert list(out.iterdir()) == []
 
 
+def test_interrupted_before_any_chunk_leaves_no_files(tmp_path, capsys, monkeypatch):
+    """Ctrl-C after some files of a run without chunks are written: the folder goes."""
+    import springleg.plots.figures as figures
+
+    def interrupt(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(figures, "figure4", interrupt)  # after strides.csv, trajectory.csv
+    out = tmp_path / "o"
+    assert _sim(tmp_path, out, "--strides", "2") == 130
+    assert capsys.readouterr().err == INTERRUPTED
+    assert not out.exists()
+    monkeypatch.undo()
+    assert _sim(tmp_path, out, "--strides", "2") == 0
+
+
 # ---------------------------------------------------------------- atomic files
 def test_atomic_path_replaces_whole_or_not_at_all(tmp_path):
     target = tmp_path / "table.csv"

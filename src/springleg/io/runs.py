@@ -287,19 +287,17 @@ class RunFolder:
         return doc.get("result") or {}
 
     def abandon(self) -> None:
-        """The command failed: remove what this run made if it recorded no chunk.
+        """The command failed: remove what a new run made if it recorded no chunk.
 
-        A folder that holds completed chunks stays (rerunning resumes from them); a folder
-        that this run created and that holds nothing else is removed, with the parents it
-        created.
+        A folder that holds completed chunks stays (rerunning resumes from them), and so does
+        a resumed or finished run's; otherwise the files this run wrote are removed, and the
+        folder too, with its parents, if this run created them.
         """
-        if self.finished or self.chunk_names():
+        if self.status != "new" or self.chunk_names():
             return
-        if self.status == "resumed":
-            return
-        for name in (MARKER,):
-            with contextlib.suppress(OSError):
-                (self.root / name).unlink()
+        # a new run started from an empty folder: everything in it is this run's own
+        with contextlib.suppress(OSError):
+            _clear(self.root)
         shutil.rmtree(self.meta, ignore_errors=True)
         for folder in reversed(self._created):
             with contextlib.suppress(OSError):
