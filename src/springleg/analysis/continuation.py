@@ -16,12 +16,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from springleg import _validate
 from springleg._solvers import CONVERGED, ResidualTest
 from springleg.analysis.fixedpoints import ACCEPT_FLOOR, _multipliers, find_fixed_point
 from springleg.analysis.jacobian import fd_jacobian
 from springleg.analysis.parameters import canonical, check_applies, level_energy, with_parameter
 from springleg.analysis.returnmap import ReturnMap
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_BRANCH_POINTS
 
 # Newton iterations of the corrector at one arclength step before the step is halved
 CORRECTOR_ITERATIONS = 10
@@ -55,20 +57,24 @@ class Branch:
 class _Family:
     """P(x; p) for one parameter: model copies, or energy levels of the conservative model."""
 
-    def __init__(self, model, name, section, level_default):
+    def __init__(self, model, name, section, level_default, settings=None):
         self.model, self.name, self.section = model, name, section
         self.base, _ = canonical(name)
         self.level = self.base in ("energy", "speed")
         self.level_default = level_default
+        self.kw = {"settings": settings} if settings is not None else {}
 
     def rmap(self, p: float) -> ReturnMap:
         if self.level:
             return ReturnMap(
-                self.model, section=self.section, energy=level_energy(self.model, self.base, p)
+                self.model,
+                section=self.section,
+                energy=level_energy(self.model, self.base, p),
+                **self.kw,
             )
         m = with_parameter(self.model, self.name, p)
         energy = self.level_default if m.type_name == "conservative" else None
-        return ReturnMap(m, section=self.section, energy=energy)
+        return ReturnMap(m, section=self.section, energy=energy, **self.kw)
 
     def G(self, x, p):
         r = self.rmap(p)
@@ -78,75 +84,24 @@ class _Family:
     def jac(self, x, p, dp_scale):
         r = self.rmap(p)
         Gx = fd_jacobian(r, x) - np.eye(x.size)
-        dp = 1e-6 * max(abs(p), dp_scale)
-        Gp = (self.G(x, p + dp) - self.G(x, p - dp)) / (2 * dp)
-        return Gx, Gp
+        dp = 1e-6 * max(abs(p), 1e-6 * dp_scale)
+        # central differences; one-sided where a side leaves the parameter's valid range
+        # (damping 0, or a range far larger than the parameter)
+        try:
+            lower = self.G(x, p - dp)
+        except SpringlegError:
+            return Gx, (self.G(x, p + dp) - self.G(x, p)) / dp
+        try:
+            upper = self.G(x, p + dp)
+        except SpringlegError:
+            return Gx, (self.G(x, p) - lower) / dp
+        return Gx, (upper - lower) / (2 * dp)
 
 
 def _null(Gx, Gp):
     M = np.column_stack([Gx, Gp])
     _, _, vt = np.linalg.svd(M)
     return vt[-1]
-
-
-def continue_branch(
-    model,
-    guess,
-    name: str,
-    start: float,
-    stop: float,
-    *,
-    section: str = "apex",
-    max_points: int = 300,
-    tol: float = 1e-10,
-    step: float = 0.02,
-    resume: Sequence[dict] | None = None,
-    on_point: Callable[[int, dict], None] | None = None,
-) -> Branch:
-    """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
-
-    ``name`` is a parameter of :data:`springleg.analysis.PARAMETERS` (``*_deg`` for degrees).
-    For the conservative model a model parameter is continued at the energy of ``guess``;
-    ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
-    step as a fraction of the range.  The branch goes round folds; it ends when it leaves
-    [start, stop], after ``max_points``, or when the step underflows (the message says which).
-
-    ``on_point(i, point)`` is called as each point ``i`` is accepted, with the whole state
-    the continuation needs to go on from it (arrays: ``parameter``, ``state``,
-    ``multipliers``, ``tangent``, ``step``, ``scale``); ``resume``, the points 0..n-1 so
-    recorded by an interrupted run of the same call, continues from the last of them and
-    gives exactly the branch of an uninterrupted run.
-    """
-    canonical(name)
-    check_applies(model, name)
-    if not (np.isfinite(start) and np.isfinite(stop)) or start == stop:
-        raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
-    guess = np.asarray(guess, dtype=float).ravel()
-    base, _ = canonical(name)
-    level_default = None
-    if model.type_name == "conservative" and base not in ("energy", "speed"):
-        level_default = model.energy(0.0, guess[0], guess[1], 0.0)
-    fam = _Family(model, name, section, level_default)
-    r0 = fam.rmap(start)
-    if resume:
-        return _continue_from(fam, r0, name, start, stop, max_points, tol, resume, on_point)
-    fp = find_fixed_point(
-        r0.model, guess, section=section, energy=r0.energy, tol=tol, jacobian="fd"
-    )
-    if not fp.converged:
-        return Branch(
-            name,
-            np.array([]),
-            np.zeros((0, r0.dim)),
-            np.array([]),
-            np.array([]),
-            np.zeros((0, r0.dim), complex),
-            message=f"no fixed point at the start: {fp.message}",
-            state_names=r0.names,
-        )
-    x = np.array(fp.state)
-    sx = np.maximum(np.abs(x), 0.1)
-    return _continue_from(fam, r0, name, start, stop, max_points, tol, None, on_point, x, sx, step)
 
 
 def _point(p, x, mu, t, ds, sx) -> dict:
@@ -161,14 +116,113 @@ def _point(p, x, mu, t, ds, sx) -> dict:
     }
 
 
-def _continue_from(
-    fam, r0, name, start, stop, max_points, tol, resume, on_point, x=None, sx=None, step=None
+def _resumed(points: Sequence[dict]):
+    """The loop state after the last of ``points`` (as recorded by ``_point``)."""
+    last = points[-1]
+    return (
+        np.array(last["state"], dtype=float),
+        float(last["parameter"]),
+        np.array(last["tangent"], dtype=float),
+        float(last["step"]),
+        np.array(last["scale"], dtype=float),
+        [float(r["parameter"]) for r in points],
+        [np.array(r["state"], dtype=float) for r in points],
+        [np.array(r["multipliers"], dtype=complex) for r in points],
+    )
+
+
+def continue_branch(
+    model,
+    guess,
+    name: str,
+    start: float,
+    stop: float,
+    *,
+    section: str = "apex",
+    max_points: int = 300,
+    tol: float = 1e-10,
+    step: float = 0.02,
+    settings=None,
+    resume: Sequence[dict] | None = None,
+    on_point: Callable[[int, dict], None] | None = None,
 ) -> Branch:
+    """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
+
+    ``name`` is a parameter of :data:`springleg.analysis.PARAMETERS` (``*_deg`` for degrees).
+    For the conservative model a model parameter is continued at the energy of ``guess``;
+    ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
+    step as a fraction of the range.  The branch goes round folds; it ends when it leaves
+    [start, stop], after ``max_points`` (1 to ``MAX_BRANCH_POINTS``, 10^4), or when the step
+    underflows (the message says which).  ``settings`` are the engine settings of the maps
+    (default ``returnmap.analysis_settings()``).  Bad input raises ``SpringlegError``.
+
+    ``on_point(i, point)`` is called as each point ``i`` is accepted, with the whole state
+    the continuation needs to go on from it (arrays: ``parameter``, ``state``,
+    ``multipliers``, ``tangent``, ``step``, ``scale``); ``resume``, the points 0..n-1 so
+    recorded by an interrupted run of the same call, continues from the last of them and
+    gives exactly the branch of an uninterrupted run.
+    """
+    _validate.model(model)
+    _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
+    canonical(name)
+    check_applies(model, name)
+    start, stop = _validate.finite("start", start), _validate.finite("stop", stop)
+    if start == stop:
+        raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
+    max_points = _validate.whole(
+        "max_points",
+        max_points,
+        1,
+        MAX_BRANCH_POINTS,
+        "(springleg.limits.MAX_BRANCH_POINTS)",
+    )
+    _validate.positive("tol", tol)
+    _validate.positive("step", step)
+    _validate.settings(settings)
+    guess = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
+    base, _ = canonical(name)
+    level_default = None
+    if model.type_name == "conservative" and base not in ("energy", "speed"):
+        level_default = _validate.derived(
+            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
+        )
+    fam = _Family(model, name, section, level_default, settings)
+    r0 = fam.rmap(start)
+    fp = find_fixed_point(
+        r0.model,
+        guess,
+        section=section,
+        energy=r0.energy,
+        tol=tol,
+        jacobian="fd",
+        settings=r0.settings,
+    )
+    if not fp.converged:
+        return Branch(
+            name,
+            np.array([]),
+            np.zeros((0, r0.dim)),
+            np.array([]),
+            np.array([]),
+            np.zeros((0, r0.dim), complex),
+            message=f"no fixed point at the start: {fp.message}",
+            state_names=r0.names,
+        )
+    x = np.array(fp.state)
+    p = float(start)
     span = abs(stop - start)
     lo, hi = min(start, stop), max(start, stop)
+    sx = np.maximum(np.abs(x), 0.1)
+    scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
 
     def tangent(x, p, prev=None):
-        Gx, Gp = fam.jac(x, p, span)
+        """Unit tangent of the branch at (x, p) and G_x there; None where undefined."""
+        try:
+            Gx, Gp = fam.jac(x, p, span)
+        except SpringlegError:
+            return None
+        if not (np.all(np.isfinite(Gx)) and np.all(np.isfinite(Gp))):
+            return None
         t = _null(Gx * sx[None, :], Gp * span)
         if prev is None:
             t = t if t[-1] * (stop - start) > 0 else -t
@@ -176,57 +230,74 @@ def _continue_from(
             t = -t
         return t, Gx
 
+    first = tangent(x, p)
+    if first is None:
+        return Branch(
+            name,
+            np.array([p]),
+            x[None, :].copy(),
+            np.array([fp.apex_height]),
+            np.array([fp.apex_speed]),
+            np.array([fp.multipliers], dtype=complex),
+            message=f"the map is undefined next to the start: no branch leaves {name} = {p:g}",
+            state_names=r0.names,
+        )
+    t, Gx = first
+    params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
+    ds = step
     ended = False
-    if resume:
-        last = resume[-1]
-        sx = np.array(last["scale"], dtype=float)
-        x, p = np.array(last["state"], dtype=float), float(last["parameter"])
-        t, ds = np.array(last["tangent"], dtype=float), float(last["step"])
-        params = [float(r["parameter"]) for r in resume]
-        states = [np.array(r["state"], dtype=float) for r in resume]
-        mults = [np.array(r["multipliers"], dtype=complex) for r in resume]
+    if resume:  # an interrupted run's points: go on from the last, as that run would have
+        x, p, t, ds, sx, params, states, mults = _resumed(resume)
+        scale = np.concatenate([sx, [span]])
         # the uninterrupted run stopped right after this point if it left the range
         ended = len(params) > 1 and not lo - 1e-12 * span <= p <= hi + 1e-12 * span
-    else:
-        p = float(start)
-    scale = np.concatenate([sx, [span]])  # u_scaled = u / scale
-    if not resume:
-        t, Gx = tangent(x, p)
-        params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
-        ds = step
-        if on_point is not None:
-            on_point(0, _point(p, x, mults[0], t, ds, sx))
+    elif on_point is not None:
+        on_point(0, _point(p, x, mults[0], t, ds, sx))
     message = "reached the end of the range"
     while not ended and len(params) < max_points:
         u = np.concatenate([x, [p]]) / scale
         up = u + ds * t
         v = up.copy()
         ok = False
+        invalid = ""
         test = ResidualTest(scale=1.0, rtol=tol, accept=ACCEPT_FLOOR)
         for _ in range(CORRECTOR_ITERATIONS):
             xv, pv = v[:-1] * sx, v[-1] * span
-            G = fam.G(xv, pv)
+            try:
+                G = fam.G(xv, pv)
+            except SpringlegError as exc:  # the step left the parameter's valid range
+                invalid = str(exc)
+                break
             if not np.all(np.isfinite(G)):
                 break
             # max|G| <= tol, or stagnation at the map's rounding floor within ACCEPT_FLOOR tol
             if test.update(np.max(np.abs(G))) == CONVERGED:
                 ok = True
                 break
-            Gx_v, Gp_v = fam.jac(xv, pv, span)
+            try:
+                Gx_v, Gp_v = fam.jac(xv, pv, span)
+            except SpringlegError as exc:
+                invalid = str(exc)
+                break
             J = np.vstack([np.column_stack([Gx_v * sx[None, :], Gp_v * span]), t[None, :]])
             rhs = -np.concatenate([G, [t @ (v - up)]])
             try:
                 v = v + np.linalg.solve(J, rhs)
             except np.linalg.LinAlgError:
                 break
-        if not ok:
+        nxt = tangent(v[:-1] * sx, float(v[-1] * span), prev=t) if ok else None
+        if nxt is None:
             ds *= 0.5
             if ds < 1e-7:
-                message = "step underflow: the branch ends (the map fails beyond it)"
+                message = (
+                    f"the branch ends where {name} leaves the range the model accepts ({invalid})"
+                    if invalid
+                    else "step underflow: the branch ends (the map fails beyond it)"
+                )
                 break
             continue
         x, p = v[:-1] * sx, float(v[-1] * span)
-        t, Gx = tangent(x, p, prev=t)
+        t, Gx = nxt
         params.append(p)
         states.append(x.copy())
         mults.append(_multipliers(Gx + np.eye(x.size)))

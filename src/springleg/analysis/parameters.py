@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+from springleg._validate import short
 from springleg.errors import SpringlegError
 
 LEG_FIELDS = {
@@ -35,16 +36,16 @@ def canonical(name: str) -> tuple[str, float]:
     if name in PARAMETERS:
         return name, 1.0
     choices = ", ".join(sorted(PARAMETERS) + ["touchdown_angle_deg"])
-    raise SpringlegError(f"unknown parameter {name!r}: choose one of {choices}")
+    raise SpringlegError(f"unknown parameter {short(name)}: choose one of {choices}")
 
 
 def check_applies(model, name: str) -> None:
     base, _ = canonical(name)
     if base in ("damping", "sweep_rate") and model.type_name != "clock-driven":
-        raise SpringlegError(f"parameter {name!r} applies to the clock-driven model only")
+        raise SpringlegError(f"parameter {short(name)} applies to the clock-driven model only")
     if base in LEVEL_FIELDS and model.type_name != "conservative":
         raise SpringlegError(
-            f"parameter {name!r} sets the energy level of the conservative model only"
+            f"parameter {short(name)} sets the energy level of the conservative model only"
         )
 
 

@@ -59,7 +59,7 @@ class InitialState:
             vy = v.finite("vertical_speed", self.vertical_speed)
             if vy >= 0.0:
                 raise SpringlegError(
-                    f"vertical_speed at touchdown must be < 0 (descending), got {vy!r}"
+                    f"vertical_speed at touchdown must be < 0 (descending), got {v.short(vy)}"
                 )
             if self.height is not None:
                 raise SpringlegError(
@@ -72,7 +72,8 @@ class InitialState:
             y_td = model.touchdown_height
             if self.height <= y_td and model.rules.low_apex == "fail":
                 raise SpringlegError(
-                    f"initial apex height {self.height!r} m is at or below the touchdown height "
+                    f"initial apex height {v.short(self.height)} m is at or below the touchdown "
+                    "height "
                     f"{y_td:.6g} m: raise height, or set low_apex = 'touchdown-at-apex'"
                 )
 
@@ -81,6 +82,18 @@ class InitialState:
         if self.section == "apex":
             return np.array([self.t, self.x, self.height, self.speed, 0.0])
         return np.array([self.t, self.x, model.touchdown_height, self.speed, self.vertical_speed])
+
+    def apex(self, model) -> tuple[float, float]:
+        """(height, speed) of the apex this state passes through (before its touchdown).
+
+        Raises ``SpringlegError`` if the height overflows (a touchdown speed beyond float64's
+        range for its square)."""
+        if self.section == "apex":
+            return (float(self.height), float(self.speed))
+        vy = float(self.vertical_speed)
+        height = model.touchdown_height + vy * vy / (2.0 * model.gravity)
+        v.derived("the apex height", height, f"vertical_speed {v.short(vy)} m/s")
+        return (height, float(self.speed))
 
     @property
     def section_code(self) -> int:

@@ -186,14 +186,16 @@ class LegParameters:
         if self.rest_length_law in ("c-leg", "c-leg-toe"):
             if self.radius is None:
                 raise SpringlegError(
-                    f"rest_length_law {self.rest_length_law!r} needs the C-leg radius: set radius"
+                    f"rest_length_law {v.short(self.rest_length_law)} needs the C-leg radius: "
+                    "set radius"
                 )
             if self.rest_length is not None and not math.isclose(
                 self.rest_length, 2.0 * self.radius, rel_tol=1e-9
             ):
                 raise SpringlegError(
-                    f"rest_length {self.rest_length!r} conflicts with the c-leg law, which sets "
-                    f"it from radius (2 r_l = {2.0 * self.radius!r}): remove rest_length or "
+                    f"rest_length {v.short(self.rest_length)} conflicts with the c-leg law, which "
+                    "sets "
+                    f"it from radius (2 r_l = {v.short(2.0 * self.radius)}): remove rest_length or "
                     "set it to twice the radius"
                 )
         elif self.rest_length is None:
@@ -235,18 +237,30 @@ class LegParameters:
             t = v.positive("thickness", self.thickness, "m")
             if t >= r:
                 raise SpringlegError(
-                    f"thickness {t!r} m must be smaller than the radius {r!r} m "
+                    f"thickness {v.short(t)} m must be smaller than the radius {v.short(r)} m "
                     "(a thin curved beam)"
                 )
+        if self.second_moment is None:
+            v.derived(
+                "the second moment width thickness^3 / 12",
+                self._section_moment(),
+                f"width {v.short(self.width)} m and thickness {v.short(self.thickness)} m",
+            )
+        v.derived(
+            "the bending stiffness E I",
+            self.bending_stiffness,
+            f"youngs_modulus {v.short(self.youngs_modulus)} Pa and the section",
+        )
         if law == "elastica":
             self._check_elastica()
+            self._check_nominal()
             return
         if self.deflection_point is None:
             raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
         d = v.finite("deflection_point", self.deflection_point)
         if not 0.0 <= d < _m.pi * r:
             raise SpringlegError(
-                f"deflection_point {d!r} m lies outside the arc [0, pi r_l) = "
+                f"deflection_point {v.short(d)} m lies outside the arc [0, pi r_l) = "
                 f"[0, {_m.pi * r:.6g}) m"
             )
         from springleg.legs.prbm_table import load_table
@@ -255,9 +269,19 @@ class LegParameters:
         lowest = r * (_m.pi - top)  # the longest loaded segment: the leg on its toe
         if d < lowest:
             raise SpringlegError(
-                f"deflection_point {d!r} m leaves a loaded segment of more than {top:.3g} r_l "
+                f"deflection_point {v.short(d)} m leaves a loaded segment of more than "
+                f"{top:.3g} r_l "
                 f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
             )
+        self._check_nominal()
+
+    def _check_nominal(self) -> None:
+        # E, I and r_l that are each valid can still overflow or underflow the stiffness
+        v.derived(
+            "the leg stiffness at touchdown",
+            self.nominal_stiffness,
+            "youngs_modulus, the section and radius",
+        )
 
     def _check_elastica(self) -> None:
         from springleg.legs.elastica_table import PSI
@@ -290,8 +314,15 @@ class LegParameters:
             return None
         inertia = self.second_moment
         if inertia is None:
-            inertia = self.width * self.thickness**3 / 12.0
+            inertia = self._section_moment()
         return self.youngs_modulus * inertia
+
+    def _section_moment(self) -> float:
+        """I = w t^3 / 12 of the rectangular section; inf where it overflows (refused)."""
+        try:
+            return self.width * self.thickness**3 / 12.0
+        except OverflowError:
+            return math.inf
 
     @functools.cached_property
     def nominal_stiffness(self) -> float:
