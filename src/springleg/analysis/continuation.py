@@ -160,7 +160,8 @@ def continue_branch(
     the continuation needs to go on from it (arrays: ``parameter``, ``state``,
     ``multipliers``, ``tangent``, ``step``, ``scale``); ``resume``, the points 0..n-1 so
     recorded by an interrupted run of the same call, continues from the last of them and
-    gives exactly the branch of an uninterrupted run.
+    gives exactly the branch of an uninterrupted run (the start's fixed point and tangent are
+    found again, a cheap step, and then replaced by the record).
     """
     _validate.model(model)
     _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
