@@ -84,7 +84,7 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
         yield tmp
         with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
-        os.chmod(tmp, 0o666 & ~_umask())
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the mode open() would
         os.replace(tmp, p)
     except BaseException:
         with contextlib.suppress(OSError):
@@ -94,9 +94,12 @@ def atomic_path(path: str | Path) -> Iterator[Path]:
 
 
 def _umask() -> int:
-    mask = os.umask(0)
+    mask = os.umask(0)  # the only way to read it is to set it
     os.umask(mask)
     return mask
+
+
+_UMASK = _umask()
 
 
 def write_bytes(path: str | Path, data: bytes) -> Path:
@@ -197,9 +200,9 @@ def _difference(old: Mapping, new: Mapping) -> str:
 class RunFolder:
     """An output folder opened for one run (see the module docstring for the rules).
 
-    Use :func:`open_run`; then :meth:`path` for final file names, :meth:`chunks` /
-    :meth:`save_chunk` for the record of completed work, :meth:`complete` at the end, and
-    :meth:`abandon` when the command fails.
+    Use :func:`open_run`; then :meth:`path` for final file names; :meth:`chunk_names`,
+    :meth:`save_arrays` / :meth:`load_arrays` (or the ``_object`` pair) for the record of
+    completed work; :meth:`complete` at the end, and :meth:`abandon` when the command fails.
     """
 
     def __init__(self, root: Path, identity: dict, *, created: list[Path], status: str):
