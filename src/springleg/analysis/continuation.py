@@ -11,6 +11,7 @@ points merge there and vanish beyond it; a multiplier passes through +1), a peri
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -113,6 +114,33 @@ def _range_message(name, P, folds, start, stop) -> str:
     return f"turned back at a fold at {turns}, then left the range at {where}"
 
 
+def _point(p, x, mu, t, ds, sx) -> dict:
+    """Everything the continuation needs to go on from an accepted point (exact arrays)."""
+    return {
+        "parameter": np.array(p, dtype=float),
+        "state": np.array(x, dtype=float),
+        "multipliers": np.array(mu, dtype=complex),
+        "tangent": np.array(t, dtype=float),
+        "step": np.array(ds, dtype=float),
+        "scale": np.array(sx, dtype=float),
+    }
+
+
+def _resumed(points: Sequence[dict]):
+    """The loop state after the last of ``points`` (as recorded by ``_point``)."""
+    last = points[-1]
+    return (
+        np.array(last["state"], dtype=float),
+        float(last["parameter"]),
+        np.array(last["tangent"], dtype=float),
+        float(last["step"]),
+        np.array(last["scale"], dtype=float),
+        [float(r["parameter"]) for r in points],
+        [np.array(r["state"], dtype=float) for r in points],
+        [np.array(r["multipliers"], dtype=complex) for r in points],
+    )
+
+
 def continue_branch(
     model,
     guess,
@@ -125,6 +153,8 @@ def continue_branch(
     tol: float = 1e-10,
     step: float = 0.02,
     settings=None,
+    resume: Sequence[dict] | None = None,
+    on_point: Callable[[int, dict], None] | None = None,
 ) -> Branch:
     """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
 
@@ -135,6 +165,13 @@ def continue_branch(
     [start, stop], after ``max_points`` (1 to ``MAX_BRANCH_POINTS``, 10^4), or when the step
     underflows (the message says which).  ``settings`` are the engine settings of the maps
     (default ``returnmap.analysis_settings()``).  Bad input raises ``SpringlegError``.
+
+    ``on_point(i, point)`` is called as each point ``i`` is accepted, with the whole state
+    the continuation needs to go on from it (arrays: ``parameter``, ``state``,
+    ``multipliers``, ``tangent``, ``step``, ``scale``); ``resume``, the points 0..n-1 so
+    recorded by an interrupted run of the same call, continues from the last of them and
+    gives exactly the branch of an uninterrupted run (the start's fixed point and tangent are
+    found again, a cheap step, and then replaced by the record).
     """
     _validate.model(model)
     _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
@@ -219,8 +256,16 @@ def continue_branch(
     t, Gx = first
     params, states, mults = [p], [x.copy()], [_multipliers(Gx + np.eye(x.size))]
     ds = step
+    ended = False
+    if resume:  # an interrupted run's points: go on from the last, as that run would have
+        x, p, t, ds, sx, params, states, mults = _resumed(resume)
+        scale = np.concatenate([sx, [span]])
+        # the uninterrupted run stopped right after this point if it left the range
+        ended = len(params) > 1 and not lo - 1e-12 * span <= p <= hi + 1e-12 * span
+    elif on_point is not None:
+        on_point(0, _point(p, x, mults[0], t, ds, sx))
     message = ""  # set below once the folds are known, unless the loop says why it ended
-    while len(params) < max_points:
+    while not ended and len(params) < max_points:
         u = np.concatenate([x, [p]]) / scale
         up = u + ds * t
         v = up.copy()
@@ -268,10 +313,13 @@ def continue_branch(
         states.append(x.copy())
         mults.append(_multipliers(Gx + np.eye(x.size)))
         ds = min(ds * 1.3, 0.1)
+        if on_point is not None:
+            on_point(len(params) - 1, _point(p, x, mults[-1], t, ds, sx))
         if not lo - 1e-12 * span <= p <= hi + 1e-12 * span:
             break
     else:
-        message = "reached the point limit"
+        if not ended:
+            message = "reached the point limit"
     P = np.array(params)
     X = np.array(states)
     Mu = np.array(mults, dtype=complex)
