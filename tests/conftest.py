@@ -1,11 +1,19 @@
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 import springleg as sl
+
+# property tests draw the same cases on every machine (a failure is reproducible and CI is
+# deterministic); HYPOTHESIS_PROFILE=explore draws new cases on each run
+settings.register_profile("default", derandomize=True, deadline=None)
+settings.register_profile("explore", derandomize=False, deadline=None)
+settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

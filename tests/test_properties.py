@@ -10,6 +10,8 @@ from hypothesis import strategies as st
 
 import springleg as sl
 
+COMPLETED: list[bool] = []
+
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
@@ -29,12 +31,22 @@ def test_conservative_energy_is_conserved(angle, stiffness, speed, lift):
     res = sl.simulate(model, initial, 5)
     e0 = initial.energy(model)
     s = res.strides
-    if res.n_strides:
-        assert np.max(np.abs(s["energy"] - e0)) < 1e-9 * e0
-        assert np.all(s["stance_time"] > 0) and np.all(s["flight_time"] > 0)
+    # a run either completes its strides or ends early with a named failure outcome
+    assert (res.n_strides == 5) == res.outcome.ok
+    # every stride completed conserves energy (an empty column makes this check vacuous,
+    # which the share test below rules out for the whole draw)
+    assert np.all(np.abs(s["energy"] - e0) < 1e-9 * e0)
+    assert np.all(s["stance_time"] > 0) and np.all(s["flight_time"] > 0)
+    COMPLETED.append(res.n_strides > 0)
     # energy is conserved through the stride where a run ends as well
     f = res.final
     assert abs(model.energy(f.x, f.y, f.vx, f.vy) - e0) < 1e-6 * e0 or f.phase == "stance"
+
+
+def test_most_conservative_draws_complete_a_stride():
+    """The energy property above is not vacuous: most draws run at least one stride."""
+    test_conservative_energy_is_conserved()
+    assert len(COMPLETED) >= 20 and sum(COMPLETED) >= 0.25 * len(COMPLETED)
 
 
 @SETTINGS
