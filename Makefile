@@ -45,5 +45,5 @@ clean-cache:
 
 # after upgrading dependencies in .venv and passing `make test`: record the versions
 constraints: $(VENV)/.installed
-	{ sed -n '1,/^$$/p' constraints.txt; $(PY) -m pip freeze --exclude-editable; } > constraints.new
+	{ sed -n '1,/^$$/p' constraints.txt; $(PY) -m pip list --format=freeze --exclude-editable; } > constraints.new
 	mv constraints.new constraints.txt

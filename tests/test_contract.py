@@ -562,7 +562,6 @@ def test_elastica_load_limit_checked_up_front_and_documented():
     from springleg import cli
     from springleg.legs.elastica import MAX_LOAD_INDEX
 
-    assert cli.MAX_LOAD_INDEX == MAX_LOAD_INDEX  # the CLI's copy, kept off its start-up path
     code, out, err = run(["elastica", "--curvature", "1", "--load-index", "1e6"])
     check_contract(code, out, err, json_out=False)
     assert code == 2 and f"limit {MAX_LOAD_INDEX:g}" in err

@@ -22,6 +22,8 @@ FIELDS = (
     "damper_loss",
     "spring_work",
     "slide_work",
+    "touchdown_leg_angle",
+    "liftoff_leg_angle",
 )
 
 LAWS = list(itertools.product(["constant", "c-leg"], ["constant", "cosine"], [0.0, 0.04]))

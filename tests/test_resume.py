@@ -298,6 +298,39 @@ def test_different_run_is_refused_naming_force_then_replaced_whole(tmp_path, cap
     assert "another strides" in capsys.readouterr().err
 
 
+@pytest.mark.parametrize(
+    "bad",
+    [
+        ["--mesh", "2"],  # the library's own check: mesh >= 3
+        ["--x", "speed=1:2:2", "--y", "energy=100:200:2"],  # two axes set the energy level
+    ],
+)
+def test_force_with_bad_input_keeps_the_old_run(tmp_path, capsys, bad):
+    """--force replaces a run only once every argument has passed: a typo never costs the
+    previous result."""
+    out = tmp_path / "o"
+    tiny = [*MAP, "--x", "touchdown_angle_deg=20:22:2", "--y", "stiffness=1.8e4:2.2e4:2"]
+    assert main([*tiny, "--executor", "serial", "--out", str(out)]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    capsys.readouterr()
+    assert main([*tiny, *bad, "--executor", "serial", "--out", str(out), "--force"]) == 2
+    assert capsys.readouterr().err.count("\n") == 1
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
+
+
+def test_force_with_a_bad_branch_start_keeps_the_old_run(tmp_path, capsys):
+    cfg = str(ROOT / "examples" / "edubot-tripod.toml")
+    out = tmp_path / "b"
+    good = ["continue", cfg, "--param", "damping", "--from", "10", "--to", "12", "--out", str(out)]
+    assert main([*good, "--max-points", "3"]) in (0, 1)
+    before = {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()}
+    capsys.readouterr()
+    bad = ["continue", cfg, "--param", "damping", "--from", "-5", "--to", "12", "--out", str(out)]
+    assert main([*bad, "--force"]) == 2
+    assert "damping" in capsys.readouterr().err
+    assert {p.name: p.read_bytes() for p in out.iterdir() if p.is_file()} == before
+
+
 def test_finished_map_is_not_redone_unless_forced(tmp_path, capsys):
     out = tmp_path / "o"
     tiny = [*MAP, "--x", "touchdown_angle_deg=20:22:2", "--y", "stiffness=1.8e4:2.2e4:2"]
@@ -370,7 +403,8 @@ def test_interrupted_before_any_chunk_leaves_no_files(tmp_path, capsys, monkeypa
     monkeypatch.setattr(figures, "figure4", interrupt)  # after strides.csv, trajectory.csv
     out = tmp_path / "o"
     assert _sim(tmp_path, out, "--strides", "2") == 130
-    assert capsys.readouterr().err == INTERRUPTED
+    # simulate records no chunks: a rerun redoes it, so no resume is promised
+    assert capsys.readouterr().err == "springleg: interrupted\n"
     assert not out.exists()
     monkeypatch.undo()
     assert _sim(tmp_path, out, "--strides", "2") == 0

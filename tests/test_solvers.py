@@ -25,6 +25,11 @@ def test_stagnation_at_the_floor_is_convergence_and_above_it_is_failure():
     states = [far.update(r) for r in (1e-3, 1e-5, 0.9e-5, 0.8e-5, 0.85e-5)]
     assert states[-1] == STAGNATED
     assert ResidualTest(scale=1.0).update(float("nan")) == STAGNATED
+    # near the floor once, then diverging: the current iterate is not an answer
+    away = ResidualTest(scale=1.0, rtol=1e-12, accept=100.0, patience=3)
+    states = [away.update(r) for r in (1e-3, 5e-11, 1e-5, 1e-4, 1e-3)]
+    assert CONVERGED not in states and states[-1] == STAGNATED
+    assert not away.acceptable(1e-3) and away.acceptable(5e-11)
 
 
 def test_elastica_newton_survives_noise_in_the_last_bits(monkeypatch):

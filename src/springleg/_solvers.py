@@ -8,7 +8,7 @@ iteration that has stopped improving there has converged as far as the arithmeti
 
 ``ResidualTest`` is the rule: converged when ``|r| <= rtol * scale``; stagnated when, for
 ``patience`` iterations in a row, ``|r|`` has not fallen below ``shrink`` times the best so
-far.  Stagnation counts as convergence when the best residual is within ``accept`` times the
+far.  Stagnation counts as convergence when the current residual is within ``accept`` times the
 tolerance (the rounding floor sits just above it), else as a failure.
 """
 
@@ -32,8 +32,8 @@ class ResidualTest:
     rtol : float
         Converged when ``|r| <= rtol * scale``.
     accept : float
-        A stagnated iteration whose best residual is ``<= accept * rtol * scale`` has reached
-        the rounding floor: it counts as converged.
+        A stagnated iteration whose current residual is ``<= accept * rtol * scale`` has
+        reached the rounding floor: it counts as converged.
     patience : int
         Iterations without progress before the iteration is declared stagnated.
     shrink : float
@@ -71,10 +71,12 @@ class ResidualTest:
         self.best = min(self.best, r)
         self.stalls += 1
         if self.stalls >= self.patience:
-            return CONVERGED if self.best <= self.accept * self.tolerance else STAGNATED
+            # the caller keeps the current iterate: it is the answer only if it, and not
+            # merely an earlier one, lies on the rounding floor
+            return CONVERGED if r <= self.accept * self.tolerance else STAGNATED
         return ITERATE
 
-    @property
-    def acceptable(self) -> bool:
-        """The best residual so far lies within the rounding floor of the tolerance."""
-        return self.best <= self.accept * self.tolerance
+    def acceptable(self, residual: float) -> bool:
+        """``residual`` (the current one) lies within the rounding floor of the tolerance."""
+        r = abs(float(residual))
+        return math.isfinite(r) and r <= self.accept * self.tolerance

@@ -31,14 +31,11 @@ from springleg.limits import (
     MAX_BRANCH_POINTS,
     MAX_DENSE_STRIDES,
     MAX_GRID_POINTS,
+    MAX_LOAD_INDEX,
     MAX_MESH_POINTS,
     MAX_STRIDES,
     MAX_TABLE_POINTS,
 )
-
-# springleg.legs.elastica.MAX_LOAD_INDEX, kept out of the start-up imports (scipy); a test
-# holds the two equal
-MAX_LOAD_INDEX = 100.0
 
 EPILOG = f"""\
 exit codes:
@@ -430,7 +427,9 @@ def _reproduce(args) -> int:
 
     con = Console(stderr=True)
     t0 = time.perf_counter()
-    with _out_run(args, "reproduce", ("quick",), {}) as run:
+    # the chunks are the study's own objects: a change of their layout is a different run
+    args.checkpoint_format = reproduce.CHECKPOINT_FORMAT
+    with _out_run(args, "reproduce", ("quick", "checkpoint_format"), {}) as run:
         if run.finished:
             summary = run.result()
         else:
@@ -453,19 +452,13 @@ def _reproduce(args) -> int:
 
 
 def _elastica(args) -> int:
-    from springleg.legs.elastica import MAX_LOAD_INDEX, solve_elastica
+    from springleg.legs.elastica import solve_elastica
 
     for name in ("curvature", "load_index"):
         if not math.isfinite(getattr(args, name)):
             raise SpringlegError(f"--{name.replace('_', '-')} must be a finite number")
     if not 0.0 <= args.curvature <= 2 * math.pi:
         raise SpringlegError(f"--curvature must lie in [0, 2 pi], got {short(args.curvature)}")
-    if abs(args.load_index) > MAX_LOAD_INDEX:
-        # the load steps grow with the load: refuse before any of them
-        raise SpringlegError(
-            f"--load-index {args.load_index:g} is above the limit {MAX_LOAD_INDEX:g} in size: "
-            "give a smaller load"
-        )
     sol = solve_elastica(args.curvature, 0.0, args.load_index)
     u, w = sol.displacement
     doc = {
@@ -689,7 +682,8 @@ def _fixed_point(args) -> int:
             # the report's metrics of the gait (mean speed, cost of transport, duty factor,
             # stance and flight time, ...); its multipliers are the fixed point's, above
             met = gait_metrics(cfg.model, fp, settings=cfg.analysis_settings()).to_dict()
-            doc["metrics"] = {k: v for k, v in met.items() if k not in ("multipliers", "stable")}
+            repeated = ("multipliers", "stable", "spectral_radius", "stability_margin")
+            doc["metrics"] = {k: v for k, v in met.items() if k not in repeated}
         print(_dumps(doc))
     elif fp.converged:
         print(
@@ -781,6 +775,18 @@ def _continue(args) -> int:
         )
         doc = _branch_doc(args, br)
     else:
+        from springleg.analysis.continuation import check_branch
+
+        # every argument checked before the run folder is opened (--force empties it)
+        check_branch(
+            cfg.model,
+            _guess(cfg),
+            args.param,
+            args.start,
+            args.stop,
+            max_points=args.max_points,
+            settings=cfg.analysis_settings(),
+        )
         doc = _continue_into(args, cfg, continue_branch)
     if args.json:
         print(_dumps(doc))
@@ -849,11 +855,23 @@ def _stability_map(args) -> int:
     from springleg.io.tables import write_netcdf
     from springleg.plots.figures import stability_map_figure
     from springleg.sweeps.grid import parse_axis
-    from springleg.sweeps.stability import stability_map
+    from springleg.sweeps.stability import check_map, stability_map
 
     check_out(args.out)
     cfg = load_config(args.config)
     xa, ya = parse_axis(args.x), parse_axis(args.y)
+    # every argument checked before the run folder is opened (--force empties it)
+    check_map(
+        cfg.model,
+        _guess(cfg),
+        xa,
+        ya,
+        mesh=args.mesh,
+        jacobian=args.jacobian,
+        executor=args.executor,
+        workers=args.workers,
+        settings=cfg.analysis_settings(),
+    )
     # axes by value, so that 1e4 and 10000 name the same run
     args.x_axis = [xa.name, xa.start, xa.stop, xa.num]
     args.y_axis = [ya.name, ya.start, ya.stop, ya.num]
@@ -900,6 +918,8 @@ def _stability_map(args) -> int:
     )
     return 0
 
+
+RESUMABLE = ("stability-map", "continue", "reproduce")
 
 COMMANDS = {
     "simulate": _simulate,
@@ -966,7 +986,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"springleg: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
-        resumable = getattr(args, "out", None) is not None
+        # only the commands that record chunks resume; the others redo their work
+        resumable = getattr(args, "out", None) is not None and args.command in RESUMABLE
         print(
             "springleg: interrupted" + ("; rerun the same command to resume" if resumable else ""),
             file=sys.stderr,

@@ -2,8 +2,7 @@
 
 Each is checked before any work starts (before an array is allocated or a task list is
 built), so that a mistyped number is a one-line error instead of a memory error or a run that
-never ends.  The README's "Limits" section and ``springleg --help`` list them.  The elastica's
-load-index limit is ``springleg.legs.elastica.MAX_LOAD_INDEX``.
+never ends.  The README's "Limits" section and ``springleg --help`` list them.
 """
 
 MAX_STRIDES = 1_000_000
@@ -27,3 +26,7 @@ MAX_GRID_POINTS = 1_000_000
 
 MAX_TABLE_POINTS = 1_000
 """Most curvatures of ``springleg prbm --table`` (each one is a PRBM fit to the elastica)."""
+
+MAX_LOAD_INDEX = 100.0
+"""Largest load index |F| L^2 / EI + |M| L / EI of one elastica solve (its load steps grow
+with the load)."""

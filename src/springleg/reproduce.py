@@ -69,6 +69,9 @@ BASE = {"mass": 2.69, "gravity": 9.8, "damping": 10.0, "sweep_rate": 4.19}
 LEG_BASE = {"touchdown_angle": math.radians(20.0), "stiffness": 4200.0, "radius": 0.0675}
 DECAY = 1.0
 START = (0.14, 0.5)
+# layout of the checkpointed objects (gaits, metrics, optima): raise it when one changes, so
+# that a resumed run never unpickles chunks of another layout
+CHECKPOINT_FORMAT = 2
 
 
 def leg_models(

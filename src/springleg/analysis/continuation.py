@@ -84,7 +84,7 @@ class _Family:
     def jac(self, x, p, dp_scale):
         r = self.rmap(p)
         Gx = fd_jacobian(r, x) - np.eye(x.size)
-        dp = 1e-6 * max(abs(p), 1e-6 * dp_scale)
+        dp = 1e-6 * max(abs(p), min(dp_scale, 1.0))
         # central differences; one-sided where a side leaves the parameter's valid range
         # (damping 0, or a range far larger than the parameter)
         try:
@@ -141,6 +141,51 @@ def _resumed(points: Sequence[dict]):
     )
 
 
+def check_branch(
+    model,
+    guess,
+    name: str,
+    start: float,
+    stop: float,
+    *,
+    max_points: int = 300,
+    tol: float = 1e-10,
+    step: float = 0.02,
+    settings=None,
+):
+    """Check the arguments of :func:`continue_branch` before any work (a caller about to
+    replace an old result calls it first): returns (start, stop, max_points, guess array).
+
+    Raises
+    ------
+    SpringlegError
+        For any argument :func:`continue_branch` would refuse, including a start value at
+        which the model is invalid.
+    """
+    _validate.model(model)
+    _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
+    canonical(name)
+    check_applies(model, name)
+    start, stop = _validate.finite("start", start), _validate.finite("stop", stop)
+    if start == stop:
+        raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
+    max_points = _validate.whole(
+        "max_points",
+        max_points,
+        1,
+        MAX_BRANCH_POINTS,
+        "(springleg.limits.MAX_BRANCH_POINTS)",
+    )
+    _validate.positive("tol", tol)
+    _validate.positive("step", step)
+    _validate.settings(settings)
+    guess = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
+    base, _ = canonical(name)
+    if base not in ("energy", "speed"):
+        with_parameter(model, name, start)  # the model must exist at the start
+    return start, stop, max_points, guess
+
+
 def continue_branch(
     model,
     guess,
@@ -173,24 +218,17 @@ def continue_branch(
     gives exactly the branch of an uninterrupted run (the start's fixed point and tangent are
     found again, a cheap step, and then replaced by the record).
     """
-    _validate.model(model)
-    _validate.instance("name", name, str, "a parameter name such as 'stiffness'")
-    canonical(name)
-    check_applies(model, name)
-    start, stop = _validate.finite("start", start), _validate.finite("stop", stop)
-    if start == stop:
-        raise SpringlegError(f"the range {start}:{stop} is empty: give two different values")
-    max_points = _validate.whole(
-        "max_points",
-        max_points,
-        1,
-        MAX_BRANCH_POINTS,
-        "(springleg.limits.MAX_BRANCH_POINTS)",
+    start, stop, max_points, guess = check_branch(
+        model,
+        guess,
+        name,
+        start,
+        stop,
+        max_points=max_points,
+        tol=tol,
+        step=step,
+        settings=settings,
     )
-    _validate.positive("tol", tol)
-    _validate.positive("step", step)
-    _validate.settings(settings)
-    guess = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
     base, _ = canonical(name)
     level_default = None
     if model.type_name == "conservative" and base not in ("energy", "speed"):

@@ -173,12 +173,11 @@ def _newton(rmap: ReturnMap, x0: np.ndarray, tol: float, max_iter: int):
                 break
             lam *= 0.5
         else:
-            if test.acceptable:
+            if test.acceptable(norm):
                 return x, True, it, "converged (at the rounding floor of the map)"
             return x, False, it, "Newton made no progress"
         x, F = xt, Ft
-    test.update(np.max(np.abs(F)))
-    ok = test.acceptable
+    ok = test.update(np.max(np.abs(F))) == CONVERGED or test.acceptable(np.max(np.abs(F)))
     return x, ok, max_iter, "converged" if ok else "no convergence within the iteration limit"
 
 

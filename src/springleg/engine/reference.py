@@ -147,7 +147,7 @@ def simulate_reference(
                 t_td, z_td = _flight(model, t, state, lambda t_, z: z[1] - y_td, -1.0, opts)
         else:
             t_td, z_td = t, state.copy()
-        rec.update(touchdown_time=t_td, touchdown_vy=z_td[3], touchdown_angle=angle)
+        rec.update(touchdown_time=t_td, touchdown_vy=z_td[3], touchdown_leg_angle=-angle)
         rec["energy_before_touchdown"] = model.energy(*z_td)
         zs, ctx = model.touchdown(t_td, z_td, angle)
         rec["energy_after_touchdown"] = model.energy(*model.liftoff(t_td, zs, ctx))

@@ -25,13 +25,13 @@ from scipy.integrate import solve_ivp
 from springleg import _validate as v
 from springleg._solvers import CONVERGED, STAGNATED, ResidualTest
 from springleg.errors import SpringlegError
+from springleg.limits import MAX_LOAD_INDEX
 
 # Newton on the root moment: the residual m(1) - M relative to the load, and the iterations
 # allowed per load step; the shooting integrates at rtol 1e-12, so 1e-11 is reachable
 RESIDUAL_RTOL = 1e-11
 MAX_NEWTON = 50
 # documented limits: the largest load index accepted, and the load steps one solve may take
-MAX_LOAD_INDEX = 100.0
 MAX_LOAD_STEPS = 2000
 MIN_LOAD_STEP = 1e-5
 
@@ -140,7 +140,7 @@ def _newton(curvature, fx, fy, moment, m0, scale) -> tuple[float | None, int]:
         if state == STAGNATED:
             return None, it
         m0 -= res / dres
-    return (m0, MAX_NEWTON) if test.acceptable else (None, MAX_NEWTON)
+    return None, MAX_NEWTON
 
 
 def solve_elastica(

@@ -231,6 +231,75 @@ def _run_rows(tasks, executor: str, workers: int | None, on_row: Callable[[int, 
     pool.shutdown(wait=True)
 
 
+def check_map(
+    model,
+    guess,
+    x: Axis,
+    y: Axis,
+    *,
+    energy: float | None = None,
+    mesh: int = 24,
+    jacobian: str = "fd",
+    executor: str = "processes",
+    workers: int | None = None,
+    progress: Callable[[], None] | None = None,
+    settings=None,
+):
+    """Check the arguments of :func:`stability_map` before any work (a caller that is about
+    to replace an old result calls it first); returns (guess array, energy level, settings).
+
+    Raises
+    ------
+    SpringlegError
+        For any argument :func:`stability_map` would refuse, with the fix.
+    """
+    _validate.model(model)
+    _validate.instance("x", x, Axis, "a springleg.sweeps.grid.Axis")
+    _validate.instance("y", y, Axis, "a springleg.sweeps.grid.Axis")
+    _validate.choice("executor", executor, EXECUTORS)
+    _validate.choice("jacobian", jacobian, ("fd", "exact"))
+    settings = _validate.settings(settings) or analysis_settings()
+    _validate.whole("mesh", mesh, 3, MAX_MESH_POINTS, "(springleg.limits.MAX_MESH_POINTS)")
+    if workers is not None:
+        _validate.whole("workers", workers, 1)
+    if progress is not None and not callable(progress):
+        raise SpringlegError(f"progress must be callable or None, got {_validate.short(progress)}")
+    _validate.whole(
+        f"the grid's points {x.num} x {y.num}",
+        x.num * y.num,
+        4,
+        MAX_GRID_POINTS,
+        "(springleg.limits.MAX_GRID_POINTS)",
+    )
+    if canonical(x.name)[0] == canonical(y.name)[0]:
+        raise SpringlegError(f"the two axes name the same parameter {_validate.short(x.name)}")
+    levels = [a.name for a in (x, y) if canonical(a.name)[0] in LEVEL_FIELDS]
+    if len(levels) == 2:
+        raise SpringlegError(
+            f"the axes {levels[0]!r} and {levels[1]!r} both set the energy level: keep one, "
+            "and sweep a model parameter on the other"
+        )
+    if levels and energy is not None:
+        raise SpringlegError(
+            f"energy={_validate.short(energy)} and the axis {levels[0]!r} both set the "
+            "energy "
+            "level: drop one"
+        )
+    guess_arr = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
+    for ax in (x, y):
+        check_applies(model, ax.name)
+        # the ends of each axis must make a valid model (one-line error, before any work)
+        for v in (ax.start, ax.stop):
+            _point_model(model, None, [(ax.name, v)])
+    guess = guess_arr
+    level = energy
+    if model.type_name == "conservative" and level is None:
+        level = _validate.derived(
+            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
+        )
+    return guess, level, settings
+
+
 def stability_map(
     model,
     guess,
@@ -283,50 +352,19 @@ def stability_map(
         ``spectral_radius``, ``fixed_points``, ``class`` (codes into ``CLASSES``), and
         ``multiplier_K_real`` / ``_imag``.
     """
-    _validate.model(model)
-    _validate.instance("x", x, Axis, "a springleg.sweeps.grid.Axis")
-    _validate.instance("y", y, Axis, "a springleg.sweeps.grid.Axis")
-    _validate.choice("executor", executor, EXECUTORS)
-    _validate.choice("jacobian", jacobian, ("fd", "exact"))
-    settings = _validate.settings(settings) or analysis_settings()
-    _validate.whole("mesh", mesh, 3, MAX_MESH_POINTS, "(springleg.limits.MAX_MESH_POINTS)")
-    if workers is not None:
-        _validate.whole("workers", workers, 1)
-    if progress is not None and not callable(progress):
-        raise SpringlegError(f"progress must be callable or None, got {_validate.short(progress)}")
-    _validate.whole(
-        f"the grid's points {x.num} x {y.num}",
-        x.num * y.num,
-        4,
-        MAX_GRID_POINTS,
-        "(springleg.limits.MAX_GRID_POINTS)",
+    guess, level, settings = check_map(
+        model,
+        guess,
+        x,
+        y,
+        energy=energy,
+        mesh=mesh,
+        jacobian=jacobian,
+        executor=executor,
+        workers=workers,
+        progress=progress,
+        settings=settings,
     )
-    if canonical(x.name)[0] == canonical(y.name)[0]:
-        raise SpringlegError(f"the two axes name the same parameter {_validate.short(x.name)}")
-    levels = [a.name for a in (x, y) if canonical(a.name)[0] in LEVEL_FIELDS]
-    if len(levels) == 2:
-        raise SpringlegError(
-            f"the axes {levels[0]!r} and {levels[1]!r} both set the energy level: keep one, "
-            "and sweep a model parameter on the other"
-        )
-    if levels and energy is not None:
-        raise SpringlegError(
-            f"energy={_validate.short(energy)} and the axis {levels[0]!r} both set the "
-            "energy "
-            "level: drop one"
-        )
-    guess_arr = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
-    for ax in (x, y):
-        check_applies(model, ax.name)
-        # the ends of each axis must make a valid model (one-line error, before any work)
-        for v in (ax.start, ax.stop):
-            _point_model(model, None, [(ax.name, v)])
-    guess = guess_arr
-    level = energy
-    if model.type_name == "conservative" and level is None:
-        level = _validate.derived(
-            "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
-        )
     # compile (or load) the kernels here, so forked workers start warm
     warm = ReturnMap(
         model, energy=level if model.type_name == "conservative" else None, settings=settings
