@@ -243,7 +243,16 @@ OUT_COMMANDS = [
         "--executor",
         "serial",
     ],
-    ["continue", str(EXAMPLES / "human.toml"), "--param", "speed", "--from", "5", "--to", "4"],
+    [
+        "continue",
+        str(EXAMPLES / "human.toml"),
+        "--param",
+        "level_speed",
+        "--from",
+        "5",
+        "--to",
+        "4",
+    ],
     ["leg-stiffness", str(EXAMPLES / "edubot-prbm.toml")],
     ["reproduce", "--quick"],
 ]

@@ -113,7 +113,7 @@ def test_continue_writes_csv_and_png(capsys, tmp_path):
         "continue",
         HUMAN,
         "--param",
-        "speed",
+        "level_speed",
         "--from",
         "5",
         "--to",
@@ -128,7 +128,7 @@ def test_continue_writes_csv_and_png(capsys, tmp_path):
         rows = list(csv.reader(fh))
     head = rows[0]
     assert len(head) == len(set(head)), head  # no column written twice
-    assert head[:3] == ["speed", "apex_height", "apex_speed"]
+    assert head[:3] == ["level_speed", "apex_height", "apex_speed"]
     assert sum(r[head.index("mark")] == "fold" for r in rows[1:]) == 1
     # the branch turns at the fold: the speed falls to it and rises after it
     speed = np.array([float(r[0]) for r in rows[1:]])
@@ -168,8 +168,8 @@ def test_stability_map_writes_netcdf_and_png(capsys, tmp_path):
             ["continue", HUMAN, "--param", "stifness", "--from", "1", "--to", "2"],
             "unknown parameter",
         ),
-        (["continue", HUMAN, "--param", "speed", "--from", "2", "--to", "2"], "empty"),
-        (["continue", HUMAN, "--param", "speed", "--from", "nan", "--to", "2"], "finite"),
+        (["continue", HUMAN, "--param", "level_speed", "--from", "2", "--to", "2"], "empty"),
+        (["continue", HUMAN, "--param", "level_speed", "--from", "nan", "--to", "2"], "finite"),
         (["continue", HUMAN, "--param", "damping", "--from", "1", "--to", "2"], "clock-driven"),
         (
             ["stability-map", HUMAN, "--x", "stiffness=3:1:4", "--y", "mass=1:2:3", "--out", "o"],

@@ -20,13 +20,13 @@ def human():
 
 
 def _count(model, speed):
-    e = level_energy(model, "speed", speed)
+    e = level_energy(model, "level_speed", speed)
     top = e / (model.mass * model.gravity)
     return len(find_fixed_points(model, [(model.touchdown_height + 1e-6, top - 1e-6)], energy=e))
 
 
 def test_fold_where_the_fixed_points_disappear(human):
-    br = continue_branch(human, (0.9403, 5.1159), "speed", 5.0, 2.0)
+    br = continue_branch(human, (0.9403, 5.1159), "level_speed", 5.0, 2.0)
     assert len(br.folds) == 1
     i = br.folds[0]
     p_fold = br.parameter[i]
@@ -39,11 +39,11 @@ def test_fold_where_the_fixed_points_disappear(human):
     assert np.any(mu[: i + 1] < 1.0) and np.any(mu[i:] > 1.0)
     assert br.stable[0] and not br.stable[-1]
     # the message says where the branch turned, and that it never reached 2 m/s
-    assert f"fold at speed = {p_fold:.6g}" in br.message and "its start" in br.message
+    assert f"fold at level_speed = {p_fold:.6g}" in br.message and "its start" in br.message
 
 
 def test_period_doubling_on_the_stable_branch(human):
-    br = continue_branch(human, (0.9403, 5.1159), "speed", 5.0, 8.0)
+    br = continue_branch(human, (0.9403, 5.1159), "level_speed", 5.0, 8.0)
     assert len(br.flips) >= 1
     i = br.flips[0]
     mu = br.multipliers[:, 0].real
@@ -85,3 +85,11 @@ def test_branch_from_a_parameter_bound_and_past_the_valid_range(tripod_config):
         assert fp.apex_height == pytest.approx(br.apex_height[k], abs=1e-8)
     wild = continue_branch(model, (0.14, 0.5), "gravity", 9.81, 1e300, max_points=10)
     assert wild.message and len(wild) >= 1
+
+
+def test_the_old_level_name_speed_says_what_it_is_now(human):
+    """'speed' once named the energy level here and a gait's speed elsewhere."""
+    from springleg.errors import SpringlegError
+
+    with pytest.raises(SpringlegError, match="now 'level_speed'.*apex_speed and mean_speed"):
+        continue_branch(human, (0.9403, 5.1159), "speed", 5.0, 4.0)

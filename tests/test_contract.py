@@ -736,14 +736,14 @@ def test_two_axes_setting_the_energy_level_are_refused():
             model,
             (1.0, 5.0),
             Axis("energy", 1500, 2000, 2),
-            Axis("speed", 4, 5, 2),
+            Axis("level_speed", 4, 5, 2),
             executor="serial",
         )
     with pytest.raises(sl.SpringlegError, match="both set the energy level"):
         stability_map(
             model,
             (1.0, 5.0),
-            Axis("speed", 4, 5, 2),
+            Axis("level_speed", 4, 5, 2),
             Axis("stiffness", 1e4, 2e4, 2),
             energy=1800.0,
             executor="serial",

@@ -213,7 +213,7 @@ def _edubot_conservative(angle_deg):
 def _level_points(model, speed, mesh=80):
     from springleg.analysis.parameters import level_energy
 
-    e = level_energy(model, "speed", speed)
+    e = level_energy(model, "level_speed", speed)
     top = e / (model.mass * model.gravity)
     return e, find_fixed_points(
         model, [(model.touchdown_height + 1e-9, top - 1e-9)], energy=e, mesh=mesh

@@ -41,7 +41,7 @@ MAP = [
     "--mesh",
     "20",
 ]
-BRANCH = ["continue", HUMAN, "--param", "speed", "--from", "5", "--to", "3"]
+BRANCH = ["continue", HUMAN, "--param", "level_speed", "--from", "5", "--to", "3"]
 
 
 def _env():
@@ -262,11 +262,11 @@ def test_stability_map_computes_only_the_rows_not_done(human):
 def test_continuation_resumed_from_any_point_is_exact(human):
     points: list[dict] = []
     full = continue_branch(
-        human, (1.0, 5.0), "speed", 5.0, 3.0, on_point=lambda i, p: points.append(p)
+        human, (1.0, 5.0), "level_speed", 5.0, 3.0, on_point=lambda i, p: points.append(p)
     )
     assert len(points) == len(full) > 5
     for k in (1, 4, len(points) - 1, len(points)):
-        br = continue_branch(human, (1.0, 5.0), "speed", 5.0, 3.0, resume=points[:k])
+        br = continue_branch(human, (1.0, 5.0), "level_speed", 5.0, 3.0, resume=points[:k])
         assert br.message == full.message and br.folds == full.folds
         for name in ("parameter", "state", "multipliers", "apex_height", "apex_speed"):
             np.testing.assert_array_equal(getattr(br, name), getattr(full, name))
@@ -302,7 +302,7 @@ def test_different_run_is_refused_naming_force_then_replaced_whole(tmp_path, cap
     "bad",
     [
         ["--mesh", "2"],  # the library's own check: mesh >= 3
-        ["--x", "speed=1:2:2", "--y", "energy=100:200:2"],  # two axes set the energy level
+        ["--x", "level_speed=1:2:2", "--y", "energy=100:200:2"],  # two axes set the energy level
     ],
 )
 def test_force_with_bad_input_keeps_the_old_run(tmp_path, capsys, bad):

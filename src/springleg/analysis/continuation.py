@@ -60,7 +60,7 @@ class _Family:
     def __init__(self, model, name, section, level_default, settings=None):
         self.model, self.name, self.section = model, name, section
         self.base, _ = canonical(name)
-        self.level = self.base in ("energy", "speed")
+        self.level = self.base in ("energy", "level_speed")
         self.level_default = level_default
         self.kw = {"settings": settings} if settings is not None else {}
 
@@ -181,7 +181,7 @@ def check_branch(
     _validate.settings(settings)
     guess = _validate.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
     base, _ = canonical(name)
-    if base not in ("energy", "speed"):
+    if base not in ("energy", "level_speed"):
         with_parameter(model, name, start)  # the model must exist at the start
     return start, stop, max_points, guess
 
@@ -205,7 +205,7 @@ def continue_branch(
 
     ``name`` is a parameter of :data:`springleg.analysis.PARAMETERS` (``*_deg`` for degrees).
     For the conservative model a model parameter is continued at the energy of ``guess``;
-    ``energy`` or ``speed`` continue across energy levels.  ``step`` is the initial arclength
+    ``energy`` or ``level_speed`` continue across energy levels.  ``step`` is the initial arclength
     step as a fraction of the range.  The branch goes round folds; it ends when it leaves
     [start, stop], after ``max_points`` (1 to ``MAX_BRANCH_POINTS``, 10^4), or when the step
     underflows (the message says which).  ``settings`` are the engine settings of the maps
@@ -231,7 +231,7 @@ def continue_branch(
     )
     base, _ = canonical(name)
     level_default = None
-    if model.type_name == "conservative" and base not in ("energy", "speed"):
+    if model.type_name == "conservative" and base not in ("energy", "level_speed"):
         level_default = _validate.derived(
             "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
         )

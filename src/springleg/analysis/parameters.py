@@ -1,9 +1,10 @@
 """Named parameters for continuation and sweeps: one place that says what each name sets.
 
 Names are SI and radians; a name ending in ``_deg`` is the same parameter in degrees.
-``energy`` (J) and ``speed`` (m/s) are not model fields: they set the energy level of the
-conservative model's reduced map, ``speed`` being the horizontal speed at an apex of height
-l0 (the leg's length at touchdown) with that energy: E = M g l0 + M speed^2 / 2.
+``energy`` (J) and ``level_speed`` (m/s) are not model fields: they set the energy level of
+the conservative model's reduced map, ``level_speed`` being the horizontal speed at an apex
+of height l0 (the leg's length at touchdown) with that energy: E = M g l0 + M v^2 / 2.  It is
+named apart from a gait's ``apex_speed`` and ``mean_speed``.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ LEG_FIELDS = {
     "roll_speed": "m/s",
 }
 MODEL_FIELDS = {"mass": "kg", "gravity": "m/s^2", "damping": "N s/m", "sweep_rate": "rad/s"}
-LEVEL_FIELDS = {"energy": "J", "speed": "m/s"}
+LEVEL_FIELDS = {"energy": "J", "level_speed": "m/s"}
 PARAMETERS = {**LEG_FIELDS, **MODEL_FIELDS, **LEVEL_FIELDS}
 
 
@@ -35,6 +36,11 @@ def canonical(name: str) -> tuple[str, float]:
             return base, math.pi / 180.0
     if name in PARAMETERS:
         return name, 1.0
+    if name == "speed":
+        raise SpringlegError(
+            "the parameter 'speed' is now 'level_speed' (the apex speed at an apex of height "
+            "l0 on the energy level, apart from a gait's apex_speed and mean_speed)"
+        )
     choices = ", ".join(sorted(PARAMETERS) + ["touchdown_angle_deg"])
     raise SpringlegError(f"unknown parameter {short(name)}: choose one of {choices}")
 
@@ -50,7 +56,7 @@ def check_applies(model, name: str) -> None:
 
 
 def level_energy(model, name: str, value: float) -> float:
-    """Energy (J) that an ``energy`` or ``speed`` parameter value stands for."""
+    """Energy (J) that an ``energy`` or ``level_speed`` parameter value stands for."""
     if name == "energy":
         return value
     l0 = model.leg.rest_length_at(-model.leg.touchdown_angle)
@@ -60,7 +66,7 @@ def level_energy(model, name: str, value: float) -> float:
 def with_parameter(model, name: str, value: float):
     """A copy of ``model`` with parameter ``name`` set to ``value`` (SI, or degrees for _deg).
 
-    Level parameters (``energy``, ``speed``) leave the model unchanged; see
+    Level parameters (``energy``, ``level_speed``) leave the model unchanged; see
     :func:`level_energy`.  Raises ``SpringlegError`` (a ``ValueError``) with the reason when the
     value is impossible.
     """

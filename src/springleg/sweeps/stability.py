@@ -51,7 +51,7 @@ def _point_model(model, level, axes_values):
     energy = level
     for name, value in axes_values:
         base, _ = canonical(name)
-        if base in ("energy", "speed"):
+        if base in ("energy", "level_speed"):
             energy = level_energy(model, base, value)
         else:
             model = with_parameter(model, name, value)
@@ -323,7 +323,7 @@ def stability_map(
     model : ConservativeSLIP or ClockDrivenSLIP
     guess : (apex height, apex speed)
         Seed of the search; for the conservative model, also its energy level unless an axis
-        is ``energy`` or ``speed`` or ``energy`` is given.
+        is ``energy`` or ``level_speed`` or ``energy`` is given.
     x, y : Axis
     mesh : int
         Apex heights in the mesh search of the conservative model (two fixed points closer
