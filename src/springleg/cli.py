@@ -750,7 +750,7 @@ def _fixed_points(args) -> int:
 
 
 def _continue(args) -> int:
-    from springleg.analysis.continuation import continue_branch
+    from springleg.analysis.continuation import check_branch, continue_branch
     from springleg.io.config import load_config
 
     if args.out is not None:
@@ -763,31 +763,14 @@ def _continue(args) -> int:
             raise SpringlegError(f"--from and --to must be finite numbers, got {short(v)}")
     if args.start == args.stop:
         raise SpringlegError(f"the range {args.start:g}:{args.stop:g} is empty")
+    call = (cfg.model, _guess(cfg), args.param, args.start, args.stop)
+    opts = {"max_points": args.max_points, "settings": cfg.analysis_settings()}
+    # every argument checked before any work, and before --force empties a run folder
+    check_branch(*call, **opts)
     if args.out is None:
-        br = continue_branch(
-            cfg.model,
-            _guess(cfg),
-            args.param,
-            args.start,
-            args.stop,
-            max_points=args.max_points,
-            settings=cfg.analysis_settings(),
-        )
-        doc = _branch_doc(args, br)
+        doc = _branch_doc(args, continue_branch(*call, **opts))
     else:
-        from springleg.analysis.continuation import check_branch
-
-        # every argument checked before the run folder is opened (--force empties it)
-        check_branch(
-            cfg.model,
-            _guess(cfg),
-            args.param,
-            args.start,
-            args.stop,
-            max_points=args.max_points,
-            settings=cfg.analysis_settings(),
-        )
-        doc = _continue_into(args, cfg, continue_branch)
+        doc = _continue_into(args, call, opts)
     if args.json:
         print(_dumps(doc))
     else:
@@ -808,9 +791,10 @@ def _branch_doc(args, br) -> dict:
     }
 
 
-def _continue_into(args, cfg, continue_branch) -> dict:
+def _continue_into(args, call: tuple, opts: dict) -> dict:
     """``continue --out``: one chunk per branch point (the whole continuation state, exact),
     so that a resumed run follows the branch an uninterrupted one would."""
+    from springleg.analysis.continuation import continue_branch
     from springleg.io.runs import put
     from springleg.io.tables import write_branch_csv
     from springleg.plots.figures import branch_figure
@@ -828,13 +812,8 @@ def _continue_into(args, cfg, continue_branch) -> dict:
         if points:
             _say(f"resuming {args.out}: {len(points)} branch points done")
         br = continue_branch(
-            cfg.model,
-            _guess(cfg),
-            args.param,
-            args.start,
-            args.stop,
-            max_points=args.max_points,
-            settings=cfg.analysis_settings(),
+            *call,
+            **opts,
             resume=points or None,
             on_point=lambda i, point: run.save_arrays(f"point-{i:06d}", point),
         )
