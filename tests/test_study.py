@@ -112,10 +112,17 @@ def test_optimum_is_stable_and_confirmed_by_the_cli(tmp_path, capsys, tripod_con
     )
 
 
-@pytest.mark.slow
-def test_reproduce_quick_report_matches_the_commands(tmp_path, capsys):
-    out = tmp_path / "rep"
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    """One ``springleg reproduce --quick`` for the tests that read its files."""
+    out = tmp_path_factory.mktemp("reproduce") / "rep"
     assert main(["reproduce", "--quick", "--out", str(out)]) == 0
+    return out
+
+
+@pytest.mark.slow
+def test_reproduce_quick_report_matches_the_commands(quick_report, capsys):
+    out = quick_report
     capsys.readouterr()
     summary = json.loads((out / "summary.json").read_text())
     assert set(summary["legs"]) == {
@@ -205,3 +212,196 @@ def test_an_optimum_at_the_edge_of_its_box_is_flagged(tripod_config):
     )
     assert o is not None and o.at_bound == {"sweep_rate": "high"}
     assert o.controls["sweep_rate"] == pytest.approx(4.4, abs=1e-4 * 0.4)
+
+
+def _csv_rows(path):
+    import csv
+
+    with path.open(newline="") as fh:
+        return list(csv.DictReader(fh))
+
+
+def _md_tables(text: str) -> list[list[dict]]:
+    """The markdown tables of ``text``, each as rows of {header: cell}."""
+    tables, lines = [], text.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("| ") and i + 1 < len(lines) and lines[i + 1].startswith("|---"):
+            head = [c.strip() for c in line.strip("|").split("|")]
+            rows = []
+            for body in lines[i + 2 :]:
+                if not body.startswith("|"):
+                    break
+                rows.append(
+                    dict(zip(head, [c.strip() for c in body.strip("|").split("|")], strict=True))
+                )
+            tables.append(rows)
+    return tables
+
+
+NOT_A_VALUE = {"nan", "-nan", "+nan", "inf", "-inf", "+inf", "infinity", "-infinity", "none"}
+
+
+def _no_constant(name):
+    raise AssertionError(f"{name} in JSON: no value is null")
+
+
+@pytest.mark.slow
+def test_reproduce_outputs_spell_no_value_one_way_and_never_nan(quick_report):
+    """No NaN or inf in any CSV, the JSON or the report; no value is an empty CSV field, null
+    in JSON and - in the report; booleans in the CSV files are true/false."""
+    import re
+
+    empty = 0
+    for path in sorted(quick_report.rglob("*.csv")):
+        for row in _csv_rows(path):
+            for key, field in row.items():
+                assert field.strip().lower() not in NOT_A_VALUE | {"null"}, (path.name, key)
+                assert field not in ("True", "False"), (path.name, key, field)
+                empty += field == ""
+                if field.startswith("["):  # a list (the multipliers): JSON, null for no value
+                    json.loads(field, parse_constant=_no_constant)
+                    continue
+                try:
+                    x = float(field)
+                except ValueError:
+                    continue
+                assert math.isfinite(x), (path.name, key, field)
+    assert empty  # the quick run has values that do not exist (a reading without a gait)
+    json.loads((quick_report / "summary.json").read_text(), parse_constant=_no_constant)
+    text = (quick_report / "report.md").read_text()
+    assert not re.search(r"(?i)(?<![\w-])[+-]?(nan|inf|infinity)(?![\w-])", text)
+    tables = _md_tables(text)
+    assert len(tables) >= 5
+    for table in tables:
+        for row in table:
+            for key, cell in row.items():
+                assert cell and cell.lower() not in NOT_A_VALUE | {"null", "true", "false"}, (
+                    key,
+                    row,
+                )
+    # a reading without a gait: empty fields in readings.csv, - in the report, the same rows
+    readings = {r["reading"]: r for r in _csv_rows(quick_report / "readings.csv")}
+    table = next(t for t in tables if t and "1 basin" in t[0])
+    for row in table:
+        csv_row = readings[row["reading"]]
+        for n in ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both"):
+            assert (csv_row[f"{n} basin"] == "") == (row[f"{n[0]} basin"] == "-")
+    assert any(r["1-linear basin"] == "" for r in readings.values())
+
+
+def _at_edge(x: float, lo: float, hi: float) -> bool:
+    tol = 1e-4 * (hi - lo)  # the optimiser's bound tolerance, of the range's width
+    return x <= lo + tol or x >= hi - tol
+
+
+@pytest.mark.slow
+def test_reproduce_flags_stand_exactly_where_their_condition_holds(quick_report):
+    """Each flag, per leg, in robustness.csv, legs.csv, optimisation.csv, summary.json and the
+    report, against its condition computed from the numbers in the files."""
+    import tomllib
+
+    from springleg.reproduce import SHORT_STANCE
+
+    out = quick_report
+    legs = {r["leg"]: r for r in _csv_rows(out / "legs.csv")}
+    rob = {r["leg"]: r for r in _csv_rows(out / "robustness.csv")}
+    opt = _csv_rows(out / "optimisation.csv")
+    summary = json.loads((out / "summary.json").read_text())
+    fig10 = {r["leg"]: r for r in _md_tables((out / "report.md").read_text())[0]}
+    box = {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}  # the report's box
+    seen = set()
+    for name, r in rob.items():
+        cfg = tomllib.loads((out / "legs" / f"{name}.toml").read_text())
+        assert "sweep_limit_deg" not in cfg["rules"]  # the range is [-phi0, phi0]
+        sweep = cfg["model"]["sweep_rate"] * float(legs[name]["stance_time"])
+        optima = [o for o in opt if o["leg"] == name and o["found"] == "true"]
+        at_edge = [o for o in optima if any(_at_edge(float(o[k]), *lim) for k, lim in box.items())]
+        expected = {
+            "basin_share_zero": float(r["basin_share"]) == 0.0,
+            "short_stance": sweep / (2 * math.radians(cfg["leg"]["touchdown_angle_deg"]))
+            < SHORT_STANCE,
+            "step_down_at_bound": float(r["step_down"]) == float(r["step_down_bound"]),
+            "step_up_at_bound": float(r["step_up"]) == float(r["step_up_bound"]),
+            "optimum_at_bound": bool(at_edge),
+        }
+        want = {k for k, v in expected.items() if v}
+        seen |= {(k, v) for k, v in expected.items()}
+        assert set(filter(None, r["flags"].split("; "))) == want, name
+        assert set(filter(None, legs[name]["flags"].split("; "))) == want, name
+        assert set(summary["legs"][name]["flags"]) == want, name
+        assert set(filter(None, fig10[name]["flags"].split(", "))) - {"-"} == want, name
+        degenerate = want & {"basin_share_zero", "short_stance"}
+        assert ("degenerate" in fig10[name]["stable"]) == bool(degenerate), name
+        for o in optima:
+            assert (o["flags"] == "optimum_at_bound") == (o in at_edge), (name, o["objective"])
+    # both sides of the degenerate conditions occur in the quick run (leg 6 against 1-5)
+    assert {("basin_share_zero", True), ("basin_share_zero", False)} <= seen
+    assert {("short_stance", True), ("short_stance", False)} <= seen
+    for row in _csv_rows(out / "readings.csv"):
+        for n in ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both"):
+            zero = row[f"{n} basin"] != "" and float(row[f"{n} basin"]) == 0.0
+            assert (row[f"{n} flags"] == "basin_share_zero") == zero
+
+
+@pytest.mark.slow
+def test_reproduce_elastica_configs_say_how_its_stance_ends(quick_report):
+    """The elastica leg's stance ends by its own guard (zero normal force): its configs say
+    so, and the strides of the written gait end zero-force."""
+    from springleg.io.config import load_config
+
+    for path in sorted((quick_report / "legs").glob("*.toml")):
+        text = path.read_text()
+        elastica = 'stiffness_law = "elastica"' in text
+        assert ("[rules] liftoff is not read" in text) == elastica, path.name
+        if elastica:
+            cfg = load_config(path)
+            res = sl.simulate(cfg.model, cfg.initial, 3)
+            assert res.outcome.ok and set(res.strides["liftoff_event"]) == {"zero-force"}
+
+
+def test_the_elastica_leg_ends_stance_by_its_own_guard_under_either_liftoff_rule():
+    """[rules] liftoff is not read for the elastica leg: both rules run the same strides,
+    each ending where the normal force falls to zero."""
+    import dataclasses
+
+    model = leg_models()["6-elastica"]
+    start = sl.InitialState(height=0.1215, speed=0.65)
+    runs = []
+    for rule in ("rest-length", "zero-force"):
+        m = dataclasses.replace(model, rules=dataclasses.replace(model.rules, liftoff=rule))
+        runs.append(sl.simulate(m, start, 4))
+    assert runs[0].outcome.ok and runs[0].n_strides == 4
+    assert set(runs[0].strides["liftoff_event"]) == {"zero-force"}
+    np.testing.assert_array_equal(runs[0].strides.records, runs[1].strides.records)
+
+
+def test_figure10_title_names_each_leg_it_plots(monkeypatch):
+    """One bar per leg, and the title names exactly the legs plotted (six, with the elastica
+    leg), hatching the degenerate ones."""
+    from types import SimpleNamespace
+
+    from springleg.plots import figures
+    from springleg.reproduce import LEG_LABELS, LEG_NAMES
+
+    drawn = {}
+
+    def save(fig, path, title=None):
+        drawn["fig"], drawn["title"] = fig, title
+        return path
+
+    monkeypatch.setattr(figures, "_save", save)
+    metrics = {
+        n: SimpleNamespace(mean_speed=0.5 + i / 10, max_height=0.2, spectral_radius=0.8)
+        for i, n in enumerate(LEG_NAMES)
+    }
+    figures.figure10(metrics, "unused.png", labels=LEG_LABELS, hatched={"6-elastica"})
+    bars = drawn["fig"].axes[0].patches
+    assert len(bars) == len(LEG_NAMES) == 6
+    legs_line = drawn["title"].splitlines()[0]
+    assert legs_line == "legs: " + ", ".join(
+        f"{n.split('-')[0]} {LEG_LABELS[n]}" for n in LEG_NAMES
+    )
+    assert "6 elastica C-leg" in legs_line and "hatched" in drawn["title"]
+    assert [b.get_hatch() for b in bars] == [None] * 5 + ["//"]
+    figures.figure10(dict(list(metrics.items())[:2]), "unused.png")
+    assert drawn["title"] == "legs: 1 linear, 2 growing length"

@@ -16,6 +16,13 @@ one), ``figure10.png``, ``readings_map.png``, ``trends.png``; tables ``legs.csv`
 ``summary.json``; and ``legs/NAME.toml``, each leg's periodic gait as a config that
 ``springleg fixed-point`` reads.
 
+A result not of equal standing carries flags where it appears (the report's tables and text,
+the CSV files, a ``flags`` list per leg in ``summary.json``): a degenerate stable gait
+(``basin_share_zero``, ``short_stance``) and a value at a search's bound
+(``step_down_at_bound``, ``step_up_at_bound``, ``optimum_at_bound``).  No value is one thing
+everywhere: an empty CSV field, null in JSON, ``-`` in the report; CSV booleans are
+``true``/``false``.
+
 Every file is written atomically.  Given a ``checkpoint`` (the run folder of
 ``springleg.io.runs``), each unit of work is recorded as it completes: each leg's gait, each
 point of the trends grid, each row of the two readings maps, each reading, each leg's
@@ -71,7 +78,27 @@ DECAY = 1.0
 START = (0.14, 0.5)
 # layout of the checkpointed objects (gaits, metrics, optima): raise it when one changes, so
 # that a resumed run never unpickles chunks of another layout
-CHECKPOINT_FORMAT = 2
+CHECKPOINT_FORMAT = 3
+LEG_LABELS = {
+    "1-linear": "linear",
+    "2-growing-length": "growing rest length",
+    "3-falling-stiffness": "falling stiffness",
+    "4-both": "both",
+    "5-prbm": "PRBM C-leg",
+    "6-elastica": "elastica C-leg",
+}
+# a stance that sweeps less than this share of the leg's range [-phi0, sweep limit] is short:
+# the study's gaits sweep half of it or more (legs 1-5 here: 0.5-0.7); a gait that touches
+# the ground for a fraction of that is a hop on the spot of the leg, not the gait compared
+SHORT_STANCE = 0.25
+# the flags that make a stable gait degenerate (the other flags mark a value at a search bound)
+DEGENERATE = {"basin_share_zero": "basin share 0", "short_stance": "short stance"}
+# the elastica leg ends stance by its own guard (the ground's normal force falls to zero,
+# _kernels.elastic.elastic_guards): [rules] liftoff is not read for it
+ELASTICA_LIFTOFF = (
+    "stance of the elastica leg ends when the ground's normal force falls to zero (its own\n"
+    "guard); [rules] liftoff is not read for this leg"
+)
 
 
 def leg_models(
@@ -207,6 +234,46 @@ def readings_study(legs: dict, grid: int, strides: int, *, checkpoint=None) -> l
     return rows
 
 
+def _config_comment(model, comment: str) -> str:
+    if model.leg.stiffness_law == "elastica":
+        return comment + "\n" + ELASTICA_LIFTOFF
+    return comment
+
+
+def _stance_share(model, met) -> float:
+    """Share of the leg's range [-phi0, sweep limit] that its stance sweeps."""
+    return model.sweep_rate * met.stance_time / (model.leg.touchdown_angle + model.sweep_limit)
+
+
+def _gait_flags(model, met, rob: dict, optimum_at_bound: bool) -> list[str]:
+    """Names of the conditions that keep a leg's results from equal standing: its gait is
+    degenerate (no start of the basin grid settles on it; a short stance) or a value is a
+    search's bound rather than the leg's (a step survived at the top of its range, an optimum
+    at an edge of its box)."""
+    flags = []
+    if rob["basin_share"] == 0:
+        flags.append("basin_share_zero")
+    if _stance_share(model, met) < SHORT_STANCE:
+        flags.append("short_stance")
+    if rob["step_down_at_bound"]:
+        flags.append("step_down_at_bound")
+    if rob["step_up_at_bound"]:
+        flags.append("step_up_at_bound")
+    if optimum_at_bound:
+        flags.append("optimum_at_bound")
+    return flags
+
+
+def _reading_flags(row: dict) -> dict:
+    """A readings row with each leg's flags (``basin_share_zero``) after its basin share."""
+    out = {}
+    for k, v in row.items():
+        out[k] = v
+        if k.endswith(" basin"):
+            out[k.removesuffix(" basin") + " flags"] = "basin_share_zero" if v == 0 else ""
+    return out
+
+
 def _gait(model, seed=START):
     fp = find_fixed_point(model, seed)
     return fp, (gait_metrics(model, fp) if fp.converged else None)
@@ -220,14 +287,51 @@ def _write_csv(path: Path, rows: list[dict]) -> None:
 
 
 def _write_csv_to(path: Path, rows: list[dict]) -> None:
-    keys = list(rows[0])
+    keys = list(dict.fromkeys(k for r in rows for k in r))  # a row may lack later columns
     with path.open("w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys)
+        w = csv.DictWriter(fh, fieldnames=keys, restval="")
         w.writeheader()
         for r in rows:
-            w.writerow(
-                {k: (json.dumps(v) if isinstance(v, (list, dict)) else v) for k, v in r.items()}
-            )
+            w.writerow({k: _csv_field(v) for k, v in r.items()})
+
+
+def _no_value(v) -> bool:
+    """No value: None, an empty string, or a float that is not finite (no gait, no share)."""
+    if v is None or (isinstance(v, str) and v == ""):
+        return True
+    return isinstance(v, (float, np.floating)) and not math.isfinite(v)
+
+
+def _json_ready(v):
+    """``v`` with every missing or non-finite number as None and numpy scalars as Python's."""
+    if isinstance(v, dict):
+        return {k: _json_ready(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_json_ready(x) for x in v]
+    if isinstance(v, (bool, np.bool_)):
+        return bool(v)
+    if isinstance(v, (float, np.floating)):
+        return float(v) if math.isfinite(v) else None
+    if isinstance(v, np.integer):
+        return int(v)
+    return v
+
+
+def _csv_field(v):
+    """One CSV field: empty for no value, ``true``/``false``, JSON for lists."""
+    if isinstance(v, (list, tuple, dict)):
+        return json.dumps(_json_ready(v), allow_nan=False)
+    if _no_value(v):
+        return ""
+    if isinstance(v, (bool, np.bool_)):
+        return "true" if v else "false"
+    if isinstance(v, np.floating):
+        return float(v)
+    return v
+
+
+def _flag_field(flags) -> str:
+    return "; ".join(flags)
 
 
 TRENDS = ("2 slows and raises", "3 speeds up and lowers", "4 raises at about the same speed")
@@ -337,11 +441,11 @@ def run(
             dump_config(
                 model,
                 InitialState(height=fp.apex_height, speed=fp.apex_speed),
-                comment=f"leg {name}: its periodic gait (springleg reproduce)",
+                comment=_config_comment(
+                    model, f"leg {name}: its periodic gait (springleg reproduce)"
+                ),
             ),
         )
-    _write_csv(out / "legs.csv", rows)
-    _figure(figures.figure10, metrics, out / "figure10.png")
 
     # ---- trends across the plausible region of b and C2
     say("trends across damping and C2")
@@ -415,12 +519,12 @@ def run(
     reading_rows = readings_study(
         legs, 5 if quick else 10, 50 if quick else 100, checkpoint=checkpoint
     )
-    _write_csv(out / "readings.csv", reading_rows)
+    _write_csv(out / "readings.csv", [_reading_flags(r) for r in reading_rows])
 
     # ---- per-leg optimisation of what the robot controls
     say("optimisation of touchdown angle and sweep rate")
     bounds = {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}
-    opt_rows = []
+    opt_rows, optimum_at_bound = [], {}
     for name, model in legs.items():
         common = {
             "grid": 4 if quick else 8,
@@ -451,7 +555,7 @@ def run(
         for objective in OBJECTIVES:
             o = optima[objective]
             if o is None:
-                opt_rows.append({"leg": name, "objective": objective, "found": False})
+                opt_rows.append({"leg": name, "objective": objective, "found": False, "flags": []})
                 continue
             opt_rows.append(
                 {
@@ -466,17 +570,20 @@ def run(
                     "stable": o.metrics.stable,
                     # a control at an edge of the box: the box's optimum, not the leg's
                     "at_bound": "; ".join(f"{k}={v}" for k, v in o.at_bound.items()),
+                    "flags": ["optimum_at_bound"] if o.at_bound else [],
                 }
             )
+            optimum_at_bound[name] = optimum_at_bound.get(name, False) or bool(o.at_bound)
             write_text(
                 out / "legs" / f"{name}-best-{objective}.toml",
                 dump_config(
                     o.model,
                     InitialState(height=o.fixed_point.apex_height, speed=o.fixed_point.apex_speed),
-                    comment=f"leg {name} at its optimum for {objective} (springleg reproduce)",
+                    comment=_config_comment(
+                        o.model, f"leg {name} at its optimum for {objective} (springleg reproduce)"
+                    ),
                 ),
             )
-    _write_csv(out / "optimisation.csv", opt_rows)
 
     # ---- robustness at each leg's gait
     say("robustness: steps and basins")
@@ -499,26 +606,38 @@ def run(
             return {
                 "leg": name,
                 "step_down": down.height,
+                "step_down_bound": down.bound,
                 "step_down_at_bound": down.at_bound,
                 "step_up": up.height,
+                "step_up_bound": up.bound,
                 "step_up_at_bound": up.at_bound,
                 "basin_share": share,
             }
 
-        rob_rows.append(_step(checkpoint, f"robustness-{name}", robustness))
+        rob = dict(_step(checkpoint, f"robustness-{name}", robustness))
+        rob["flags"] = _gait_flags(model, met, rob, optimum_at_bound.get(name, False))
+        rob_rows.append(rob)
         summary_legs[name].update(
             {
-                k: rob_rows[-1][k]
+                k: rob[k]
                 for k in (
                     "step_down",
                     "step_down_at_bound",
                     "step_up",
                     "step_up_at_bound",
                     "basin_share",
+                    "flags",
                 )
             }
         )
-    _write_csv(out / "robustness.csv", rob_rows)
+        rows[list(legs).index(name)]["flags"] = rob["flags"]
+    _write_csv(out / "robustness.csv", [{**r, "flags": _flag_field(r["flags"])} for r in rob_rows])
+    _write_csv(out / "legs.csv", [{**r, "flags": _flag_field(r.get("flags", []))} for r in rows])
+    _write_csv(
+        out / "optimisation.csv", [{**r, "flags": _flag_field(r["flags"])} for r in opt_rows]
+    )
+    degenerate = {r["leg"] for r in rob_rows if set(r["flags"]) & set(DEGENERATE)}
+    _figure(figures.figure10, metrics, out / "figure10.png", labels=LEG_LABELS, hatched=degenerate)
 
     summary = {
         "legs": summary_legs,
@@ -530,7 +649,9 @@ def run(
         "quick": quick,
         "readings": {"stiffness": 4200.0, "damping": 10.0, "stiffness_decay": DECAY},
     }
-    write_text(out / "summary.json", json.dumps(summary, indent=2))
+    # no value is null, never NaN (allow_nan=False refuses one that slipped through)
+    summary = _json_ready(summary)
+    write_text(out / "summary.json", json.dumps(summary, indent=2, allow_nan=False))
     _report(
         out,
         rows,
@@ -543,6 +664,7 @@ def run(
         quick,
         reading_rows=reading_rows,
         foot_share=foot_share,
+        stance_share={n: _stance_share(legs[n], m) for n, m in metrics.items()},
     )
     return summary
 
@@ -553,10 +675,32 @@ def _table(rows: list[dict], keys: list[str], fmt: str = "{:.4g}") -> str:
     for r in rows:
         cells = []
         for k in keys:
-            val = r.get(k, "")
-            cells.append(fmt.format(val) if isinstance(val, float) else str(val))
+            cells.append(_md_cell(r.get(k), fmt))
         body += "| " + " | ".join(cells) + " |\n"
     return head + body
+
+
+def _md_cell(v, fmt: str = "{:.4g}") -> str:
+    """One markdown cell: ``-`` for no value, yes/no, flag names, numbers in ``fmt``."""
+    if isinstance(v, (list, tuple)):
+        v = ", ".join(map(str, v))
+    if _no_value(v):
+        return "-"
+    if isinstance(v, (bool, np.bool_)):
+        return "yes" if v else "no"
+    if isinstance(v, (float, np.floating)):
+        return fmt.format(v)
+    return str(v)
+
+
+def _stable_cell(stable, flags) -> str:
+    """yes/no, and for a stable gait that is degenerate, why."""
+    if _no_value(stable):
+        return "-"
+    why = [DEGENERATE[f] for f in flags if f in DEGENERATE]
+    if stable and why:
+        return f"yes ({', '.join(why)}: degenerate)"
+    return _md_cell(bool(stable))
 
 
 FIG10_COLUMNS = [
@@ -568,6 +712,7 @@ FIG10_COLUMNS = [
     "cost_of_transport",
     "duty_factor",
     "stance_time",
+    "flags",
 ]
 OPT_COLUMNS = [
     "leg",
@@ -578,6 +723,7 @@ OPT_COLUMNS = [
     "cost_of_transport",
     "spectral_radius",
     "at_bound",
+    "flags",
 ]
 
 
@@ -598,6 +744,7 @@ def _report(
     *,
     reading_rows,
     foot_share,
+    stance_share,
 ):
     legs4 = ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both")
     search_text = (
@@ -610,7 +757,12 @@ def _report(
         [
             {
                 "reading": r["reading"],
-                **{f"{n[0]} stable": r[f"{n} stable"] for n in legs4},
+                **{
+                    f"{n[0]} stable": _stable_cell(
+                        r[f"{n} stable"], ["basin_share_zero"] if r[f"{n} basin"] == 0 else []
+                    )
+                    for n in legs4
+                },
                 **{f"{n[0]} basin": r[f"{n} basin"] for n in legs4},
                 "trends 2/3/4": "/".join(
                     "-" if r[k] == "" else ("yes" if r[k] else "no") for k in TRENDS
@@ -632,6 +784,28 @@ def _report(
         }
         for r in rob_rows
     ]
+    flags = {r["leg"]: r["flags"] for r in rob_rows}
+    fig10_table = [
+        {**r, "stable": _stable_cell(r.get("stable"), flags.get(r["leg"], []))} for r in rows
+    ]
+    lines = []
+    for r in rob_rows:
+        why = [DEGENERATE[f] for f in r["flags"] if f in DEGENERATE]
+        if not why:
+            continue
+        found = [o for o in opt_rows if o["leg"] == r["leg"] and o["found"]]
+        optima = (
+            "; every optimum found lies at an edge of the box"
+            if found and all(o["flags"] for o in found)
+            else ""
+        )
+        lines.append(
+            f"- {r['leg']}: stable but degenerate ({', '.join(why)}): basin share "
+            f"{_md_cell(r['basin_share'])}, the stance sweeps {stance_share[r['leg']]:.0%} of "
+            f"the leg's range, step down {_md_cell(r['step_down'])} m{optima}; not compared "
+            "on equal terms with the other legs"
+        )
+    flagged = "Degenerate stable gaits:\n\n" + "\n".join(lines) if lines else ""
     text = f"""# The effect of leg design on running gaits, redone
 
 Generated by `springleg reproduce{" --quick" if quick else ""}`.  Base gait: M = 2.69 kg,
@@ -652,7 +826,18 @@ The study's gait as given (k = 1400 N/m, b = 5 N s/m) does not run:
 ## Figure 10 at the periodic gaits
 ![figure 10](figure10.png)
 
-{_table(rows, FIG10_COLUMNS)}
+{_table(fig10_table, FIG10_COLUMNS)}
+{flagged or "No leg's gait is degenerate."}
+
+`flags` (also in `legs.csv`, `robustness.csv`, `optimisation.csv` and per leg in
+`summary.json`) names what keeps a result from equal standing: `basin_share_zero`, no start
+of the robustness grid of apex states settles on the gait; `short_stance`, the stance sweeps
+less than {SHORT_STANCE:.0%} of the leg's range (-phi0 to the sweep limit; the study's gaits
+sweep half of it); `step_down_at_bound` and `step_up_at_bound`, the gait survives the top of
+the step search (the value is a lower bound); `optimum_at_bound`, an optimum of the leg lies at
+an edge of its box.  A stable gait with either of the first two is marked degenerate.
+Throughout, `-` marks no value (an empty field in the CSV files, null in `summary.json`).
+
 mean_speed is the mean forward speed over a stride (stride length over stride time; the
 apex speed is in `legs.csv`); max height the apex of the periodic gait;
 cost of transport the actuator work per stride (the hip motor's, plus the work of the leg's
@@ -679,15 +864,17 @@ Leg 1 over the foot's slide speed (Fig. 5) and the straight leg's rest length: s
 ## The open readings one at a time
 Each reading changed alone from the base: whether each leg of Figure 10 has a stable periodic
 gait, the share of a grid of initial apex states (height from touchdown height to 0.3 m x speed
-0.1-1.5 m/s) that settles on it, and whether the study's trends hold (- where not all four
-legs are stable).  Rest lengths apply to the straight legs 1 and 3, rolling to the C-legs 2 and
-4; the other legs keep the base there.  All of it in `readings.csv`.
+0.1-1.5 m/s) that settles on it (a stable gait with a share of 0 is marked degenerate), and
+whether the study's trends hold (- where not all four legs are stable, or no gait).  Rest
+lengths apply to the straight legs 1 and 3, rolling to the C-legs 2 and 4; the other legs
+keep the base there.  All of it in `readings.csv`.
 
 {readings_table}
 
 ## Per-leg optimisation (touchdown angle 10-35 deg, sweep rate 2-10 rad/s)
 {search_text}: the best gait found, not a proven optimum.  `at_bound` names a control
-that ends at an edge of its range (`low` or `high`): the optimum there is the box's.
+that ends at an edge of its range (`low` or `high`): the optimum there is the box's (flag
+`optimum_at_bound`); `-` in every column: no stable gait found in the box.
 
 {_table(opt_rows, OPT_COLUMNS)}
 ## Robustness at each leg's gait
@@ -696,6 +883,6 @@ survives the top of the search range: ten touchdown heights down, the apex heigh
 touchdown height up; `step_down_at_bound` and `step_up_at_bound` in `robustness.csv`), and
 the share of a grid of apex states (height x speed) that converges to the gait.
 
-{_table(rob_table, ["leg", "step_down", "step_up", "basin_share"])}
+{_table(rob_table, ["leg", "step_down", "step_up", "basin_share", "flags"])}
 """
     write_text(out / "report.md", text)

@@ -116,9 +116,20 @@ def stability_map_figure(ds, path: str | Path, title: str | None = None) -> Path
     return _save(fig, path, title)
 
 
-def figure10(metrics: dict, path: str | Path) -> Path:
-    """The study's Figure 10 at periodic gaits: speed, maximum height, spectral radius."""
+def figure10(
+    metrics: dict,
+    path: str | Path,
+    *,
+    labels: dict[str, str] | None = None,
+    hatched=(),
+) -> Path:
+    """The study's Figure 10 at periodic gaits: speed, maximum height, spectral radius.
+
+    One bar per leg of ``metrics`` (names ``"N-..."``, ticks ``N``); the title names the legs
+    plotted, by ``labels`` where given.  Legs in ``hatched`` (degenerate gaits) are hatched.
+    """
     names = list(metrics)
+    labels = labels or {}
     fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
     values = [
         ([metrics[n].mean_speed for n in names], "mean speed (m/s)"),
@@ -126,7 +137,11 @@ def figure10(metrics: dict, path: str | Path) -> Path:
         ([metrics[n].spectral_radius for n in names], "spectral radius"),
     ]
     for ax, (vals, label) in zip(axes, values, strict=True):
-        ax.bar(range(len(names)), vals, color=[f"C{i}" for i in range(len(names))])
+        bars = ax.bar(range(len(names)), vals, color=[f"C{i}" for i in range(len(names))])
+        for bar, n in zip(bars, names, strict=True):
+            if n in hatched:
+                bar.set_hatch("//")
+                bar.set_edgecolor("k")
         ax.set_xticks(range(len(names)), [n.split("-")[0] for n in names])
         ax.set_xlabel("leg")
         ax.set_ylabel(label)
@@ -134,11 +149,12 @@ def figure10(metrics: dict, path: str | Path) -> Path:
         if label == "maximum height (m)" and vals:
             ax.set_ylim(min(vals) * 0.95, max(vals) * 1.02)
     axes[2].axhline(1.0, color="k", ls=":", lw=0.8)
-    return _save(
-        fig,
-        path,
-        "legs: 1 linear, 2 growing rest length, 3 falling stiffness, 4 both, 5 PRBM C-leg",
+    title = "legs: " + ", ".join(
+        f"{n.split('-')[0]} {labels.get(n, n.partition('-')[2].replace('-', ' '))}" for n in names
     )
+    if any(n in hatched for n in names):
+        title += "\nhatched: a degenerate gait (see the report's flags)"
+    return _save(fig, path, title)
 
 
 def trend_maps(rows: list[dict], path: str | Path) -> Path:
