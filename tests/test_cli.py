@@ -284,3 +284,15 @@ def test_unusable_out_is_one_line_exit_2(capsys, tmp_path, argv, kind):
     assert code == 2 and stdout == ""
     assert err.count("\n") == 1 and expected in err and "Traceback" not in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["afile"]
+
+
+def test_an_angle_in_degrees_where_radians_are_read_says_so(capsys):
+    code = main(
+        ["stability-map", str(EXAMPLES / "edubot-conservative.toml"), "--x",
+         "touchdown_angle=20:50:3", "--y", "level_speed=0.5:1:2", "--out", "/tmp/unused-map"]
+    )  # fmt: skip
+    _, err = capsys.readouterr()
+    assert code == 2 and err.count("\n") == 1
+    assert "read in radians" in err and "touchdown_angle_deg" in err
+    with pytest.raises(sl.SpringlegError, match="math.radians"):
+        sl.LegParameters(touchdown_angle=20.0, stiffness=1e3, rest_length=1.0)

@@ -265,3 +265,34 @@ def test_clock_driven_has_an_exactly_zero_multiplier(tripod_config):
         rd_td(*a0) - rd_td(fp.apex_height, fp.apex_speed)
     )
     assert ratio == pytest.approx(fp.multipliers[0].real, rel=1e-4)
+
+
+def test_grazing_gait_is_flagged_and_its_map_cell_is_well_defined():
+    """Edubot's conservative leg at 37 degrees, level speed 1.5 m/s, has a gait whose apex
+    lies 0.5 um above the touchdown height (0.3 ms of flight): the finite-difference step
+    crosses the touchdown height, so its Jacobian is one-sided there, and the map's slope
+    grows like 1/sqrt(h - y_td): the gait is flagged "grazing".  The stability map's cell
+    reports the other gait, with finite multipliers, whichever Jacobian it uses."""
+    from springleg.analysis.parameters import level_energy, with_parameter
+    from springleg.sweeps.stability import _conservative_point
+
+    cfg = sl.load_config("examples/edubot-conservative.toml")
+    m = with_parameter(cfg.model, "touchdown_angle_deg", 37.0)
+    e = level_energy(m, "level_speed", 1.5)
+    y_td, top = m.touchdown_height, e / (m.mass * m.gravity)
+    box = [(y_td + 1e-9, top - 1e-9 * top)]
+    by_method = {}
+    for jac in ("fd", "exact"):
+        fps = find_fixed_points(m, box, mesh=24, energy=e, jacobian=jac)
+        graze = [p for p in fps if "grazing" in p.flags]
+        assert len(fps) == 2 and len(graze) == 1
+        g = graze[0]
+        assert g.descent_time == pytest.approx(math.sqrt(2 * (g.apex_height - y_td) / 9.8))
+        assert g.multipliers and g.multipliers[0].real < -10  # finite, strongly unstable
+        best, count, _ = _conservative_point(m, e, 24, jac, None)
+        assert count == 2 and not best.flags and np.isfinite(best.spectral_radius)
+        by_method[jac] = best
+    assert by_method["fd"].apex_height == pytest.approx(by_method["exact"].apex_height, abs=1e-9)
+    assert by_method["fd"].multipliers[0].real == pytest.approx(
+        by_method["exact"].multipliers[0].real, rel=1e-6
+    )

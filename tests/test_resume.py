@@ -340,7 +340,10 @@ def test_finished_map_is_not_redone_unless_forced(tmp_path, capsys):
     data, stamp = (out / "map.nc").read_bytes(), (out / "map.nc").stat().st_mtime_ns
     assert main(argv) == 0
     again, err = capsys.readouterr()
-    assert again.strip() == first.strip()  # the same summary, from the manifest
+    # the same summary, from the manifest, saying that nothing was written
+    first, again = first.strip(), again.strip()  # the transient progress bar leaves a newline
+    assert first.startswith("wrote ") and again.startswith("holds ")
+    assert again.removeprefix("holds") == first.removeprefix("wrote")
     assert err.count("\n") == 1 and "nothing to redo" in err
     assert (out / "map.nc").stat().st_mtime_ns == stamp
     assert main([*argv, "--force"]) == 0  # runs it again, to the same bytes

@@ -544,7 +544,7 @@ def _table(result) -> None:
     shown = list(range(n))
     if n > TABLE_ROWS:
         shown = shown[: TABLE_ROWS // 2] + shown[-TABLE_ROWS // 2 :]
-    t = Table(title=f"{result.model.type_name} SLIP, {n} strides")
+    t = Table(title=f"{result.model.type_name} SLIP, {n} stride{'' if n == 1 else 's'}")
     for col in (
         "stride",
         "apex height (m)",
@@ -612,7 +612,8 @@ def _simulate(args) -> int:
     else:
         _table(result)
         if args.out is not None:
-            print(f"wrote {args.out}/strides.csv, trajectory.csv, figure4.png")
+            extra = ", apex.png" if result.n_strides else ""
+            print(f"wrote {args.out}/strides.csv, trajectory.csv, figure4.png{extra}")
     return 0
 
 
@@ -655,6 +656,20 @@ def _out_run(args, command: str, keys: tuple[str, ...], inputs: dict):
         raise
 
 
+def _fmt_at(values) -> str:
+    return ", ".join(f"at {v:.6g}" for v in values) or "none"
+
+
+def _fmt_flags(fp) -> str:
+    """A fixed point's flags as a warning after its class (empty when it has none)."""
+    notes = {
+        "grazing": f"grazing: {fp.descent_time * 1e3:.2g} ms from apex to touchdown, "
+        "multipliers unreliable",
+        "no_multipliers": "no multipliers: the Jacobian could not be formed",
+    }
+    return "".join(f" ({notes[f]})" for f in fp.flags)
+
+
 def _fmt_mult(mults) -> str:
     return (
         ", ".join(f"{m.real:.6g}" if m.imag == 0 else f"{m.real:.6g}{m.imag:+.6g}j" for m in mults)
@@ -692,7 +707,7 @@ def _fixed_point(args) -> int:
         )
         print(
             f"multipliers: {_fmt_mult(fp.multipliers)} ({fp.jacobian_method}); "
-            f"{'stable' if fp.stable else 'unstable'}"
+            f"{'stable' if fp.stable else 'unstable'}{_fmt_flags(fp)}"
         )
     else:
         print(f"no periodic gait found: {fp.message}")
@@ -744,7 +759,7 @@ def _fixed_points(args) -> int:
     for p in fps:
         print(
             f"  apex {p.apex_height:.9g} m, {p.apex_speed:.9g} m/s; multipliers "
-            f"{_fmt_mult(p.multipliers)}; {'stable' if p.stable else 'unstable'}"
+            f"{_fmt_mult(p.multipliers)}; {'stable' if p.stable else 'unstable'}{_fmt_flags(p)}"
         )
     return 0
 
@@ -775,7 +790,7 @@ def _continue(args) -> int:
         print(_dumps(doc))
     else:
         print(f"{doc['points']} points along {args.param}: {doc['message']}")
-        print(f"folds at {doc['folds'] or 'none'}; period doublings at {doc['flips'] or 'none'}")
+        print(f"folds: {_fmt_at(doc['folds'])}; period doublings: {_fmt_at(doc['flips'])}")
         if args.out is not None:
             print(f"wrote {args.out}/branch.csv" + (", branch.png" if doc["points"] else ""))
     return 0 if doc["points"] else 1
@@ -856,7 +871,8 @@ def _stability_map(args) -> int:
     args.y_axis = [ya.name, ya.start, ya.stop, ya.num]
     keys = ("x_axis", "y_axis", "mesh", "jacobian")
     with _out_run(args, "stability-map", keys, {"config": args.config}) as run:
-        if run.finished:
+        already = run.finished
+        if already:
             counts = run.result()["counts"]
         else:
             # one chunk per row of the map, recorded as it arrives from any executor
@@ -892,8 +908,9 @@ def _stability_map(args) -> int:
                 for k, name in enumerate(ds["class"].attrs["flag_meanings"].split())
             }
             run.complete(result={"counts": counts})
+    verb = "holds" if already else "wrote"
     print(
-        f"wrote {args.out}/map.nc and map.png; " + ", ".join(f"{v} {k}" for k, v in counts.items())
+        f"{verb} {args.out}/map.nc and map.png; " + ", ".join(f"{v} {k}" for k, v in counts.items())
     )
     return 0
 

@@ -12,6 +12,7 @@ of the energy direction is excluded).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,6 +35,9 @@ def _check_common(model, jacobian, settings, tol) -> None:
     v.settings(settings)
     v.positive("tol", tol)
 
+
+# a gait whose flight from apex to touchdown is shorter than this (s) grazes the ground
+GRAZING_TIME = 1e-3
 
 # a Newton iteration that stagnates with max|P(x) - x| within this multiple of the tolerance
 # has reached the rounding floor of the map and counts as converged
@@ -62,6 +66,20 @@ class FixedPoint:
     jacobian_method: str
     iterations: int
     message: str
+    descent_time: float = float("nan")  # s, apex to touchdown: sqrt(2 (h - y_td) / g)
+
+    @property
+    def flags(self) -> tuple[str, ...]:
+        """Why the gait, though found, should not stand with the others: ``"grazing"`` (the
+        flight from apex to touchdown is shorter than ``GRAZING_TIME``: the map's slope grows
+        like 1/sqrt(h - y_td) there, so the multipliers are unreliable), ``"no_multipliers"``
+        (the Jacobian could not be formed)."""
+        out = []
+        if self.converged and self.descent_time < GRAZING_TIME:
+            out.append("grazing")
+        if self.converged and not self.multipliers:
+            out.append("no_multipliers")
+        return tuple(out)
 
     @property
     def spectral_radius(self) -> float:
@@ -87,6 +105,8 @@ class FixedPoint:
             "jacobian_method": self.jacobian_method,
             "iterations": self.iterations,
             "message": self.message,
+            "descent_time": self.descent_time,
+            "flags": list(self.flags),
         }
 
 
@@ -118,6 +138,8 @@ def _result(rmap, x, converged, iterations, message, jacobian) -> FixedPoint:
         if np.all(np.isfinite(J)):
             mults = _multipliers(J)
     energy = rmap.energy if rmap.energy is not None else rmap.energy_of(apex[0], apex[1])
+    drop = float(apex[0]) - rmap.model.touchdown_height
+    descent = math.sqrt(2.0 * drop / rmap.model.gravity) if drop >= 0.0 else float("nan")
     return FixedPoint(
         converged=converged,
         section=rmap.section,
@@ -131,6 +153,7 @@ def _result(rmap, x, converged, iterations, message, jacobian) -> FixedPoint:
         jacobian_method=method,
         iterations=iterations,
         message=message if converged else f"{message} (last outcome: {outcome.label})",
+        descent_time=descent,
     )
 
 

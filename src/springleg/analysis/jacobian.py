@@ -35,20 +35,37 @@ from springleg.errors import SpringlegError
 
 
 def fd_jacobian(rmap, x, *, rel_step: float = 1e-5, floor: float = 0.1) -> np.ndarray:
-    """Central-difference Jacobian of ``rmap`` at ``x`` (dim x dim); NaN if the map fails."""
+    """Central-difference Jacobian of ``rmap`` at ``x`` (dim x dim).
+
+    Where the map is undefined on one side of a coordinate (a gait whose apex lies within a
+    step of the touchdown height, a parameter at its bound) that column is a one-sided
+    difference from the defined side (first order); a column is NaN only where the map fails
+    on both sides.
+    """
     x = np.asarray(x, dtype=float).ravel()
     n = x.size
     steps = rel_step * np.maximum(np.abs(x), floor)
-    pts = np.empty((2 * n, n))
+    pts = np.empty((2 * n + 1, n))
     for i in range(n):
         pts[2 * i] = x
         pts[2 * i + 1] = x
         pts[2 * i, i] += steps[i]
         pts[2 * i + 1, i] -= steps[i]
+    pts[2 * n] = x
     out, _ = rmap.batch(pts)
+    centre = out[2 * n]
     J = np.empty((n, n))
     for i in range(n):
-        J[:, i] = (out[2 * i] - out[2 * i + 1]) / (2.0 * steps[i])
+        up, down = out[2 * i], out[2 * i + 1]
+        ok_up, ok_down = bool(np.all(np.isfinite(up))), bool(np.all(np.isfinite(down)))
+        if ok_up and ok_down:
+            J[:, i] = (up - down) / (2.0 * steps[i])
+        elif ok_up:
+            J[:, i] = (up - centre) / steps[i]
+        elif ok_down:
+            J[:, i] = (centre - down) / steps[i]
+        else:
+            J[:, i] = np.nan
     return J
 
 

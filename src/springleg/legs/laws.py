@@ -137,8 +137,15 @@ class LegParameters:
     def __post_init__(self) -> None:
         a = v.finite("touchdown_angle", self.touchdown_angle)
         if not 0.0 <= a < math.pi / 2:
+            hint = ""
+            if 0.0 < a < 90.0:  # a value in degrees given where radians are read
+                hint = (
+                    f" (it is read in radians: {a:g} rad; give math.radians({a:g}), or "
+                    "touchdown_angle_deg in a config or an axis)"
+                )
             raise SpringlegError(
-                f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} degrees"
+                f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} "
+                f"degrees{hint}"
             )
         v.choice("rest_length_law", self.rest_length_law, REST_LENGTH_LAWS)
         v.choice("stiffness_law", self.stiffness_law, STIFFNESS_LAWS)

@@ -75,7 +75,11 @@ def _conservative_point(model, energy, mesh, jacobian, settings):
         _, codes = rmap.batch(xs)
         ran = np.any(codes == Outcome.STRIDE_LIMIT.code)
         return None, 0, CLASSES.index("none" if ran else "fell")
-    best = min(fps, key=lambda p: p.spectral_radius)
+    # the most stable gait with known multipliers (a NaN radius would make min() pick by
+    # order), a gait that grazes the ground only where there is no other
+    finite = [p for p in fps if np.isfinite(p.spectral_radius)]
+    known = [p for p in finite if not p.flags] or finite or fps
+    best = min(known, key=lambda p: p.spectral_radius)
     return best, len(fps), CLASSES.index("stable" if best.stable else "unstable")
 
 
