@@ -11,6 +11,7 @@ import pytest
 import springleg as sl
 from conftest import EXAMPLES
 from springleg.cli import main
+from springleg.io.config import dump_config, parse_config
 
 HUMAN = """
 [model]
@@ -296,3 +297,22 @@ def test_an_angle_in_degrees_where_radians_are_read_says_so(capsys):
     assert "read in radians" in err and "touchdown_angle_deg" in err
     with pytest.raises(sl.SpringlegError, match="math.radians"):
         sl.LegParameters(touchdown_angle=20.0, stiffness=1e3, rest_length=1.0)
+
+
+def test_liftoff_rule_for_the_elastica_leg_is_refused_not_ignored(capsys, tmp_path):
+    """The elastica leg's stance ends by its own guard: a liftoff rule for it would be
+    silently ignored, so the config refuses it; a written gait omits it and reads back."""
+    text = (EXAMPLES / "edubot-elastica.toml").read_text()
+    cfg_file = tmp_path / "e.toml"
+    cfg_file.write_text(
+        text + '\n[rules]\nliftoff = "zero-force"\n'
+        if "[rules]" not in text
+        else text.replace("[rules]", '[rules]\nliftoff = "zero-force"')
+    )
+    assert main(["simulate", str(cfg_file), "--strides", "1"]) == 2
+    assert "liftoff does not apply to the elastica leg" in capsys.readouterr().err
+    cfg = sl.load_config(EXAMPLES / "edubot-elastica.toml")
+    dumped = dump_config(cfg.model, cfg.initial)
+    assert "\nliftoff =" not in dumped
+    again = parse_config(dumped)
+    assert again.model == cfg.model

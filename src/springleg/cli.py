@@ -447,6 +447,7 @@ def _reproduce(args) -> int:
             f"  leg {name}: mean speed {leg['mean_speed']:.4f} m/s, "
             f"max height {leg['max_height']:.4f} m, "
             f"{'stable' if leg['stable'] else 'unstable'}"
+            + (f" (flags: {', '.join(leg['flags'])})" if leg.get("flags") else "")
         )
     return 0
 

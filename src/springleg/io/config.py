@@ -201,6 +201,11 @@ def _build(t: dict) -> Config:
         leg = LegParameters(touchdown_angle=math.radians(angle_deg), **legkw)
         section = "rules"
         r = dict(t["rules"])
+        if "liftoff" in r and leg.stiffness_law == "elastica":
+            raise SpringlegError(
+                "liftoff does not apply to the elastica leg: its stance ends when the ground's "
+                "normal force falls to zero; remove the key"
+            )
         if "sweep_limit_deg" in r:
             s = r.pop("sweep_limit_deg")
             if not 0.0 <= s <= 90.0:
@@ -335,8 +340,9 @@ def dump_config(model, initial, *, comment: str = "") -> str:
         f"foot_motion = {val(leg.foot_motion)}",
         "",
         "[rules]",
-        f"liftoff = {val(rules.liftoff)}",
     ]
+    if leg.stiffness_law != "elastica":  # its stance ends by its own guard
+        lines.append(f"liftoff = {val(rules.liftoff)}")
     if rules.sweep_limit is not None:
         lines.append(f"sweep_limit_deg = {val(_m.degrees(rules.sweep_limit))}")
     lines += [
