@@ -230,7 +230,7 @@ def solve_contact(
             progress = norm < 0.5 * best
             stalls = np.where(progress, 0, stalls + 1)
             best = np.minimum(best, np.where(np.isfinite(norm), norm, np.inf))
-            done |= (norm < tol) | ((stalls >= STALLS) & (best <= ACCEPT * tol))
+            done |= (norm < tol) | ((stalls >= STALLS) & (norm <= ACCEPT * tol))
             if np.all(done | ~ok):
                 break
             J = np.empty((psi.size, 3, 3))
