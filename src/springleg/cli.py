@@ -856,17 +856,15 @@ def _stability_map(args) -> int:
     cfg = load_config(args.config)
     xa, ya = parse_axis(args.x), parse_axis(args.y)
     # every argument checked before the run folder is opened (--force empties it)
-    check_map(
-        cfg.model,
-        _guess(cfg),
-        xa,
-        ya,
-        mesh=args.mesh,
-        jacobian=args.jacobian,
-        executor=args.executor,
-        workers=args.workers,
-        settings=cfg.analysis_settings(),
-    )
+    call = (cfg.model, _guess(cfg), xa, ya)
+    opts = {
+        "mesh": args.mesh,
+        "jacobian": args.jacobian,
+        "executor": args.executor,
+        "workers": args.workers,
+        "settings": cfg.analysis_settings(),
+    }
+    check_map(*call, **opts)
     # axes by value, so that 1e4 and 10000 name the same run
     args.x_axis = [xa.name, xa.start, xa.stop, xa.num]
     args.y_axis = [ya.name, ya.start, ya.stop, ya.num]
@@ -888,16 +886,9 @@ def _stability_map(args) -> int:
                 task = bar.add_task(f"stability map {xa.num} x {ya.num}", total=xa.num)
                 bar.advance(task, len(done))
                 ds = stability_map(
-                    cfg.model,
-                    _guess(cfg),
-                    xa,
-                    ya,
-                    mesh=args.mesh,
-                    jacobian=args.jacobian,
-                    executor=args.executor,
-                    workers=args.workers,
+                    *call,
+                    **opts,
                     progress=lambda: bar.advance(task),
-                    settings=cfg.analysis_settings(),
                     done=done,
                     on_row=lambda i, row: run.save_arrays(f"row-{i:05d}", row),
                 )

@@ -144,12 +144,9 @@ def _check_type(where: str, value: Any, kind: str) -> Any:
         raise ConfigError(f"{where} must be {kind}, got {v.short(value)}")
     if kind == NUMBER:
         try:
-            number = float(value)
-        except OverflowError:  # an integer beyond float64
-            number = math.inf
-        if not math.isfinite(number):
-            raise ConfigError(f"{where} must be a finite number, got {v.short(value)}")
-        return number
+            return v.finite(where, value)
+        except SpringlegError as exc:
+            raise ConfigError(str(exc)) from None
     return value
 
 
