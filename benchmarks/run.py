@@ -40,13 +40,10 @@ H0, V0 = 0.15, 0.5
 
 
 def model():
-    leg = sl.LegParameters(
+    leg = sl.SpringLeg(
         touchdown_angle=PHI0,
-        stiffness=K0,
-        radius=RL,
-        rest_length_law="c-leg",
-        stiffness_law="cosine",
-        stiffness_decay=C2,
+        rest_length=sl.CLegRestLength(radius=RL),
+        stiffness=sl.CosineStiffness(stiffness=K0, decay=C2),
     )
     return sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
 
@@ -141,7 +138,11 @@ def startup_benchmark():
 def map_benchmark(n=100, subset=8):
     from springleg.sweeps import Axis, stability_map
 
-    leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
+    leg = sl.SpringLeg(
+        touchdown_angle=math.radians(22.0),
+        rest_length=sl.ConstantRestLength(length=1.0),
+        stiffness=sl.ConstantStiffness(stiffness=20000.0),
+    )
     model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
     x = Axis("touchdown_angle_deg", 10.0, 40.0, n)
     y = Axis("stiffness", 5e3, 5e4, n)
@@ -185,26 +186,20 @@ def map_benchmark(n=100, subset=8):
 def law_benchmark(batch=2000):
     """Cost of a stance with the PRBM and elastica C-legs against the cosine law."""
     common = {"touchdown_angle": PHI0, "radius": RL}
-    cosine = sl.LegParameters(
-        **common,
-        stiffness=2269.0,
-        rest_length_law="c-leg-toe",
-        stiffness_law="cosine",
-        stiffness_decay=1.0,
+    cosine = sl.SpringLeg(
+        touchdown_angle=PHI0,
+        rest_length=sl.CLegToeRestLength(radius=RL),
+        stiffness=sl.CosineStiffness(stiffness=2269.0, decay=1.0),
     )
-    prbm = sl.LegParameters(
+    prbm = sl.PRBMLeg(
         **common,
-        rest_length_law="c-leg-toe",
-        stiffness_law="prbm",
         youngs_modulus=2.0e9,
         width=0.02,
         thickness=0.004,
         deflection_point=0.07,
     )
-    elastica = sl.LegParameters(
+    elastica = sl.ElasticaLeg(
         **common,
-        rest_length_law="c-leg-toe",
-        stiffness_law="elastica",
         youngs_modulus=2.0e10,
         width=0.02,
         thickness=0.0093,

@@ -8,6 +8,7 @@ import pytest
 from hypothesis import settings
 
 import springleg as sl
+from springleg.io.config import leg_from_keys
 
 # property tests draw the same cases on every machine (a failure is reproducible and CI is
 # deterministic); HYPOTHESIS_PROFILE=explore draws new cases on each run
@@ -29,15 +30,26 @@ def tripod_config():
     return sl.load_config(EXAMPLES / "edubot-tripod.toml")
 
 
+def straight_leg(touchdown_angle, stiffness, rest_length, **kw):
+    """A straight spring leg: constant rest length (m) and stiffness (N/m)."""
+    return sl.SpringLeg(
+        touchdown_angle=touchdown_angle,
+        rest_length=sl.ConstantRestLength(length=rest_length),
+        stiffness=sl.ConstantStiffness(stiffness=stiffness),
+        **kw,
+    )
+
+
 @pytest.fixture(scope="session")
 def human():
     """Human-scale conservative SLIP (80 kg, l0 = 1 m, k = 20 kN/m, 22 degrees)."""
-    leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
+    leg = straight_leg(math.radians(22.0), 20000.0, 1.0)
     return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
 
 
 def clock_model(**kw):
-    """Edubot-like clock-driven model (tripod stiffness) with keyword overrides."""
+    """Edubot-like clock-driven model (tripod stiffness) with keyword overrides; the leg's
+    keys as a config's [leg] table names them (laws by name, through the config's table)."""
     leg_kw = {
         "touchdown_angle": math.radians(20.0),
         "stiffness": 4200.0,
@@ -53,11 +65,14 @@ def clock_model(**kw):
             "stiffness_law",
             "stiffness_decay",
             "roll_speed",
+            "foot_motion",
         ):
             leg_kw[key] = kw.pop(key)
     model_kw = {"mass": 2.69, "gravity": 9.8, "damping": 10.0, "sweep_rate": 4.19}
     model_kw.update(kw)
-    return sl.ClockDrivenSLIP(leg=sl.LegParameters(**leg_kw), **model_kw)
+    if leg_kw.get("radius") is None:
+        leg_kw.pop("radius", None)
+    return sl.ClockDrivenSLIP(leg=leg_from_keys(**leg_kw), **model_kw)
 
 
 def vertical_hopper(m, k, b, g, l0):

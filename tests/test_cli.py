@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import springleg as sl
-from conftest import EXAMPLES
+from conftest import EXAMPLES, straight_leg
 from springleg.cli import main
 from springleg.io.config import dump_config, parse_config
 
@@ -196,19 +196,17 @@ def test_unreadable_bytes(capsys, tmp_path):
     ("build", "match"),
     [
         (
-            lambda: sl.LegParameters(
-                touchdown_angle=math.radians(95), stiffness=1.0, rest_length=1.0
-            ),
+            lambda: straight_leg(math.radians(95), 1.0, 1.0),
             "touchdown_angle",
         ),
         (
-            lambda: sl.LegParameters(touchdown_angle=0.3, stiffness=math.nan, rest_length=1.0),
+            lambda: straight_leg(0.3, math.nan, 1.0),
             "finite",
         ),
-        (lambda: sl.LegParameters(touchdown_angle=0.3, stiffness=1.0), "rest_length"),
+        (lambda: sl.ConstantRestLength(length=0.0), "rest_length"),
         (
             lambda: sl.ConservativeSLIP(
-                mass=-1.0, leg=sl.LegParameters(touchdown_angle=0.3, stiffness=1.0, rest_length=1.0)
+                mass=-1.0, leg=straight_leg(0.3, 1.0, 1.0)
             ),
             "mass",
         ),
@@ -296,7 +294,7 @@ def test_an_angle_in_degrees_where_radians_are_read_says_so(capsys):
     assert code == 2 and err.count("\n") == 1
     assert "read in radians" in err and "touchdown_angle_deg" in err
     with pytest.raises(sl.SpringlegError, match="math.radians"):
-        sl.LegParameters(touchdown_angle=20.0, stiffness=1e3, rest_length=1.0)
+        straight_leg(20.0, 1e3, 1.0)
 
 
 def test_liftoff_rule_for_the_elastica_leg_is_refused_not_ignored(capsys, tmp_path):

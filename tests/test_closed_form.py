@@ -9,7 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 import springleg as sl
-from conftest import vertical_hopper
+from conftest import straight_leg, vertical_hopper
 from springleg.engine.reference import simulate_reference
 
 
@@ -46,7 +46,7 @@ def _bounce_closed_form(m, k, g, l0, v0):
 
 def test_vertical_bounce_closed_form():
     m, k, g, l0, h = 80.0, 20000.0, 9.81, 1.0, 1.2
-    leg = sl.LegParameters(touchdown_angle=0.0, stiffness=k, rest_length=l0)
+    leg = straight_leg(0.0, k, l0)
     model = sl.ConservativeSLIP(mass=m, gravity=g, leg=leg)
     res = sl.simulate(model, sl.InitialState(height=h, speed=0.0), strides=5)
     assert res.outcome is sl.Outcome.STRIDE_LIMIT

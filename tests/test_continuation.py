@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import springleg as sl
+from conftest import straight_leg
 from springleg.analysis.continuation import continue_branch
 from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
 from springleg.analysis.parameters import level_energy, with_parameter
@@ -15,7 +16,7 @@ from springleg.analysis.parameters import level_energy, with_parameter
 
 @pytest.fixture(scope="module")
 def human():
-    leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
+    leg = straight_leg(math.radians(22.0), 20000.0, 1.0)
     return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
 
 

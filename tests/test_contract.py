@@ -29,12 +29,13 @@ from hypothesis import strategies as st
 from hypothesis.errors import InvalidArgument
 
 import springleg as sl
+from conftest import straight_leg
 from springleg import limits
 from springleg.analysis.continuation import continue_branch
 from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
 from springleg.analysis.returnmap import ReturnMap
 from springleg.cli import main
-from springleg.io.config import SCHEMA
+from springleg.io.config import SCHEMA, leg_from_keys
 from springleg.sweeps.grid import Axis
 from springleg.sweeps.stability import stability_map
 
@@ -437,9 +438,7 @@ def test_fuzz_numpy_scalars(kind, field):
 
     def run_with(x):
         p = dict(values, **{field: x})
-        leg = sl.LegParameters(
-            touchdown_angle=math.radians(22), stiffness=p["stiffness"], rest_length=1.0
-        )
+        leg = straight_leg(math.radians(22), p["stiffness"], 1.0)
         model = sl.ConservativeSLIP(mass=p["mass"], gravity=9.81, leg=leg)
         res = sl.simulate(
             model,
@@ -524,11 +523,11 @@ def test_beam_that_underflows_the_stiffness_is_refused(folder, leg, named):
     cfg = dict(PRBM_LEG, **leg)
     angle = math.radians(cfg.pop("touchdown_angle_deg"))
     with pytest.raises(sl.SpringlegError, match="not a finite number > 0"):
-        sl.LegParameters(touchdown_angle=angle, **cfg)
+        leg_from_keys(touchdown_angle=angle, **cfg)
 
 
 def test_natural_period_that_underflows_is_refused():
-    leg = sl.LegParameters(touchdown_angle=0.3, stiffness=1e300, rest_length=1.0)
+    leg = straight_leg(0.3, 1e300, 1.0)
     with pytest.raises(sl.SpringlegError, match=r"natural period .* mass 1e-300"):
         sl.ConservativeSLIP(mass=1e-300, leg=leg)
 

@@ -11,8 +11,8 @@ import pytest
 
 from springleg.engine import InitialState
 from springleg.engine.simulate import simulate
-from springleg.io.config import load_config
-from springleg.legs import LegParameters
+from springleg.io.config import leg_from_keys, load_config
+from springleg.legs import ElasticaLeg
 from springleg.legs.elastica import solve_elastica
 from springleg.legs.elastica_cleg import (
     chord_forces,
@@ -190,25 +190,28 @@ def test_bad_elastica_legs():
     base = dict(
         touchdown_angle=math.radians(20),
         radius=0.0675,
-        rest_length_law="c-leg-toe",
-        stiffness_law="elastica",
         youngs_modulus=2e10,
         width=0.02,
         thickness=0.0093,
     )
-    leg = LegParameters(**base)
+    leg = ElasticaLeg(**base)
     with pytest.raises(ValueError, match="clock-driven"):
         ConservativeSLIP(mass=2.69, leg=leg)
     with pytest.raises(ValueError, match="beyond the elastica table"):
-        LegParameters(**{**base, "touchdown_angle": math.radians(40)})
+        ElasticaLeg(**{**base, "touchdown_angle": math.radians(40)})
     with pytest.raises(ValueError, match="roll_speed"):
-        LegParameters(**{**base, "roll_speed": 0.1})
+        ElasticaLeg(**{**base, "roll_speed": 0.1})
     with pytest.raises(ValueError, match="deflection_point"):
-        LegParameters(**{**base, "deflection_point": 0.05})
+        leg_from_keys(
+            **base,
+            rest_length_law="c-leg-toe",
+            stiffness_law="elastica",
+            deflection_point=0.05,
+        )
     with pytest.raises(ValueError, match="smaller than the radius"):
-        LegParameters(**{**base, "thickness": 0.07})
+        ElasticaLeg(**{**base, "thickness": 0.07})
     with pytest.raises(ValueError, match="youngs_modulus"):
-        LegParameters(**{**base, "youngs_modulus": -1.0})
+        ElasticaLeg(**{**base, "youngs_modulus": -1.0})
     model = ClockDrivenSLIP(mass=2.69, leg=leg, sweep_rate=9.0)
     with pytest.raises(ValueError, match="compiled engine only"):
         model.stance_flow(0.0, np.zeros(6), None)

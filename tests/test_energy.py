@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import springleg as sl
-from conftest import clock_model
+from conftest import clock_model, straight_leg
 
 
 def _max_energy_drift(model, initial, strides):
@@ -32,7 +32,7 @@ def test_conservative_energy_conserved_200_strides_at_the_defaults(human):
 def test_edubot_conservative_energy_conserved_200_strides_at_the_defaults():
     """Edubot's conservative SLIP (examples/edubot-conservative.toml) on its stable gait at 45
     degrees (docs/periodic-gaits.md): a stiffer, faster stance than the human runner's."""
-    leg = sl.LegParameters(touchdown_angle=math.radians(45.0), stiffness=1400.0, rest_length=0.135)
+    leg = straight_leg(math.radians(45.0), 1400.0, 0.135)
     model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
     assert _max_energy_drift(model, sl.InitialState(height=0.10449, speed=1.959), 200) < 1e-9
 
@@ -54,7 +54,7 @@ def test_touchdown_jump_is_the_motor_setting_the_tangential_rate():
     phi = s["touchdown_leg_angle"]
     vx, vy = s["touchdown_vx"], s["touchdown_vy"]
     v_t = vx * np.cos(phi) - vy * np.sin(phi)  # tangential velocity before touchdown
-    length = model.leg.rest_length
+    length = model.leg.rest_length.length
     expected = 0.5 * model.mass * ((length * model.sweep_rate) ** 2 - v_t**2)
     np.testing.assert_allclose(s["touchdown_work"], expected, rtol=1e-12, atol=1e-14)
 
@@ -88,11 +88,10 @@ def test_conservative_with_constant_laws_does_no_spring_work(human):
 
 
 def test_conservative_energy_changes_by_the_spring_work_under_a_law():
-    leg = sl.LegParameters(
+    leg = sl.SpringLeg(
         touchdown_angle=math.radians(20),
-        stiffness=4200.0,
-        radius=0.0675,
-        rest_length_law="c-leg",
+        rest_length=sl.CLegRestLength(radius=0.0675),
+        stiffness=sl.ConstantStiffness(stiffness=4200.0),
         roll_speed=0.02,
     )
     model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)

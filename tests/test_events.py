@@ -9,7 +9,7 @@ import pytest
 from scipy.optimize import brentq
 
 import springleg as sl
-from conftest import clock_model
+from conftest import clock_model, straight_leg
 from springleg._kernels.rk import crossing_fraction
 
 
@@ -49,12 +49,11 @@ def test_zero_force_rule_ends_stance_where_the_leg_force_vanishes():
     phi = s["liftoff_leg_angle"]
     vx, vy = s["liftoff_vx"], s["liftoff_vy"]
     rdot = vx * np.sin(phi) + vy * np.cos(phi)
-    force = (
-        model.leg.stiffness * (model.leg.rest_length - s["liftoff_length"]) - model.damping * rdot
-    )
+    k, l0 = model.leg.stiffness.stiffness, model.leg.rest_length.length
+    force = k * (l0 - s["liftoff_length"]) - model.damping * rdot
     assert np.max(np.abs(force)) < 1e-8 * model.mass * model.gravity
     # it lifts off earlier than the rest-length rule would, with the spring still compressed
-    assert np.all(s["liftoff_length"] < model.leg.rest_length)
+    assert np.all(s["liftoff_length"] < model.leg.rest_length.length)
 
 
 def test_guard_zero_at_start_of_stance_does_not_fire(human):
@@ -107,7 +106,7 @@ def test_engine_finds_a_fall_inside_one_step():
 
     step = 1.9 * t_bottom
     assert y(step) > 0.0 and y(0.0) > 0.0  # the end points alone would not show the fall
-    leg = sl.LegParameters(touchdown_angle=0.0, stiffness=k, rest_length=l0)
+    leg = straight_leg(0.0, k, l0)
     model = sl.ConservativeSLIP(mass=m, gravity=g, leg=leg)
     res = sl.simulate(
         model, sl.InitialState(height=h, speed=0.0), 1, settings=sl.SolverSettings(fixed_step=step)

@@ -9,15 +9,16 @@ import numpy as np
 import pytest
 
 import springleg as sl
-from conftest import clock_model, vertical_hopper
+from conftest import clock_model, straight_leg, vertical_hopper
 from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
 from springleg.analysis.jacobian import apex_jacobian_saltation, fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
+from springleg.io.config import leg_from_keys
 
 
 @pytest.fixture(scope="module")
 def human_fp():
-    leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
+    leg = straight_leg(math.radians(22.0), 20000.0, 1.0)
     model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
     return model, find_fixed_point(model, (1.0, 5.0))
 
@@ -89,13 +90,13 @@ def test_saltation_and_finite_difference_jacobians_agree_clock(rest, stiff, roll
 
 @pytest.mark.parametrize(("rest", "stiff", "roll", "rule"), CASES)
 def test_saltation_and_finite_difference_jacobians_agree_conservative(rest, stiff, roll, rule):
-    leg = sl.LegParameters(
+    leg = leg_from_keys(
         touchdown_angle=math.radians(20),
         stiffness=4200.0,
         radius=0.0675,
         rest_length_law=rest,
         stiffness_law=stiff,
-        stiffness_decay=0.5,
+        stiffness_decay=0.5 if stiff == "cosine" else 0.0,
         roll_speed=roll,
     )
     model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg, rules=sl.GaitRules(liftoff=rule))
@@ -204,9 +205,7 @@ def test_bad_boxes(tripod_config, box, match):
 
 
 def _edubot_conservative(angle_deg):
-    leg = sl.LegParameters(
-        touchdown_angle=math.radians(angle_deg), stiffness=1400.0, rest_length=0.135
-    )
+    leg = straight_leg(math.radians(angle_deg), 1400.0, 0.135)
     return sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)
 
 

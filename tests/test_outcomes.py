@@ -9,12 +9,13 @@ import numpy as np
 import pytest
 
 import springleg as sl
+from springleg.io.config import leg_from_keys
 
 
 def _human(**leg):
     kw = {"touchdown_angle": math.radians(22.0), "stiffness": 20000.0, "rest_length": 1.0}
     kw.update(leg)
-    return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=sl.LegParameters(**kw))
+    return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg_from_keys(**kw))
 
 
 def test_normal_end_is_the_stride_limit(human):
@@ -48,7 +49,7 @@ def test_touchdown_at_apex_runs_on_where_fail_stops(edubot_config):
     # the leg lands at rest length: hip height l0 cos(angle), at the apex (no fall, vy = 0)
     low = angles < -model.leg.touchdown_angle
     assert low.sum() >= 2
-    heights = model.leg.rest_length * np.cos(angles[low])
+    heights = model.leg.rest_length.length * np.cos(angles[low])
     np.testing.assert_allclose(s["touchdown_y"][low], heights, rtol=1e-12)
     np.testing.assert_array_equal(s["touchdown_vy"][low], 0.0)
 

@@ -13,6 +13,7 @@ from springleg._kernels import laws
 from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
 from springleg.engine.reference import simulate_reference
+from springleg.io.config import leg_from_keys
 from springleg.legs import cleg
 from springleg.legs.prbm_table import COLUMNS, compute_row, load_table
 
@@ -31,7 +32,7 @@ def prbm_leg(**kw):
         "deflection_point": D,
     }
     base.update(kw)
-    return sl.LegParameters(**base)
+    return leg_from_keys(**base)
 
 
 def prbm_model(**kw):

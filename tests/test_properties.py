@@ -9,6 +9,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import springleg as sl
+from conftest import straight_leg
 
 COMPLETED: list[bool] = []
 
@@ -23,9 +24,7 @@ SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[Healt
     lift=st.floats(0.01, 0.3),
 )
 def test_conservative_energy_is_conserved(angle, stiffness, speed, lift):
-    leg = sl.LegParameters(
-        touchdown_angle=math.radians(angle), stiffness=stiffness, rest_length=1.0
-    )
+    leg = straight_leg(math.radians(angle), stiffness, 1.0)
     model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
     initial = sl.InitialState(height=model.touchdown_height + lift, speed=speed)
     res = sl.simulate(model, initial, 5)
@@ -54,19 +53,19 @@ def test_most_conservative_draws_complete_a_stride():
     damping=st.floats(0.0, 20.0),
     rate=st.floats(2.0, 10.0),
     stiffness=st.floats(2e3, 8e3),
-    rest=st.sampled_from(["constant", "c-leg"]),
-    stiff=st.sampled_from(["constant", "cosine"]),
+    rest=st.booleans(),  # the C-leg rest length of eq. (5), or a straight leg
+    stiff=st.booleans(),  # the cosine stiffness of eq. (11), or a constant one
     decay=st.floats(0.0, 1.5),
     roll=st.floats(0.0, 0.1),
 )
 def test_clock_driven_work_balance(damping, rate, stiffness, rest, stiff, decay, roll):
-    leg = sl.LegParameters(
+    rest_length = sl.CLegRestLength(radius=0.0675) if rest else sl.ConstantRestLength(length=0.135)
+    leg = sl.SpringLeg(
         touchdown_angle=math.radians(20),
-        stiffness=stiffness,
-        radius=0.0675,
-        rest_length_law=rest,
-        stiffness_law=stiff,
-        stiffness_decay=decay,
+        rest_length=rest_length,
+        stiffness=sl.CosineStiffness(stiffness=stiffness, decay=decay)
+        if stiff
+        else sl.ConstantStiffness(stiffness=stiffness),
         roll_speed=roll,
     )
     model = sl.ClockDrivenSLIP(mass=2.69, gravity=9.8, damping=damping, sweep_rate=rate, leg=leg)

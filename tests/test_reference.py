@@ -11,6 +11,7 @@ import pytest
 import springleg as sl
 from conftest import clock_model
 from springleg.engine.reference import simulate_reference
+from springleg.io.config import leg_from_keys
 
 FIELDS = (
     "apex_height",
@@ -60,13 +61,13 @@ def test_clock_driven_against_scipy(rest_law, stiff_law, roll, centripetal):
 
 @pytest.mark.parametrize(("rest_law", "stiff_law", "roll"), LAWS)
 def test_conservative_against_scipy(rest_law, stiff_law, roll):
-    leg = sl.LegParameters(
+    leg = leg_from_keys(
         touchdown_angle=math.radians(20),
         stiffness=4200.0,
         radius=0.0675,
         rest_length_law=rest_law,
         stiffness_law=stiff_law,
-        stiffness_decay=0.5,
+        stiffness_decay=0.5 if stiff_law == "cosine" else 0.0,
         roll_speed=roll,
     )
     model = sl.ConservativeSLIP(mass=2.69, gravity=9.8, leg=leg)

@@ -9,16 +9,18 @@ import numpy as np
 import pytest
 
 import springleg as sl
+from conftest import straight_leg
 from springleg._kernels import elastic, stance
 from springleg.cli import main
 from springleg.engine.reference import simulate_reference
 from springleg.errors import SpringlegError
+from springleg.io.config import leg_from_keys
 
 R_L = 0.0675
 
 
 def rolling_model(rest="c-leg-toe", law="cosine", **kw):
-    leg = sl.LegParameters(
+    leg = leg_from_keys(
         touchdown_angle=math.radians(25),
         stiffness=2269.0,
         radius=R_L,
@@ -122,7 +124,7 @@ def test_rolling_gait_is_the_fixed_point_the_simulation_settles_on():
 
 def test_bad_rolling_legs(tmp_path):
     with pytest.raises(SpringlegError, match="needs a C-leg"):
-        sl.LegParameters(touchdown_angle=0.3, stiffness=1e3, rest_length=0.1, foot_motion="roll")
+        straight_leg(0.3, 1e3, 0.1, foot_motion="roll")
     with pytest.raises(SpringlegError, match="remove roll_speed"):
         dataclasses.replace(rolling_model().leg, roll_speed=0.1)
     with pytest.raises(SpringlegError, match="foot_motion"):

@@ -9,13 +9,14 @@ import pytest
 import xarray as xr
 
 import springleg as sl
+from conftest import straight_leg
 from springleg.io.tables import write_netcdf
 from springleg.sweeps import CLASSES, Axis, parse_axis, stability_map
 
 
 @pytest.fixture(scope="module")
 def human():
-    leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
+    leg = straight_leg(math.radians(22.0), 20000.0, 1.0)
     return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
 
 

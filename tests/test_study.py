@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import springleg as sl
-from conftest import vertical_hopper
+from conftest import straight_leg, vertical_hopper
 from springleg.analysis.fixedpoints import find_fixed_point
 from springleg.analysis.metrics import gait_metrics
 from springleg.analysis.optimize import optimise_gait
@@ -29,7 +29,7 @@ def test_cost_of_transport_of_the_conservative_model_is_zero(human):
 def test_duty_factor_of_the_vertical_bounce_closed_form():
     """Conservative vertical bounce: stance (2 pi - 2 psi)/w, flight 2 sqrt(2 (h - l0) / g)."""
     m, k, g, l0, h = 80.0, 20000.0, 9.81, 1.0, 1.2
-    leg = sl.LegParameters(touchdown_angle=0.0, stiffness=k, rest_length=l0)
+    leg = straight_leg(0.0, k, l0)
     model = sl.ConservativeSLIP(mass=m, gravity=g, leg=leg)
     res = sl.simulate(model, sl.InitialState(height=h, speed=0.0), 1)
     from springleg.analysis.metrics import stride_metrics

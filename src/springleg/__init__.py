@@ -25,21 +25,39 @@ from springleg.engine import (
 )
 from springleg.errors import ConfigError, SpringlegError
 from springleg.io.config import Config, load_config, parse_config
-from springleg.legs import LegParameters
+from springleg.legs import (
+    CLegRestLength,
+    CLegToeRestLength,
+    ConstantRestLength,
+    ConstantStiffness,
+    CosineStiffness,
+    ElasticaLeg,
+    LegLaw,
+    PRBMLeg,
+    SpringLeg,
+)
 from springleg.models import ClockDrivenSLIP, ConservativeSLIP, GaitRules
 
 __all__ = [
+    "CLegRestLength",
+    "CLegToeRestLength",
     "ClockDrivenSLIP",
     "Config",
     "ConfigError",
     "ConservativeSLIP",
+    "ConstantRestLength",
+    "ConstantStiffness",
+    "CosineStiffness",
+    "ElasticaLeg",
     "EventRecord",
     "GaitRules",
     "InitialState",
-    "LegParameters",
+    "LegLaw",
     "Outcome",
+    "PRBMLeg",
     "SimulationResult",
     "SolverSettings",
+    "SpringLeg",
     "SpringlegError",
     "StrideTable",
     "__version__",

@@ -309,11 +309,12 @@ def _leg_stiffness(args) -> int:
     from springleg.analysis import legstiffness as ls
     from springleg.io.config import load_config
     from springleg.io.runs import check_out
+    from springleg.legs import PRBMLeg
 
     check_out(args.out)
     cfg = load_config(args.config)
     leg = cfg.model.leg
-    if leg.stiffness_law != "prbm":
+    if not isinstance(leg, PRBMLeg):
         raise SpringlegError(
             "leg-stiffness needs [leg] stiffness_law = 'prbm' (with "
             "youngs_modulus, the section and deflection_point)"
@@ -718,7 +719,7 @@ def _fixed_point(args) -> int:
 def _parse_box(text: str | None, model, guess):
     if text is None:
         y_td = model.touchdown_height
-        if model.type_name == "conservative":
+        if model.section.energy_level:
             top = model.energy(0, guess[0], guess[1], 0) / (model.mass * model.gravity)
             return [(y_td + 1e-9, top - 1e-9 * top)]
         length = model.leg.rest_length_at(0.0)
@@ -732,7 +733,7 @@ def _parse_box(text: str | None, model, guess):
             raise SpringlegError(f"--box {short(text)} must read LO:HI or LO:HI,LO:HI") from None
         if not sep:
             raise SpringlegError(f"--box {short(text)} must read LO:HI or LO:HI,LO:HI")
-    dim = 1 if model.type_name == "conservative" else 2
+    dim = model.section_dimension
     if len(box) != dim:
         raise SpringlegError(
             f"--box needs {dim} range(s) for the {model.type_name} model, got {len(box)}"
@@ -747,7 +748,7 @@ def _fixed_points(args) -> int:
     cfg = load_config(args.config)
     guess = _guess(cfg)
     energy = None
-    if cfg.model.type_name == "conservative":
+    if cfg.model.section.energy_level:
         energy = cfg.model.energy(0, guess[0], guess[1], 0)
     box = _parse_box(args.box, cfg.model, guess)
     fps = find_fixed_points(

@@ -43,13 +43,22 @@ import numpy as np
 from springleg.analysis.fixedpoints import find_fixed_point
 from springleg.analysis.metrics import gait_metrics
 from springleg.analysis.optimize import OBJECTIVES, optimise_gaits
+from springleg.analysis.parameters import with_parameter
 from springleg.analysis.robustness import basin_share, step_tolerance
 from springleg.engine.initial import InitialState
 from springleg.engine.simulate import simulate
 from springleg.io.config import dump_config
 from springleg.io.runs import put, write_text
 from springleg.io.tables import write_netcdf
-from springleg.legs import LegParameters
+from springleg.legs import (
+    CLegRestLength,
+    ConstantRestLength,
+    ConstantStiffness,
+    CosineStiffness,
+    ElasticaLeg,
+    PRBMLeg,
+    SpringLeg,
+)
 from springleg.models import ClockDrivenSLIP
 from springleg.plots import figures
 from springleg.sweeps import Axis, stability_map
@@ -78,7 +87,7 @@ DECAY = 1.0
 START = (0.14, 0.5)
 # layout of the checkpointed objects (gaits, metrics, optima): raise it when one changes, so
 # that a resumed run never unpickles chunks of another layout
-CHECKPOINT_FORMAT = 3
+CHECKPOINT_FORMAT = 4
 LEG_LABELS = {
     "1-linear": "linear",
     "2-growing-length": "growing rest length",
@@ -106,28 +115,27 @@ def leg_models(
 ) -> dict[str, ClockDrivenSLIP]:
     """The legs of Figure 10 at damping b and decay C2, and (``physical``) the PRBM and
     elastica C-legs."""
+    r_l, k = LEG_BASE["radius"], LEG_BASE["stiffness"]
+    straight = ConstantRestLength(length=2.0 * r_l)
+    chord = CLegRestLength(radius=r_l)
+    constant = ConstantStiffness(stiffness=k)
+    cosine = CosineStiffness(stiffness=k, decay=decay)
     laws = {
-        "1-linear": ("constant", "constant"),
-        "2-growing-length": ("c-leg", "constant"),
-        "3-falling-stiffness": ("constant", "cosine"),
-        "4-both": ("c-leg", "cosine"),
+        "1-linear": (straight, constant),
+        "2-growing-length": (chord, constant),
+        "3-falling-stiffness": (straight, cosine),
+        "4-both": (chord, cosine),
     }
     out = {}
+    angle = LEG_BASE["touchdown_angle"]
     for name, (rest, stiff) in laws.items():
-        leg = LegParameters(
-            **LEG_BASE,
-            rest_length_law=rest,
-            stiffness_law=stiff,
-            stiffness_decay=decay if stiff == "cosine" else 0.0,
-        )
+        leg = SpringLeg(touchdown_angle=angle, rest_length=rest, stiffness=stiff)
         out[name] = ClockDrivenSLIP(leg=leg, **{**BASE, "damping": damping})
     if physical:
-        kw = {k: v for k, v in LEG_BASE.items() if k != "stiffness"}
-        leg = LegParameters(**kw, rest_length_law="c-leg-toe", stiffness_law="prbm", **PRBM_LEG)
+        kw = {"touchdown_angle": angle, "radius": r_l}
+        leg = PRBMLeg(**kw, **PRBM_LEG)
         out["5-prbm"] = ClockDrivenSLIP(leg=leg, **{**BASE, "damping": damping})
-        leg = LegParameters(
-            **kw, rest_length_law="c-leg-toe", stiffness_law="elastica", **ELASTICA_LEG
-        )
+        leg = ElasticaLeg(**kw, **ELASTICA_LEG)
         out["6-elastica"] = ClockDrivenSLIP(
             leg=leg, **{**BASE, "damping": damping, "sweep_rate": ELASTICA_SWEEP_RATE}
         )
@@ -143,14 +151,14 @@ def _with_leg(model, **kw):
 
 
 def _constant_length(model) -> bool:
-    return model.leg.rest_length_law == "constant"
+    return model.leg.radius is None  # a straight leg: no C-leg radius
 
 
 # the study's open readings, one at a time from the base: (label, how a leg model changes, or
 # None where the reading does not apply to that leg)
 READINGS = (
     ("base readings", lambda m: m),
-    ("k of one leg (1400 N/m)", lambda m: _with_leg(m, stiffness=1400.0)),
+    ("k of one leg (1400 N/m)", lambda m: with_parameter(m, "stiffness", 1400.0)),
     (
         "eq. (4) as printed (no centripetal term)",
         lambda m: dataclasses.replace(m, centripetal=False),
@@ -167,11 +175,11 @@ READINGS = (
     ("foot slides at 0.25 m/s", lambda m: _with_leg(m, roll_speed=0.25)),
     (
         "straight leg l0 = 0.12 m",
-        lambda m: _with_leg(m, rest_length=0.12) if _constant_length(m) else None,
+        lambda m: with_parameter(m, "rest_length", 0.12) if _constant_length(m) else None,
     ),
     (
         "straight leg l0 = 0.15 m",
-        lambda m: _with_leg(m, rest_length=0.15) if _constant_length(m) else None,
+        lambda m: with_parameter(m, "rest_length", 0.15) if _constant_length(m) else None,
     ),
     (
         "C-leg rolls exactly (foot_motion roll, C1 the leg's rate)",
@@ -235,7 +243,7 @@ def readings_study(legs: dict, grid: int, strides: int, *, checkpoint=None) -> l
 
 
 def _config_comment(model, comment: str) -> str:
-    if model.leg.stiffness_law == "elastica":
+    if model.leg.contact_stance:
         return comment + "\n" + ELASTICA_LIFTOFF
     return comment
 

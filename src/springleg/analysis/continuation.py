@@ -73,7 +73,7 @@ class _Family:
                 **self.kw,
             )
         m = with_parameter(self.model, self.name, p)
-        energy = self.level_default if m.type_name == "conservative" else None
+        energy = self.level_default if m.section.energy_level else None
         return ReturnMap(m, section=self.section, energy=energy, **self.kw)
 
     def G(self, x, p):
@@ -231,7 +231,7 @@ def continue_branch(
     )
     base, _ = canonical(name)
     level_default = None
-    if model.type_name == "conservative" and base not in ("energy", "level_speed"):
+    if model.section.energy_level and base not in ("energy", "level_speed"):
         level_default = _validate.derived(
             "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
         )

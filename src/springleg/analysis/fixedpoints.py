@@ -230,7 +230,7 @@ def find_fixed_point(
     guess = v.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
     max_iter = v.whole("max_iter", max_iter, 1)
     settle_strides = v.whole("settle_strides", settle_strides, 0)
-    if model.type_name == "conservative" and energy is None:
+    if model.section.energy_level and energy is None:
         energy = v.derived(
             "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
         )

@@ -19,12 +19,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from springleg.errors import SpringlegError
-from springleg.legs import LegParameters
+from springleg.legs import PRBMLeg
 from springleg.legs.cleg import effective_stiffness
 from springleg.legs.prbm_table import load_table
 
 
-def deflection_range(leg: LegParameters) -> tuple[float, float]:
+def deflection_range(leg: PRBMLeg) -> tuple[float, float]:
     """Valid points of deflection (m): the PRBM table on the toe, and the contact arc."""
     rl = leg.radius
     top = load_table()[-1, 0]
@@ -33,7 +33,7 @@ def deflection_range(leg: LegParameters) -> tuple[float, float]:
     return first, last
 
 
-def slider_positions(leg: LegParameters, d_first=None, d_last=None, count: int = 11):
+def slider_positions(leg: PRBMLeg, d_first=None, d_last=None, count: int = 11):
     a, b = deflection_range(leg)
     d_first = a if d_first is None else d_first
     d_last = b if d_last is None else d_last
@@ -44,13 +44,13 @@ def slider_positions(leg: LegParameters, d_first=None, d_last=None, count: int =
     return np.arange(count, dtype=float), np.linspace(d_first, d_last, count)
 
 
-def stiffness_vs_deflection(leg: LegParameters, d: np.ndarray, phi: float = 0.0) -> np.ndarray:
+def stiffness_vs_deflection(leg: PRBMLeg, d: np.ndarray, phi: float = 0.0) -> np.ndarray:
     return np.array(
         [effective_stiffness(leg.radius, leg.bending_stiffness, float(x), phi) for x in d]
     )
 
 
-def stiffness_vs_angle(leg: LegParameters, phis: np.ndarray) -> np.ndarray:
+def stiffness_vs_angle(leg: PRBMLeg, phis: np.ndarray) -> np.ndarray:
     return np.array(
         [
             effective_stiffness(leg.radius, leg.bending_stiffness, leg.deflection_point, float(p))
@@ -72,7 +72,7 @@ class StiffnessFit:
 
 
 def fit_bending_stiffness(
-    leg: LegParameters, d: np.ndarray, k_measured: np.ndarray, phi: float = 0.0
+    leg: PRBMLeg, d: np.ndarray, k_measured: np.ndarray, phi: float = 0.0
 ) -> StiffnessFit:
     """E I of the PRBM leg that best fits measured stiffness ``k_measured`` at points ``d``."""
     k_measured = np.asarray(k_measured, dtype=float)
@@ -88,12 +88,12 @@ def fit_bending_stiffness(
 
 
 # ---------------------------------------------------------------- the elastica C-leg
-def _scale(leg: LegParameters) -> float:
+def _scale(leg: PRBMLeg) -> float:
     return leg.bending_stiffness / leg.radius**3
 
 
 def elastica_stiffness_vs_deflection(
-    leg: LegParameters, d: np.ndarray, phi: float = 0.0, *, held: bool = False
+    leg: PRBMLeg, d: np.ndarray, phi: float = 0.0, *, held: bool = False
 ) -> np.ndarray:
     """Radial stiffness (N/m) of the elastica C-leg held by the slider at arc lengths ``d``
     (m), unloaded, at the leg angle ``phi``: the elastica's curve of Figure 8.
@@ -134,7 +134,7 @@ class ElasticaStance:
 
 
 def elastica_stance(
-    leg: LegParameters, phis: np.ndarray, compressions: np.ndarray, clamp: float = 0.0
+    leg: PRBMLeg, phis: np.ndarray, compressions: np.ndarray, clamp: float = 0.0
 ) -> ElasticaStance:
     """Stiffness, coupling and where the bending concentrates, over leg angles ``phis``
     (rad) and chord-wise compressions (m, >= 0) of the hip, from the elastica directly."""

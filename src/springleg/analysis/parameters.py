@@ -23,6 +23,16 @@ LEG_FIELDS = {
     "stiffness_decay": "1",
     "roll_speed": "m/s",
 }
+# where each leg parameter lives: (attribute of the leg holding a law, or "" for the leg
+# itself; the field), tried in order; the value is set by dataclasses.replace on that object
+LEG_PATHS: dict[str, tuple[tuple[str, str], ...]] = {
+    "touchdown_angle": (("", "touchdown_angle"),),
+    "roll_speed": (("", "roll_speed"),),
+    "stiffness": (("stiffness", "stiffness"),),
+    "stiffness_decay": (("stiffness", "decay"),),
+    "rest_length": (("rest_length", "length"),),
+    "radius": (("rest_length", "radius"), ("", "radius")),
+}
 MODEL_FIELDS = {"mass": "kg", "gravity": "m/s^2", "damping": "N s/m", "sweep_rate": "rad/s"}
 LEVEL_FIELDS = {"energy": "J", "level_speed": "m/s"}
 PARAMETERS = {**LEG_FIELDS, **MODEL_FIELDS, **LEVEL_FIELDS}
@@ -45,14 +55,38 @@ def canonical(name: str) -> tuple[str, float]:
     raise SpringlegError(f"unknown parameter {short(name)}: choose one of {choices}")
 
 
+def _has_field(obj, name: str) -> bool:
+    return dataclasses.is_dataclass(obj) and name in {f.name for f in dataclasses.fields(obj)}
+
+
+def _leg_target(leg, base: str):
+    """(attribute of the leg, law object, field) that parameter ``base`` sets, or None."""
+    for attr, fld in LEG_PATHS[base]:
+        obj = getattr(leg, attr, None) if attr else leg
+        if obj is not None and _has_field(obj, fld):
+            return attr, obj, fld
+    return None
+
+
 def check_applies(model, name: str) -> None:
     base, _ = canonical(name)
-    if base in ("damping", "sweep_rate") and model.type_name != "clock-driven":
+    if base in MODEL_FIELDS and not _has_field(model, base):
         raise SpringlegError(f"parameter {short(name)} applies to the clock-driven model only")
-    if base in LEVEL_FIELDS and model.type_name != "conservative":
+    if base in LEG_FIELDS and _leg_target(model.leg, base) is None:
+        raise SpringlegError(
+            f"parameter {short(name)} does not apply to this leg ({_describe(model.leg)}): "
+            "choose a parameter of its laws"
+        )
+    if base in LEVEL_FIELDS and not model.section.energy_level:
         raise SpringlegError(
             f"parameter {short(name)} sets the energy level of the conservative model only"
         )
+
+
+def _describe(leg) -> str:
+    parts = [getattr(leg, a, None) for a in ("rest_length", "stiffness")]
+    laws = [type(p).__name__ for p in parts if dataclasses.is_dataclass(p)]
+    return type(leg).__name__ + (f" of {' and '.join(laws)}" if laws else "")
 
 
 def level_energy(model, name: str, value: float) -> float:
@@ -74,10 +108,10 @@ def with_parameter(model, name: str, value: float):
     check_applies(model, name)
     v = float(value) * factor
     if base in LEG_FIELDS:
-        kw = {base: v}
-        if base == "radius" and model.leg.rest_length_law == "constant":
-            kw["rest_length"] = model.leg.rest_length
-        return dataclasses.replace(model, leg=dataclasses.replace(model.leg, **kw))
+        attr, obj, fld = _leg_target(model.leg, base)
+        new = dataclasses.replace(obj, **{fld: v})
+        leg = dataclasses.replace(model.leg, **{attr: new}) if attr else new
+        return dataclasses.replace(model, leg=leg)
     if base in MODEL_FIELDS:
         return dataclasses.replace(model, **{base: v})
     return model

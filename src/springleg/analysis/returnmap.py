@@ -63,7 +63,7 @@ class ReturnMap:
         v.instance("settings", self.settings, SolverSettings, "a springleg.SolverSettings")
         v.whole("strides", self.strides, 1, 1000, "(strides per application of a map)")
         if self.energy is not None:
-            if self.model.type_name != "conservative":
+            if not self.model.section.energy_level:
                 raise SpringlegError("an energy level applies to the conservative model only")
             e = v.finite("energy", self.energy)
             if not (math.isfinite(e) and e > 0):

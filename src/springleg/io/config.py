@@ -36,7 +36,17 @@ from springleg import _validate as v
 from springleg.engine.initial import InitialState
 from springleg.engine.settings import SolverSettings
 from springleg.errors import ConfigError, SpringlegError
-from springleg.legs import LegParameters
+from springleg.legs import (
+    CLegRestLength,
+    CLegToeRestLength,
+    ConstantRestLength,
+    ConstantStiffness,
+    CosineStiffness,
+    ElasticaLeg,
+    LegLaw,
+    PRBMLeg,
+    SpringLeg,
+)
 from springleg.limits import MAX_STRIDES
 from springleg.models import ClockDrivenSLIP, ConservativeSLIP, GaitRules
 
@@ -95,7 +105,143 @@ SCHEMA: dict[str, dict[str, str]] = {
     "run": {"strides": INT},
 }
 CLOCK_ONLY = ("damping", "sweep_rate", "centripetal", "damping_mode")
-MODEL_TYPES = ("conservative", "clock-driven")
+MODEL_TYPES: dict[str, type[ConservativeSLIP] | type[ClockDrivenSLIP]] = {
+    "conservative": ConservativeSLIP,
+    "clock-driven": ClockDrivenSLIP,
+}
+
+# The only place where a law's name (the [leg] keys rest_length_law and stiffness_law) meets
+# its class: below io, legs are classes and models ask them what they can do.
+REST_LENGTH_LAWS: dict[str, type] = {
+    "constant": ConstantRestLength,
+    "c-leg": CLegRestLength,
+    "c-leg-toe": CLegToeRestLength,
+}
+STIFFNESS_LAWS: dict[str, type] = {"constant": ConstantStiffness, "cosine": CosineStiffness}
+BEAM_LEGS: dict[str, type] = {"prbm": PRBMLeg, "elastica": ElasticaLeg}  # from the material
+BEAM_KEYS = ("youngs_modulus", "second_moment", "width", "thickness")
+
+
+def _name_of(table: dict[str, type], obj: object) -> str:
+    for name, cls in table.items():
+        if type(obj) is cls:
+            return name
+    raise SpringlegError(
+        f"{type(obj).__name__} has no name in a config file: add it to the tables of "
+        "springleg.io.config (docs/extending.md)"
+    )
+
+
+def law_names(leg: LegLaw) -> tuple[str, str]:
+    """(rest_length_law, stiffness_law) names of ``leg`` as a config file writes them."""
+    if isinstance(leg, SpringLeg):
+        return _name_of(REST_LENGTH_LAWS, leg.rest_length), _name_of(STIFFNESS_LAWS, leg.stiffness)
+    return "c-leg-toe", _name_of(BEAM_LEGS, leg)
+
+
+def _rest_length_law(name: str, kw: dict[str, Any]):
+    cls = REST_LENGTH_LAWS[name]
+    radius, length = kw.pop("radius", None), kw.pop("rest_length", None)
+    if radius is not None:
+        v.positive("radius", radius, "m")
+    if length is not None:
+        v.positive("rest_length", length, "m")
+    if cls is ConstantRestLength:
+        if length is None:
+            if radius is None:
+                raise SpringlegError(
+                    "a constant-length leg needs rest_length (or radius, for 2 r_l)"
+                )
+            length = 2.0 * radius
+        return ConstantRestLength(length=length)
+    if radius is None:
+        raise SpringlegError(f"rest_length_law {v.short(name)} needs the C-leg radius: set radius")
+    _check_diameter(length, radius)
+    return cls(radius=radius)
+
+
+def _check_diameter(length: float | None, radius: float) -> None:
+    if length is not None and not math.isclose(length, 2.0 * radius, rel_tol=1e-9):
+        raise SpringlegError(
+            f"rest_length {v.short(length)} conflicts with the c-leg law, which sets "
+            f"it from radius (2 r_l = {v.short(2.0 * radius)}): remove rest_length or "
+            "set it to twice the radius"
+        )
+
+
+def _no_decay(kw: dict[str, Any]) -> None:
+    decay = v.nonnegative("stiffness_decay", kw.pop("stiffness_decay", 0.0))
+    if decay != 0.0:
+        raise SpringlegError(
+            "stiffness_decay applies to stiffness_law 'cosine' only: remove it or set the law"
+        )
+
+
+def leg_from_keys(
+    *,
+    touchdown_angle: float,
+    rest_length_law: str = "constant",
+    stiffness_law: str = "constant",
+    **keys: Any,
+) -> LegLaw:
+    """The leg a config's ``[leg]`` table describes (``touchdown_angle`` in rad; the other
+    keys as in the file): law names mapped to their classes, with the messages a file gets."""
+    v.choice("rest_length_law", rest_length_law, REST_LENGTH_LAWS)
+    v.choice("stiffness_law", stiffness_law, {**STIFFNESS_LAWS, **BEAM_LEGS})
+    kw = dict(keys)
+    law = stiffness_law
+    if law in BEAM_LEGS:
+        if kw.get("stiffness") is not None:
+            raise SpringlegError(
+                f"stiffness is set by the {'PRBM' if law == 'prbm' else law} law: remove it (give "
+                "youngs_modulus and the "
+                "section" + (" and deflection_point)" if law == "prbm" else ")")
+            )
+        kw.pop("stiffness", None)
+        if kw.get("radius") is None:
+            raise SpringlegError(f"stiffness_law '{law}' needs the C-leg radius: set radius")
+        v.positive("radius", kw["radius"], "m")
+        if rest_length_law != "c-leg-toe":
+            raise SpringlegError(
+                f"stiffness_law '{law}' needs rest_length_law 'c-leg-toe' (its geometry: the "
+                "leg rolls to its toe, then stands on it)"
+            )
+        length = kw.pop("rest_length", None)
+        if length is not None:
+            v.positive("rest_length", length, "m")
+        _check_diameter(length, kw["radius"])
+        if law != "prbm" and kw.get("deflection_point") is not None:
+            raise SpringlegError(
+                "deflection_point applies to stiffness_law 'prbm' only: remove it or set the law"
+            )
+        if law != "prbm":
+            kw.pop("deflection_point", None)
+        _no_decay(kw)
+        return BEAM_LEGS[law](touchdown_angle=touchdown_angle, **kw)
+    stiffness = kw.pop("stiffness", None)
+    if stiffness is None:
+        raise SpringlegError("the leg needs stiffness (N/m)")
+    for name in BEAM_KEYS:
+        if kw.get(name) is not None:
+            raise SpringlegError(
+                f"{name} applies to stiffness_law 'prbm' or 'elastica' only: remove it or "
+                "set the law"
+            )
+        kw.pop(name, None)
+    if kw.get("deflection_point") is not None:
+        raise SpringlegError(
+            "deflection_point applies to stiffness_law 'prbm' only: remove it or set the law"
+        )
+    kw.pop("deflection_point", None)
+    if law == "cosine":
+        decay = kw.pop("stiffness_decay", 0.0)
+        stiff = CosineStiffness(stiffness=stiffness, decay=decay)
+    else:
+        v.positive("stiffness", stiffness, "N/m")
+        _no_decay(kw)
+        stiff = ConstantStiffness(stiffness=stiffness)
+    rest = _rest_length_law(rest_length_law, kw)
+    return SpringLeg(touchdown_angle=touchdown_angle, rest_length=rest, stiffness=stiff, **kw)
 
 
 @dataclass(frozen=True)
@@ -178,7 +324,7 @@ def _require(t: dict, table: str, key: str, hint: str) -> Any:
 def _build(t: dict) -> Config:
     m = t["model"]
     mtype = _require(t, "model", "type", 'set type = "clock-driven" or "conservative"')
-    if mtype not in MODEL_TYPES:
+    if not isinstance(mtype, str) or mtype not in MODEL_TYPES:
         raise ConfigError(
             f"[model] type must be 'conservative' or 'clock-driven', got {v.short(mtype)}"
         )
@@ -188,17 +334,17 @@ def _build(t: dict) -> Config:
         raise ConfigError(
             f"[leg] touchdown_angle_deg must lie in [0, 90) degrees, got {v.short(angle_deg)}"
         )
-    if t["leg"].get("stiffness_law") not in ("prbm", "elastica"):
+    if t["leg"].get("stiffness_law") not in BEAM_LEGS:
         _require(t, "leg", "stiffness", "set stiffness = the leg stiffness in N/m")
     _require(t, "initial", "speed", "set speed = the initial horizontal velocity in m/s")
 
     section = "leg"
     try:
         legkw = {k: val for k, val in t["leg"].items() if k != "touchdown_angle_deg"}
-        leg = LegParameters(touchdown_angle=math.radians(angle_deg), **legkw)
+        leg = leg_from_keys(touchdown_angle=math.radians(angle_deg), **legkw)
         section = "rules"
         r = dict(t["rules"])
-        if "liftoff" in r and leg.stiffness_law == "elastica":
+        if "liftoff" in r and leg.contact_stance:
             raise SpringlegError(
                 "liftoff does not apply to the elastica leg: its stance ends when the ground's "
                 "normal force falls to zero; remove the key"
@@ -215,14 +361,15 @@ def _build(t: dict) -> Config:
         common = {"mass": mass, "leg": leg, "rules": rules}
         if "gravity" in m:
             common["gravity"] = m["gravity"]
-        if mtype == "conservative":
+        cls = MODEL_TYPES[mtype]
+        if cls is ConservativeSLIP:
             extra = [k for k in CLOCK_ONLY if k in m]
             if extra:
                 raise SpringlegError(
                     f"{extra[0]} applies to the clock-driven model only: remove it, or set "
                     'type = "clock-driven"'
                 )
-            model = ConservativeSLIP(**common)
+            model: ConservativeSLIP | ClockDrivenSLIP = ConservativeSLIP(**common)
         else:
             _require(t, "model", "sweep_rate", "set sweep_rate = leg angular velocity in rad/s")
             kw = {k: m[k] for k in CLOCK_ONLY if k in m}
@@ -308,37 +455,41 @@ def dump_config(model, initial, *, comment: str = "") -> str:
     lines = [f"# {line}" for line in comment.splitlines()] if comment else []
     lines += [
         "[model]",
-        f'type = "{model.type_name}"',
+        f'type = "{_name_of(MODEL_TYPES, model)}"',
         f"mass = {val(model.mass)}",
         f"gravity = {val(model.gravity)}",
     ]
-    if model.type_name == "clock-driven":
+    if isinstance(model, ClockDrivenSLIP):
         lines += [
             f"damping = {val(model.damping)}",
             f"sweep_rate = {val(model.sweep_rate)}",
             f"centripetal = {val(model.centripetal)}",
             f"damping_mode = {val(model.damping_mode)}",
         ]
+    rest_name, stiff_name = law_names(leg)
     lines += ["", "[leg]", f"touchdown_angle_deg = {val(_m.degrees(leg.touchdown_angle))}"]
-    if leg.stiffness_law not in ("prbm", "elastica"):
-        lines.append(f"stiffness = {val(leg.stiffness)}")
-    for key in ("youngs_modulus", "second_moment", "width", "thickness", "deflection_point"):
-        if getattr(leg, key) is not None:
+    if isinstance(leg, SpringLeg):
+        lines.append(f"stiffness = {val(leg.stiffness.stiffness)}")
+        if isinstance(leg.rest_length, ConstantRestLength):
+            lines.append(f"rest_length = {val(leg.rest_length.length)}")
+    for key in (*BEAM_KEYS, "deflection_point"):
+        if getattr(leg, key, None) is not None:
             lines.append(f"{key} = {val(getattr(leg, key))}")
-    if leg.rest_length_law == "constant":
-        lines.append(f"rest_length = {val(leg.rest_length)}")
     if leg.radius is not None:
         lines.append(f"radius = {val(leg.radius)}")
     lines += [
-        f"rest_length_law = {val(leg.rest_length_law)}",
-        f"stiffness_law = {val(leg.stiffness_law)}",
-        f"stiffness_decay = {val(leg.stiffness_decay)}",
+        f"rest_length_law = {val(rest_name)}",
+        f"stiffness_law = {val(stiff_name)}",
+    ]
+    if isinstance(leg, SpringLeg) and isinstance(leg.stiffness, CosineStiffness):
+        lines.append(f"stiffness_decay = {val(leg.stiffness.decay)}")
+    lines += [
         f"roll_speed = {val(leg.roll_speed)}",
         f"foot_motion = {val(leg.foot_motion)}",
         "",
         "[rules]",
     ]
-    if leg.stiffness_law != "elastica":  # its stance ends by its own guard
+    if not leg.contact_stance:  # its stance ends by its own guard
         lines.append(f"liftoff = {val(rules.liftoff)}")
     if rules.sweep_limit is not None:
         lines.append(f"sweep_limit_deg = {val(_m.degrees(rules.sweep_limit))}")

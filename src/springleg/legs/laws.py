@@ -1,10 +1,37 @@
-"""Leg parameters and the evaluation of their laws."""
+"""Leg laws: one frozen class per law, behind the :class:`LegLaw` protocol.
+
+A leg is one of
+
+- :class:`SpringLeg`: a virtual radial spring, composed of a rest-length law
+  (:class:`ConstantRestLength`, :class:`CLegRestLength` eq. 5, :class:`CLegToeRestLength`)
+  and a stiffness law (:class:`ConstantStiffness`, :class:`CosineStiffness` eq. 11);
+- :class:`PRBMLeg`: the pseudo-rigid-body C-leg, eqs. (6)-(10), (12)-(20);
+- :class:`ElasticaLeg`: the whole half circle as an elastica in rolling contact.
+
+Each class validates its own fields, writes them into the kernel parameter vector
+(``pack_into``, ``packed_size``), gives the tables the kernels read (``kernel_table``), and
+states what it can do (``law_kind``, ``rolls``, ``has_toe``, ``contact_stance``,
+``has_reference``), so that models and analyses ask the leg instead of comparing names.
+The law *names* of a config file ("constant", "cosine", "prbm", ...) map to these classes
+in ``springleg.io.config`` only.  The ``force``/``force_slopes``/``energy`` methods are the
+laws in plain Python for the scipy reference path (independent of the kernels).
+
+| field | study | unit |
+|---|---|---|
+| ``touchdown_angle`` | theta0 / phi0, leg angle from the vertical at touchdown, foot ahead | rad |
+| ``ConstantRestLength.length`` | l0 of a straight leg | m |
+| ``CLegRestLength.radius`` | r_l, radius of the half-circle C-leg (l0 = 2 r_l cos phi) | m |
+| ``ConstantStiffness.stiffness`` | k | N/m |
+| ``CosineStiffness.stiffness``, ``.decay`` | k0 and C2 of eq. (11) | N/m, 1 |
+| ``roll_speed`` | speed of the foot end of the spring sliding forward in stance (Fig. 5) | m/s |
+"""
 
 from __future__ import annotations
 
 import functools
 import math
 from dataclasses import dataclass
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -13,6 +40,21 @@ from springleg._kernels import laws as _k
 from springleg._kernels import layout as L
 from springleg.errors import SpringlegError
 
+__all__ = [
+    "FOOT_MOTIONS",
+    "CLegRestLength",
+    "CLegToeRestLength",
+    "ConstantRestLength",
+    "ConstantStiffness",
+    "CosineStiffness",
+    "ElasticaLeg",
+    "LegLaw",
+    "PRBMLeg",
+    "RestLengthLaw",
+    "SpringLeg",
+    "StiffnessLaw",
+]
+
 
 def _spline_rows() -> np.ndarray:
     from springleg.legs.prbm_table import spline_rows
@@ -20,15 +62,7 @@ def _spline_rows() -> np.ndarray:
     return spline_rows()
 
 
-REST_LENGTH_LAWS = {"constant": L.REST_CONSTANT, "c-leg": L.REST_CLEG, "c-leg-toe": L.REST_CLEG_TOE}
-STIFFNESS_LAWS = {
-    "constant": L.STIFF_CONSTANT,
-    "cosine": L.STIFF_COSINE,
-    "prbm": L.STIFF_PRBM,
-    "elastica": L.STIFF_ELASTICA,
-}
 FOOT_MOTIONS = {"slide": L.FOOT_SLIDE, "roll": L.FOOT_ROLL}
-BEAM_LAWS = ("prbm", "elastica")  # laws built from the material and section
 
 
 _NO_TABLE = np.zeros((1, 1, 1, 5))
@@ -67,116 +101,325 @@ def _phi_spline(P: np.ndarray, radius: float, deflection_point: float):
     return (x0, step, n, m), rows.ravel()
 
 
-@dataclass(frozen=True, kw_only=True)
-class LegParameters:
-    """A leg: touchdown angle, and rest-length and stiffness laws (SI units, radians).
 
-    Parameters
-    ----------
-    touchdown_angle : float
-        Leg angle from the vertical at touchdown, rad, in [0, pi/2); the foot lands ahead of
-        the hip.
-    stiffness : float
-        k (N/m); k0 of eq. (11) under the cosine law.
-    rest_length : float, optional
-        Rest length of a straight leg (m). Defaults to the C-leg's diameter 2 r_l when
-        ``radius`` is given.  Not used by the C-leg law, where eq. (5) sets the length.
-    radius : float, optional
-        C-leg radius r_l (m). Required by the C-leg law.
-    rest_length_law : {"constant", "c-leg", "c-leg-toe"}
-        "c-leg": eq. (5) over the whole stance; "c-leg-toe": eq. (5) while the leg rolls
-        towards its toe (phi < 0), then 2 r_l on the toe (``springleg.legs.cleg``).
-    stiffness_law : {"constant", "cosine", "prbm", "elastica"}
-        "prbm": the pseudo-rigid-body C-leg of eqs. (6)-(10), (12)-(20), from
-        ``youngs_modulus``, the section and ``deflection_point``; needs "c-leg-toe".
-        "elastica": the whole half circle as an elastica clamped at the hip, in rolling
-        contact, compliant along and across the chord (``springleg.legs.elastica_cleg``),
-        from ``youngs_modulus`` and the section; needs "c-leg-toe" and the clock-driven model.
-    stiffness_decay : float
-        C2 of eq. (11), >= 0; the study gives no value.
-    roll_speed : float
-        Foot slide speed in stance (m/s, Fig. 5); the study gives no value. Default 0.
-    foot_motion : {"slide", "roll"}, optional
-        "slide" (the default but for the elastica leg): the study's foot end, sliding at
-        ``roll_speed``, while the hip turns the chord at the sweep rate.  "roll": the exact
-        kinematics of the rigid half circle rolling without slip
-        (``springleg._kernels.stance``): the hip turns the leg at the sweep rate, the chord
-        turns at half of it and the contact advances r_l per radian while the leg rolls,
-        then (c-leg-toe) the leg turns about its toe.  The same kinematics as the elastica
-        leg at zero load (which always rolls: "roll" is its default and only value).  Needs
-        a C-leg rest length and the clock-driven model, and roll_speed 0.
-    youngs_modulus : float, optional
-        E of the leg material (Pa), for the PRBM law.
-    second_moment : float, optional
-        I of the section (m^4); or give ``width`` and ``thickness`` (m) of a rectangle.
-    deflection_point : float, optional
-        d, arc length from the hip to the point of deflection (m), for the PRBM law.
 
-    Examples
-    --------
-    >>> leg = LegParameters(touchdown_angle=math.radians(20), stiffness=1400.0, radius=0.0675)
-    >>> round(leg.rest_length_at(0.0), 4)
-    0.135
+def _check_touchdown_angle(a: float) -> None:
+    a = v.finite("touchdown_angle", a)
+    if not 0.0 <= a < math.pi / 2:
+        hint = ""
+        if 0.0 < a < 90.0:  # a value in degrees given where radians are read
+            hint = (
+                f" (it is read in radians: {a:g} rad; give math.radians({a:g}), or "
+                "touchdown_angle_deg in a config or an axis)"
+            )
+        raise SpringlegError(
+            f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} "
+            f"degrees{hint}"
+        )
+
+
+def _no_kernel(law: object) -> SpringlegError:
+    return SpringlegError(
+        f"{type(law).__name__} has no compiled kernel: run it with "
+        "springleg.engine.reference.simulate_reference, or add its kernel "
+        "(docs/extending.md)"
+    )
+
+
+# ====================================================================== protocols
+@runtime_checkable
+class RestLengthLaw(Protocol):
+    """A rest length l0(phi) of a spring leg (m), phi the leg angle (rad)."""
+
+    @property
+    def kernel_code(self) -> int | None:
+        """``REST_*`` code the compiled spring kernel dispatches on; None: no kernel yet."""
+        ...
+
+    @property
+    def radius(self) -> float | None:
+        """C-leg radius r_l (m) of a law built on the half circle, else None."""
+        ...
+
+    @property
+    def has_toe(self) -> bool:
+        """The law has a kink at phi = 0 (the leg reaches its toe)."""
+        ...
+
+    def value(self, phi: float) -> float:
+        """l0(phi), m."""
+        ...
+
+    def slope(self, phi: float) -> float:
+        """dl0/dphi, m/rad."""
+        ...
+
+
+@runtime_checkable
+class StiffnessLaw(Protocol):
+    """A stiffness k(phi) of a spring leg (N/m); ``phi0`` is the leg's touchdown angle."""
+
+    stiffness: float  # k at touchdown, N/m
+
+    @property
+    def kernel_code(self) -> int | None:
+        """``STIFF_*`` code the compiled spring kernel dispatches on; None: no kernel yet."""
+        ...
+
+    def value(self, phi: float, phi0: float) -> float:
+        """k(phi), N/m."""
+        ...
+
+    def slope(self, phi: float, phi0: float) -> float:
+        """dk/dphi, N/(m rad)."""
+        ...
+
+    def pack_into(self, P: np.ndarray) -> None:
+        """Write the law's coefficients into its slots of ``P``."""
+        ...
+
+    def check_sweep_limit(self, phi0: float, limit: float) -> None:
+        """Refuse a stance from -phi0 to ``limit`` (rad) the law cannot cover."""
+        ...
+
+
+@runtime_checkable
+class LegLaw(Protocol):
+    """What a model and the engine ask of a leg.
+
+    Attributes and properties: ``touchdown_angle`` (rad), ``roll_speed`` (m/s),
+    ``foot_motion`` ("slide" or "roll"), ``radius`` (m or None), ``law_kind`` (the kernel
+    kind code, ``_kernels.layout.LAW_*``), ``nominal_stiffness`` (N/m, at touchdown),
+    ``touchdown_height`` (m), ``packed_size``; capabilities ``rolls`` (the foot rolls),
+    ``has_toe`` (a kink at phi = 0), ``contact_stance`` (a stance state of its own: needs the
+    clock-driven model and ends by its own guard), ``has_reference`` (plain-Python force laws
+    for the reference path and the exact Jacobian).
     """
 
     touchdown_angle: float
-    stiffness: float | None = None
-    rest_length: float | None = None
-    radius: float | None = None
-    rest_length_law: str = "constant"
-    stiffness_law: str = "constant"
-    stiffness_decay: float = 0.0
-    roll_speed: float = 0.0
-    foot_motion: str | None = None
-    youngs_modulus: float | None = None
-    second_moment: float | None = None
-    width: float | None = None
-    thickness: float | None = None
-    deflection_point: float | None = None
+    roll_speed: float
+    foot_motion: str
+
+    @property
+    def radius(self) -> float | None: ...
+
+    @property
+    def law_kind(self) -> int: ...
+
+    @property
+    def nominal_stiffness(self) -> float: ...
+
+    @property
+    def touchdown_height(self) -> float: ...
+
+    @property
+    def packed_size(self) -> int: ...
+
+    @property
+    def rolls(self) -> bool: ...
+
+    @property
+    def has_toe(self) -> bool: ...
+
+    @property
+    def contact_stance(self) -> bool: ...
+
+    @property
+    def has_reference(self) -> bool: ...
+
+    def pack_into(self, P: np.ndarray) -> None: ...
+
+    def kernel_table(self) -> np.ndarray: ...
+
+    def rest_length_at(self, phi: float) -> float: ...
+
+    def rest_length_slope(self, phi: float) -> float: ...
+
+    def stiffness_at(self, phi: float) -> float: ...
+
+    def force(self, r: float, phi: float) -> float: ...
+
+    def force_slopes(self, r: float, phi: float) -> tuple[float, float]: ...
+
+    def energy(self, r: float, phi: float) -> float: ...
+
+    def check_sweep_limit(self, limit: float) -> None: ...
+
+
+# ====================================================================== rest-length laws
+@dataclass(frozen=True, kw_only=True)
+class ConstantRestLength:
+    """A straight leg of constant rest length ``length`` (m)."""
+
+    length: float
+    kernel_code: ClassVar[int | None] = L.REST_CONSTANT
+    radius: ClassVar[float | None] = None
+    has_toe: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
-        a = v.finite("touchdown_angle", self.touchdown_angle)
-        if not 0.0 <= a < math.pi / 2:
-            hint = ""
-            if 0.0 < a < 90.0:  # a value in degrees given where radians are read
-                hint = (
-                    f" (it is read in radians: {a:g} rad; give math.radians({a:g}), or "
-                    "touchdown_angle_deg in a config or an axis)"
-                )
+        v.positive("rest_length", self.length, "m")
+
+    def value(self, phi: float) -> float:
+        return self.length
+
+    def slope(self, phi: float) -> float:
+        return 0.0
+
+
+@dataclass(frozen=True, kw_only=True)
+class CLegRestLength:
+    """Eq. (5): l0 = 2 r_l cos(phi), the chord of a rigid half circle of radius ``radius``
+    (m) from the hip to its lowest point, over the whole stance."""
+
+    radius: float  # type: ignore[misc]
+    kernel_code: ClassVar[int | None] = L.REST_CLEG
+    has_toe: ClassVar[bool] = False
+
+    def __post_init__(self) -> None:
+        v.positive("radius", self.radius, "m")
+
+    def value(self, phi: float) -> float:
+        return 2.0 * self.radius * math.cos(phi)  # eq. (5)
+
+    def slope(self, phi: float) -> float:
+        return -2.0 * self.radius * math.sin(phi)
+
+
+@dataclass(frozen=True, kw_only=True)
+class CLegToeRestLength:
+    """Eq. (5) while the leg rolls towards its toe (phi < 0), then 2 r_l on the toe
+    (``springleg.legs.cleg``)."""
+
+    radius: float  # type: ignore[misc]
+    kernel_code: ClassVar[int | None] = L.REST_CLEG_TOE
+    has_toe: ClassVar[bool] = True
+
+    def __post_init__(self) -> None:
+        v.positive("radius", self.radius, "m")
+
+    def value(self, phi: float) -> float:
+        return 2.0 * self.radius * math.cos(min(phi, 0.0))  # eq. (5), then the toe
+
+    def slope(self, phi: float) -> float:
+        return -2.0 * self.radius * math.sin(min(phi, 0.0))
+
+
+# ====================================================================== stiffness laws
+@dataclass(frozen=True, kw_only=True)
+class ConstantStiffness:
+    """A constant stiffness ``stiffness`` = k (N/m)."""
+
+    stiffness: float
+    kernel_code: ClassVar[int | None] = L.STIFF_CONSTANT
+
+    def __post_init__(self) -> None:
+        v.positive("stiffness", self.stiffness, "N/m")
+
+    def value(self, phi: float, phi0: float) -> float:
+        return self.stiffness
+
+    def slope(self, phi: float, phi0: float) -> float:
+        return 0.0
+
+    def pack_into(self, P: np.ndarray) -> None:
+        P[L.P_STIFFNESS] = self.stiffness
+        P[L.P_DECAY] = 0.0
+
+    def check_sweep_limit(self, phi0: float, limit: float) -> None:
+        pass
+
+
+@dataclass(frozen=True, kw_only=True)
+class CosineStiffness:
+    """Eq. (11): k = k0 cos(C2 (phi + phi0)), k0 = ``stiffness`` (N/m) at touchdown and
+    C2 = ``decay`` (>= 0; the study gives no value)."""
+
+    stiffness: float
+    decay: float = 0.0
+    kernel_code: ClassVar[int | None] = L.STIFF_COSINE
+
+    def __post_init__(self) -> None:
+        v.positive("stiffness", self.stiffness, "N/m")
+        v.nonnegative("stiffness_decay", self.decay)
+
+    def value(self, phi: float, phi0: float) -> float:
+        return self.stiffness * math.cos(self.decay * (phi + phi0))  # eq. (11)
+
+    def slope(self, phi: float, phi0: float) -> float:
+        c2 = self.decay
+        return -self.stiffness * c2 * math.sin(c2 * (phi + phi0))
+
+    def pack_into(self, P: np.ndarray) -> None:
+        P[L.P_STIFFNESS] = self.stiffness
+        P[L.P_DECAY] = self.decay
+
+    def check_sweep_limit(self, phi0: float, limit: float) -> None:
+        span = self.decay * (limit + phi0)
+        if span >= math.pi / 2:
             raise SpringlegError(
-                f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} "
-                f"degrees{hint}"
+                f"stiffness_decay {v.short(self.decay)} makes the cosine stiffness "
+                f"(eq. 11) reach zero before the sweep limit ({math.degrees(limit):.4g} deg): "
+                f"use stiffness_decay < {math.pi / 2 / (limit + phi0):.4g}"
             )
-        v.choice("rest_length_law", self.rest_length_law, REST_LENGTH_LAWS)
-        v.choice("stiffness_law", self.stiffness_law, STIFFNESS_LAWS)
-        if self.stiffness_law in BEAM_LAWS:
-            self._check_prbm()
-        elif self.stiffness is None:
-            raise SpringlegError("the leg needs stiffness (N/m)")
-        else:
-            v.positive("stiffness", self.stiffness, "N/m")
-        for name in ("youngs_modulus", "second_moment", "width", "thickness"):
-            if self.stiffness_law not in BEAM_LAWS and getattr(self, name) is not None:
-                raise SpringlegError(
-                    f"{name} applies to stiffness_law 'prbm' or 'elastica' only: remove it or "
-                    "set the law"
-                )
-        if self.stiffness_law != "prbm" and self.deflection_point is not None:
-            raise SpringlegError(
-                "deflection_point applies to stiffness_law 'prbm' only: remove it or set the law"
-            )
-        v.nonnegative("stiffness_decay", self.stiffness_decay)
+
+
+# ====================================================================== legs
+class _Leg:
+    """What every leg shares: the kernel vector, the touchdown height, the foot motion."""
+
+    touchdown_angle: float
+    roll_speed: float
+    foot_motion: str
+    contact_stance: ClassVar[bool] = False
+
+    @property
+    def has_reference(self) -> bool:
+        return not self.contact_stance
+
+    @property
+    def rolls(self) -> bool:
+        """The foot rolls (exact rolling of the half circle) instead of sliding."""
+        return self.foot_motion == "roll"
+
+    @property
+    def packed_size(self) -> int:
+        """Length of the kernel parameter vector for this leg."""
+        return L.N_P
+
+    def pack_into(self, P: np.ndarray) -> None:
+        raise NotImplementedError
+
+    def rest_length_at(self, phi: float) -> float:
+        raise NotImplementedError
+
+    def kernel_table(self) -> np.ndarray:
+        """The array the compiled engine reads beside ``P``: a one-node placeholder unless
+        the law has a table of its own."""
+        return _NO_TABLE
+
+    def _pack_common(self, P: np.ndarray) -> None:
+        P[L.P_TD_ANGLE] = self.touchdown_angle
+        P[L.P_ROLL_SPEED] = self.roll_speed
+        P[L.P_FOOT_MOTION] = FOOT_MOTIONS[self.foot_motion]
+
+    def _packed(self) -> np.ndarray:
+        P = np.zeros(self.packed_size)
+        self.pack_into(P)
+        return P
+
+    @property
+    def touchdown_height(self) -> float:
+        """Hip height (m) at touchdown: l0(-phi0) cos(phi0)."""
+        return self.rest_length_at(-self.touchdown_angle) * math.cos(self.touchdown_angle)
+
+    def check_sweep_limit(self, limit: float) -> None:
+        """Refuse a stance swept from -phi0 to ``limit`` (rad) that the law cannot cover."""
+
+    def _check_foot(self, has_arc: bool) -> None:
         v.finite("roll_speed", self.roll_speed)
-        if self.foot_motion is None:
-            rolls = self.stiffness_law == "elastica"
-            object.__setattr__(self, "foot_motion", "roll" if rolls else "slide")
         v.choice("foot_motion", self.foot_motion, FOOT_MOTIONS)
-        if self.stiffness_law == "elastica" and self.foot_motion != "roll":
-            raise SpringlegError(
-                "the elastica leg always rolls: remove foot_motion or set it to 'roll'"
-            )
-        if self.foot_motion == "roll" and self.stiffness_law != "elastica":
-            if self.rest_length_law == "constant":
+        if self.rolls:
+            if not has_arc:
                 raise SpringlegError(
                     "foot_motion 'roll' needs a C-leg: set rest_length_law 'c-leg' or "
                     "'c-leg-toe' (and radius)"
@@ -186,50 +429,144 @@ class LegParameters:
                     "a rolling foot moves at r_l times the leg's rate: remove roll_speed (it "
                     "applies to foot_motion 'slide')"
                 )
-        if self.radius is not None:
-            v.positive("radius", self.radius, "m")
-        if self.rest_length is not None:
-            v.positive("rest_length", self.rest_length, "m")
-        if self.rest_length_law in ("c-leg", "c-leg-toe"):
-            if self.radius is None:
-                raise SpringlegError(
-                    f"rest_length_law {v.short(self.rest_length_law)} needs the C-leg radius: "
-                    "set radius"
-                )
-            if self.rest_length is not None and not math.isclose(
-                self.rest_length, 2.0 * self.radius, rel_tol=1e-9
-            ):
-                raise SpringlegError(
-                    f"rest_length {v.short(self.rest_length)} conflicts with the c-leg law, which "
-                    "sets "
-                    f"it from radius (2 r_l = {v.short(2.0 * self.radius)}): remove rest_length or "
-                    "set it to twice the radius"
-                )
-        elif self.rest_length is None:
-            if self.radius is None:
-                raise SpringlegError(
-                    "a constant-length leg needs rest_length (or radius, for 2 r_l)"
-                )
-            object.__setattr__(self, "rest_length", 2.0 * self.radius)
 
-    def _check_prbm(self) -> None:
-        import math as _m
 
-        law = self.stiffness_law
-        if self.stiffness is not None:
+@dataclass(frozen=True, kw_only=True)
+class SpringLeg(_Leg):
+    """A virtual radial spring: F = k(phi) (l0(phi) - r), eq. (6).
+
+    Parameters
+    ----------
+    touchdown_angle : float
+        Leg angle from the vertical at touchdown, rad, in [0, pi/2); the foot lands ahead of
+        the hip.
+    rest_length : RestLengthLaw
+        :class:`ConstantRestLength`, :class:`CLegRestLength` (eq. 5) or
+        :class:`CLegToeRestLength` (eq. 5, then the toe).
+    stiffness : StiffnessLaw
+        :class:`ConstantStiffness` or :class:`CosineStiffness` (eq. 11).
+    roll_speed : float
+        Foot slide speed in stance (m/s, Fig. 5); the study gives no value. Default 0.
+    foot_motion : {"slide", "roll"}
+        "slide" (default): the study's foot end, sliding at ``roll_speed``, while the hip
+        turns the chord at the sweep rate.  "roll": the exact kinematics of the rigid half
+        circle rolling without slip (``springleg._kernels.stance``): the hip turns the leg
+        at the sweep rate, the chord turns at half of it and the contact advances r_l per
+        radian while the leg rolls, then (c-leg-toe) the leg turns about its toe.  Needs a
+        C-leg rest length and the clock-driven model, and roll_speed 0.
+
+    Examples
+    --------
+    >>> leg = SpringLeg(touchdown_angle=math.radians(20),
+    ...     rest_length=CLegRestLength(radius=0.0675),
+    ...     stiffness=ConstantStiffness(stiffness=1400.0))
+    >>> round(leg.rest_length_at(0.0), 4)
+    0.135
+    """
+
+    touchdown_angle: float
+    rest_length: RestLengthLaw
+    stiffness: StiffnessLaw
+    roll_speed: float = 0.0
+    foot_motion: str = "slide"
+
+    def __post_init__(self) -> None:
+        _check_touchdown_angle(self.touchdown_angle)
+        if not isinstance(self.rest_length, RestLengthLaw):
             raise SpringlegError(
-                f"stiffness is set by the {'PRBM' if law == 'prbm' else law} law: remove it (give "
-                "youngs_modulus and the "
-                "section" + (" and deflection_point)" if law == "prbm" else ")")
+                "rest_length must be a rest-length law (ConstantRestLength, CLegRestLength or "
+                f"CLegToeRestLength), got {v.short(self.rest_length)}"
             )
+        if not isinstance(self.stiffness, StiffnessLaw):
+            raise SpringlegError(
+                "stiffness must be a stiffness law (ConstantStiffness or CosineStiffness), got "
+                f"{v.short(self.stiffness)}"
+            )
+        self._check_foot(self.rest_length.radius is not None)
+
+    @property
+    def radius(self) -> float | None:
+        """C-leg radius r_l (m) of the rest-length law, or None for a straight leg."""
+        return self.rest_length.radius
+
+    @property
+    def has_toe(self) -> bool:
+        return self.rest_length.has_toe
+
+    @property
+    def law_kind(self) -> int:
+        """Which compiled leg kernel serves this leg (``LAW_SPRING`` or ``LAW_SPRING_TOE``)."""
+        return L.LAW_SPRING_TOE if self.rest_length.has_toe else L.LAW_SPRING
+
+    @property
+    def nominal_stiffness(self) -> float:
+        """k at touchdown (N/m): k, or k0 of eq. (11)."""
+        return self.stiffness.stiffness
+
+    def pack_into(self, P: np.ndarray) -> None:
+        """Write the leg's fields into a kernel parameter vector (size ``packed_size``)."""
+        rest, stiff = self.rest_length, self.stiffness
+        for law in (rest, stiff):
+            if law.kernel_code is None:
+                raise _no_kernel(law)
+        self._pack_common(P)
+        P[L.P_REST_LENGTH] = rest.value(0.0) if rest.radius is None else 0.0
+        P[L.P_RADIUS] = rest.radius if rest.radius is not None else 0.0
+        P[L.P_REST_LAW] = rest.kernel_code
+        stiff.pack_into(P)
+        P[L.P_STIFF_LAW] = stiff.kernel_code
+
+    def rest_length_at(self, phi: float) -> float:
+        """Rest length (m) at leg angle ``phi`` (rad)."""
+        return self.rest_length.value(float(phi))
+
+    def rest_length_slope(self, phi: float) -> float:
+        return self.rest_length.slope(float(phi))
+
+    def stiffness_at(self, phi: float) -> float:
+        """Radial stiffness (N/m) at leg angle ``phi`` (rad)."""
+        return self.stiffness.value(float(phi), self.touchdown_angle)
+
+    def force(self, r: float, phi: float) -> float:
+        """Force along the virtual spring (N, pushing when positive), eq. (6)."""
+        return self.stiffness_at(phi) * (self.rest_length_at(phi) - r)
+
+    def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
+        """(dF/dr, dF/dphi) of eq. (6), analytic."""
+        phi0 = self.touchdown_angle
+        l0, dl0 = self.rest_length.value(phi), self.rest_length.slope(phi)
+        k, dk = self.stiffness.value(phi, phi0), self.stiffness.slope(phi, phi0)
+        return -k, dk * (l0 - r) + k * dl0
+
+    def energy(self, r: float, phi: float) -> float:
+        """Energy stored in the spring (J): k (l0 - r)^2 / 2."""
+        return 0.5 * self.stiffness_at(phi) * (self.rest_length_at(phi) - r) ** 2
+
+    def check_sweep_limit(self, limit: float) -> None:
+        self.stiffness.check_sweep_limit(self.touchdown_angle, limit)
+
+
+@dataclass(frozen=True, kw_only=True)
+class _BeamLeg(_Leg):
+    """A C-leg built from its material and section; its rest length is c-leg-toe."""
+
+    touchdown_angle: float
+    radius: float | None = None  # type: ignore[assignment]
+    youngs_modulus: float | None = None
+    second_moment: float | None = None
+    width: float | None = None
+    thickness: float | None = None
+    roll_speed: float = 0.0
+
+    has_toe: ClassVar[bool] = True
+    _LAW: ClassVar[str] = ""  # the law's name in messages
+
+    def _check_beam(self) -> float:
+        _check_touchdown_angle(self.touchdown_angle)
+        law = self._LAW
         if self.radius is None:
             raise SpringlegError(f"stiffness_law '{law}' needs the C-leg radius: set radius")
         r = v.positive("radius", self.radius, "m")
-        if self.rest_length_law != "c-leg-toe":
-            raise SpringlegError(
-                f"stiffness_law '{law}' needs rest_length_law 'c-leg-toe' (its geometry: the "
-                "leg rolls to its toe, then stands on it)"
-            )
         if self.youngs_modulus is None:
             raise SpringlegError(f"stiffness_law '{law}' needs youngs_modulus (Pa)")
         v.positive("youngs_modulus", self.youngs_modulus, "Pa")
@@ -258,29 +595,7 @@ class LegParameters:
             self.bending_stiffness,
             f"youngs_modulus {v.short(self.youngs_modulus)} Pa and the section",
         )
-        if law == "elastica":
-            self._check_elastica()
-            self._check_nominal()
-            return
-        if self.deflection_point is None:
-            raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
-        d = v.finite("deflection_point", self.deflection_point)
-        if not 0.0 <= d < _m.pi * r:
-            raise SpringlegError(
-                f"deflection_point {v.short(d)} m lies outside the arc [0, pi r_l) = "
-                f"[0, {_m.pi * r:.6g}) m"
-            )
-        from springleg.legs.prbm_table import load_table
-
-        top = load_table()[-1, 0]
-        lowest = r * (_m.pi - top)  # the longest loaded segment: the leg on its toe
-        if d < lowest:
-            raise SpringlegError(
-                f"deflection_point {v.short(d)} m leaves a loaded segment of more than "
-                f"{top:.3g} r_l "
-                f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
-            )
-        self._check_nominal()
+        return r
 
     def _check_nominal(self) -> None:
         # E, I and r_l that are each valid can still overflow or underflow the stiffness
@@ -290,7 +605,186 @@ class LegParameters:
             "youngs_modulus, the section and radius",
         )
 
-    def _check_elastica(self) -> None:
+    @property
+    def bending_stiffness(self) -> float:
+        """E I (N m^2)."""
+        inertia = self.second_moment
+        if inertia is None:
+            inertia = self._section_moment()
+        return float(self.youngs_modulus) * inertia  # type: ignore[arg-type]
+
+    def _section_moment(self) -> float:
+        """I = w t^3 / 12 of the rectangular section; inf where it overflows (refused)."""
+        try:
+            return float(self.width) * float(self.thickness) ** 3 / 12.0  # type: ignore[arg-type]
+        except OverflowError:
+            return math.inf
+
+    @property
+    def _r(self) -> float:
+        return float(self.radius)  # type: ignore[arg-type]
+
+    def rest_length_at(self, phi: float) -> float:
+        """Rest length (m) at leg angle ``phi`` (rad): eq. (5) while rolling, then 2 r_l."""
+        return 2.0 * self._r * math.cos(min(float(phi), 0.0))
+
+    def rest_length_slope(self, phi: float) -> float:
+        return -2.0 * self._r * math.sin(min(float(phi), 0.0))
+
+    def _pack_beam(self, P: np.ndarray) -> None:
+        self._pack_common(P)
+        P[L.P_REST_LENGTH] = 0.0
+        P[L.P_STIFFNESS] = self.nominal_stiffness
+        P[L.P_BENDING] = self.bending_stiffness
+        P[L.P_RADIUS] = self._r
+        P[L.P_DECAY] = 0.0
+        P[L.P_REST_LAW] = L.REST_CLEG_TOE
+
+
+@dataclass(frozen=True, kw_only=True)
+class PRBMLeg(_BeamLeg):
+    """The pseudo-rigid-body C-leg of eqs. (6)-(10), (12)-(20); its rest length is
+    c-leg-toe (the leg rolls to its toe, then stands on it).
+
+    Parameters
+    ----------
+    touchdown_angle : float
+        rad, in [0, pi/2).
+    radius : float
+        C-leg radius r_l (m).
+    youngs_modulus : float
+        E of the leg material (Pa).
+    second_moment : float, optional
+        I of the section (m^4); or give ``width`` and ``thickness`` (m) of a rectangle.
+    deflection_point : float
+        d, arc length from the hip to the point of deflection (m).
+    roll_speed, foot_motion
+        As for :class:`SpringLeg`.
+    """
+
+    deflection_point: float | None = None
+    foot_motion: str = "slide"
+    _LAW: ClassVar[str] = "prbm"
+
+    def __post_init__(self) -> None:
+        r = self._check_beam()
+        if self.deflection_point is None:
+            raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
+        d = v.finite("deflection_point", self.deflection_point)
+        if not 0.0 <= d < math.pi * r:
+            raise SpringlegError(
+                f"deflection_point {v.short(d)} m lies outside the arc [0, pi r_l) = "
+                f"[0, {math.pi * r:.6g}) m"
+            )
+        from springleg.legs.prbm_table import load_table
+
+        top = load_table()[-1, 0]
+        lowest = r * (math.pi - top)  # the longest loaded segment: the leg on its toe
+        if d < lowest:
+            raise SpringlegError(
+                f"deflection_point {v.short(d)} m leaves a loaded segment of more than "
+                f"{top:.3g} r_l "
+                f"on the toe, beyond the PRBM table: use deflection_point >= {lowest:.6g} m"
+            )
+        self._check_nominal()
+        self._check_foot(True)
+
+    @property
+    def _d(self) -> float:
+        return float(self.deflection_point)  # type: ignore[arg-type]
+
+    @property
+    def law_kind(self) -> int:
+        return L.LAW_PRBM
+
+    @functools.cached_property
+    def nominal_stiffness(self) -> float:
+        """The effective radial stiffness at touchdown (N/m)."""
+        from springleg.legs.cleg import effective_stiffness
+
+        return float(
+            effective_stiffness(self._r, self.bending_stiffness, self._d, -self.touchdown_angle)
+        )
+
+    def table(self) -> np.ndarray:
+        """The PRBM spline appended to the kernel vector: rows (curvature, rho, K_Theta,
+        rho'', K_Theta'') of the natural cubic spline through the table."""
+        return np.ascontiguousarray(_spline_rows()).ravel()
+
+    @property
+    def packed_size(self) -> int:
+        n_phi = _phi_nodes(self._r, self._d)[2]
+        return L.N_P + 5 * len(_spline_rows()) + L.N_PHI_ROW * n_phi
+
+    def pack_into(self, P: np.ndarray) -> None:
+        """Write the leg's fields into a kernel parameter vector (table from P[N_P] on;
+        size P with ``packed_size``)."""
+        self._pack_beam(P)
+        tab = self.table()
+        P[L.P_DEFLECT] = self._d
+        P[L.P_TABLE_N] = tab.size // 5
+        P[L.N_P : L.N_P + tab.size] = tab
+        P[L.P_STIFF_LAW] = L.STIFF_PRBM
+        (x0, step, n, m), rows = self._prbm_phi_spline
+        P[L.P_PHI_START] = x0
+        P[L.P_PHI_STEP] = step
+        P[L.P_PHI_N] = n
+        P[L.P_PHI_KNOT] = m
+        at = L.N_P + tab.size
+        P[at : at + rows.size] = rows
+
+    @functools.cached_property
+    def _prbm_phi_spline(self):
+        """The PRBM law's leg-angle interpolants, built once per leg (every model packs it)."""
+        tab = self.table()
+        P = np.zeros(L.N_P + tab.size)
+        P[L.P_RADIUS] = self._r
+        P[L.P_BENDING] = self.bending_stiffness
+        P[L.P_DEFLECT] = self._d
+        P[L.P_TABLE_N] = tab.size // 5
+        P[L.N_P :] = tab
+        return _phi_spline(P, self._r, self._d)
+
+    def stiffness_at(self, phi: float) -> float:
+        """Effective radial stiffness (N/m) at leg angle ``phi`` (rad)."""
+        from springleg.legs.cleg import effective_stiffness
+
+        return float(effective_stiffness(self._r, self.bending_stiffness, self._d, float(phi)))
+
+    def force(self, r: float, phi: float) -> float:
+        from springleg.legs import cleg
+
+        return float(cleg.radial_force(self._r, self.bending_stiffness, self._d, r, phi))
+
+    def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
+        from springleg.legs import cleg
+
+        _, dfdr, dfdphi = cleg.radial_force_slopes(
+            self._r, self.bending_stiffness, self._d, r, phi
+        )
+        return float(dfdr), float(dfdphi)
+
+    def energy(self, r: float, phi: float) -> float:
+        from springleg.legs import cleg
+
+        return float(cleg.torsion_energy(self._r, self.bending_stiffness, self._d, r, phi))
+
+
+@dataclass(frozen=True, kw_only=True)
+class ElasticaLeg(_BeamLeg):
+    """The whole half circle as an elastica clamped at the hip, in rolling contact,
+    compliant along and across the chord (``springleg.legs.elastica_cleg``), from
+    ``youngs_modulus`` and the section; rest length c-leg-toe.  It always rolls
+    (``foot_motion`` "roll", ``roll_speed`` 0), needs the clock-driven model, and ends stance
+    by its own guard (the ground's normal force falls to zero); it runs in the compiled
+    engine only (``has_reference`` False)."""
+
+    foot_motion: str = "roll"
+    contact_stance: ClassVar[bool] = True
+    _LAW: ClassVar[str] = "elastica"
+
+    def __post_init__(self) -> None:
+        self._check_beam()
         from springleg.legs.elastica_table import PSI
 
         if self.roll_speed != 0.0:
@@ -303,142 +797,66 @@ class LegParameters:
                 f"touchdown_angle {math.degrees(self.touchdown_angle):.6g} degrees is beyond the "
                 f"elastica table (up to {math.degrees(top):.4g} degrees): use a smaller angle"
             )
+        self._check_nominal()
+        v.choice("foot_motion", self.foot_motion, FOOT_MOTIONS)
+        if self.foot_motion != "roll":
+            raise SpringlegError(
+                "the elastica leg always rolls: remove foot_motion or set it to 'roll'"
+            )
 
     @property
     def law_kind(self) -> int:
-        """Which compiled leg kernel serves this leg (``LAW_SPRING``, ``LAW_SPRING_TOE``,
-        ``LAW_PRBM``, ``LAW_ELASTICA``)."""
-        if self.stiffness_law == "elastica":
-            return L.LAW_ELASTICA
-        if self.stiffness_law == "prbm":
-            return L.LAW_PRBM
-        return L.LAW_SPRING_TOE if self.rest_length_law == "c-leg-toe" else L.LAW_SPRING
-
-    @property
-    def bending_stiffness(self) -> float | None:
-        """E I (N m^2) of a PRBM or elastica leg."""
-        if self.stiffness_law not in BEAM_LAWS:
-            return None
-        inertia = self.second_moment
-        if inertia is None:
-            inertia = self._section_moment()
-        return self.youngs_modulus * inertia
-
-    def _section_moment(self) -> float:
-        """I = w t^3 / 12 of the rectangular section; inf where it overflows (refused)."""
-        try:
-            return self.width * self.thickness**3 / 12.0
-        except OverflowError:
-            return math.inf
+        return L.LAW_ELASTICA
 
     @functools.cached_property
     def nominal_stiffness(self) -> float:
-        """k (N/m); for the PRBM law, the effective radial stiffness at touchdown; for the
-        elastica, the chord-wise stiffness of the unloaded leg at touchdown (from its table)."""
-        if self.stiffness_law == "elastica":
-            from springleg.legs.elastica_table import chord_stiffness
+        """The chord-wise stiffness of the unloaded leg at touchdown (N/m, from its table)."""
+        from springleg.legs.elastica_table import chord_stiffness
 
-            k = chord_stiffness(-2.0 * self.touchdown_angle)
-            return k * self.bending_stiffness / self.radius**3
-        if self.stiffness_law != "prbm":
-            return self.stiffness
-        from springleg.legs.cleg import effective_stiffness
-
-        return effective_stiffness(
-            self.radius, self.bending_stiffness, self.deflection_point, -self.touchdown_angle
-        )
-
-    # ------------------------------------------------------------------ evaluation
-    def table(self) -> np.ndarray:
-        """The PRBM spline appended to the kernel vector (PRBM law only): rows (curvature,
-        rho, K_Theta, rho'', K_Theta'') of the natural cubic spline through the table."""
-        if self.stiffness_law != "prbm":
-            return np.zeros(0)
-        return np.ascontiguousarray(_spline_rows()).ravel()
+        k = chord_stiffness(-2.0 * self.touchdown_angle)
+        return float(k * self.bending_stiffness / self._r**3)
 
     def pack_into(self, P: np.ndarray) -> None:
-        """Write the leg's fields into a kernel parameter vector (table from P[N_P] on;
-        size P with ``packed_size``)."""
-        P[L.P_TD_ANGLE] = self.touchdown_angle
-        P[L.P_REST_LENGTH] = self.rest_length if self.rest_length is not None else 0.0
-        P[L.P_STIFFNESS] = self.nominal_stiffness
-        if self.stiffness_law == "prbm":
-            tab = self.table()
-            P[L.P_BENDING] = self.bending_stiffness
-            P[L.P_DEFLECT] = self.deflection_point
-            P[L.P_TABLE_N] = tab.size // 5
-            P[L.N_P : L.N_P + tab.size] = tab
-        if self.stiffness_law == "elastica":
-            from springleg.legs.elastica_table import grid_vector
+        from springleg.legs.elastica_table import grid_vector
 
-            P[L.P_BENDING] = self.bending_stiffness
-            vec = grid_vector()
-            P[L.P_EL_GRID : L.P_EL_GRID + 9] = vec[:9]
-            P[L.P_EL_INV : L.P_EL_INV + 4] = vec[9:]
-        P[L.P_RADIUS] = self.radius if self.radius is not None else 0.0
-        P[L.P_DECAY] = self.stiffness_decay
-        P[L.P_ROLL_SPEED] = self.roll_speed
-        P[L.P_FOOT_MOTION] = FOOT_MOTIONS[self.foot_motion]
-        P[L.P_REST_LAW] = REST_LENGTH_LAWS[self.rest_length_law]
-        P[L.P_STIFF_LAW] = STIFFNESS_LAWS[self.stiffness_law]
-        if self.stiffness_law == "prbm":
-            (x0, step, n, m), rows = self._prbm_phi_spline
-            P[L.P_PHI_START] = x0
-            P[L.P_PHI_STEP] = step
-            P[L.P_PHI_N] = n
-            P[L.P_PHI_KNOT] = m
-            at = L.N_P + self.table().size
-            P[at : at + rows.size] = rows
-
-    @functools.cached_property
-    def _prbm_phi_spline(self):
-        """The PRBM law's leg-angle interpolants, built once per leg (every model packs it)."""
-        tab = self.table()
-        P = np.zeros(L.N_P + tab.size)
-        P[L.P_RADIUS] = self.radius
-        P[L.P_BENDING] = self.bending_stiffness
-        P[L.P_DEFLECT] = self.deflection_point
-        P[L.P_TABLE_N] = tab.size // 5
-        P[L.N_P :] = tab
-        return _phi_spline(P, self.radius, self.deflection_point)
-
-    @property
-    def packed_size(self) -> int:
-        """Length of the kernel parameter vector for this leg."""
-        if self.stiffness_law != "prbm":
-            return L.N_P
-        n_phi = _phi_nodes(self.radius, self.deflection_point)[2]
-        return L.N_P + 5 * len(_spline_rows()) + L.N_PHI_ROW * n_phi
+        self._pack_beam(P)
+        vec = grid_vector()
+        P[L.P_EL_GRID : L.P_EL_GRID + 9] = vec[:9]
+        P[L.P_EL_INV : L.P_EL_INV + 4] = vec[9:]
+        P[L.P_STIFF_LAW] = L.STIFF_ELASTICA
 
     def kernel_table(self) -> np.ndarray:
-        """The array the compiled engine reads beside ``P``: the elastica table for that law,
-        a one-node placeholder otherwise."""
-        if self.stiffness_law == "elastica":
-            from springleg.legs.elastica_table import kernel_table
+        """The elastica table the compiled engine reads beside ``P``."""
+        from springleg.legs.elastica_table import kernel_table
 
-            return kernel_table()
-        return _NO_TABLE
-
-    def _packed(self) -> np.ndarray:
-        P = np.zeros(self.packed_size)
-        self.pack_into(P)
-        return P
-
-    def rest_length_at(self, phi: float) -> float:
-        """Rest length (m) at leg angle ``phi`` (rad)."""
-        return float(_k.rest_length(self.law_kind, self._packed(), float(phi))[0])
+        return kernel_table()
 
     def stiffness_at(self, phi: float) -> float:
-        """Radial stiffness (N/m) at leg angle ``phi`` (rad); effective, for the PRBM law."""
-        if self.stiffness_law == "prbm":
-            from springleg.legs.cleg import effective_stiffness
+        """The chord-wise stiffness at touchdown (N/m): the table's, at any angle."""
+        return self.nominal_stiffness
 
-            return effective_stiffness(
-                self.radius, self.bending_stiffness, self.deflection_point, float(phi)
+    def _no_reference(self) -> SpringlegError:
+        return SpringlegError(
+            "the elastica leg runs in the compiled engine only (no reference path or exact "
+            "Jacobian): use simulate(), and finite-difference Jacobians"
+        )
+
+    def force(self, r: float, phi: float) -> float:
+        raise self._no_reference()
+
+    def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
+        raise self._no_reference()
+
+    def energy(self, r: float, phi: float) -> float:
+        raise self._no_reference()
+
+    def check_sweep_limit(self, limit: float) -> None:
+        from springleg.legs.elastica_table import PSI
+
+        top = float(PSI[-1])  # the chord's angle on the toe is the leg rotation
+        if limit > top + 1e-12:
+            raise SpringlegError(
+                f"sweep limit {math.degrees(limit):.6g} degrees is beyond the "
+                f"elastica table (up to {math.degrees(top):.4g} degrees): set "
+                "[rules] sweep_limit_deg smaller"
             )
-        return float(_k.stiffness(self._packed(), float(phi))[0])
-
-    @property
-    def touchdown_height(self) -> float:
-        """Hip height (m) at touchdown: l0(-phi0) cos(phi0)."""
-        return float(_k.touchdown_height(self.law_kind, self._packed(), self.touchdown_angle))

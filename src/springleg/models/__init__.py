@@ -8,10 +8,13 @@ Public API:
 | ``ClockDrivenSLIP`` | the damped clock-driven SLIP (eqs. 3-4) |
 | ``GaitRules`` | what ends stance, the sweep limit, a low apex |
 | ``HybridModel``, ``Guard`` | the protocol every model follows |
+| ``PoincareSection`` | the section a model's return map is taken on (``model.section``) |
+| ``Flight``, ``ConservativeStance``, ``ClockStance``, ``ElasticaStance`` | state layouts |
 | ``FLIGHT``, ``STANCE`` | phase names |
 """
 
-from springleg.models.base import FLIGHT, STANCE, GaitRules, Guard, HybridModel
+from springleg._kernels.state import ClockStance, ConservativeStance, ElasticaStance, Flight
+from springleg.models.base import FLIGHT, STANCE, GaitRules, Guard, HybridModel, PoincareSection
 from springleg.models.clock import ClockDrivenSLIP
 from springleg.models.conservative import ConservativeSLIP
 
@@ -19,8 +22,13 @@ __all__ = [
     "FLIGHT",
     "STANCE",
     "ClockDrivenSLIP",
+    "ClockStance",
     "ConservativeSLIP",
+    "ConservativeStance",
+    "ElasticaStance",
+    "Flight",
     "GaitRules",
     "Guard",
     "HybridModel",
+    "PoincareSection",
 ]

@@ -1,15 +1,21 @@
 """The hybrid-model protocol shared by every model.
 
 A running model has two phases.  Flight (eq. 1) is common to all: state ``[x, y, vx, vy]``
-(m, m/s), x forward, y up, gravity ``-g`` along y.  Stance has a state layout of the model's
-own, named by its ``STANCE_LAYOUT``.  A model supplies
+(m, m/s), x forward, y up, gravity ``-g`` along y (named by :class:`Flight`).  Stance has a
+state layout of the model's own, an ``IntEnum`` (``stance_layout``; the enums live in
+``springleg._kernels.state`` so that the kernels index the same names).  A model supplies
 
 - ``stance_flow(t, z, ctx)``: the stance vector field (t is time since touchdown);
 - ``stance_guards(ctx)``: the named guards that end stance, each firing when it rises through 0;
 - ``touchdown(t, flight_state, angle)``: the reset flight -> stance, returning the stance state
   and a :class:`StanceContext`;
 - ``liftoff(t, z, ctx)``: the reset stance -> flight;
-- ``pack()``: the float vector the compiled kernels read.
+- ``pack()``: the float vector the compiled kernels read;
+
+and states what it can do, so that analyses, sweeps and the CLI ask instead of comparing
+names: ``conserves_energy`` (its return map lives on an energy level), ``section`` and
+``section_dimension`` (the Poincare section's coordinates), ``has_reference_path``,
+``has_saltation_jacobian``, ``stance_layout``.
 
 The return map, fixed-point search and the reference simulator are written once over this
 protocol (``springleg.engine.reference``).
@@ -20,18 +26,20 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Protocol
+from enum import IntEnum
+from typing import ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
+from springleg._kernels.state import Flight
 from springleg.errors import SpringlegError
-from springleg.legs import LegParameters
+from springleg.legs import LegLaw
 
 FLIGHT = "flight"
 STANCE = "stance"
-FLIGHT_LAYOUT = ("x", "y", "vx", "vy")
+FLIGHT_LAYOUT = tuple(m.name.lower() for m in Flight)
 
 LIFTOFF_RULES = {"rest-length": L.LIFTOFF_REST_LENGTH, "zero-force": L.LIFTOFF_ZERO_FORCE}
 AT_SWEEP_LIMIT = {"liftoff": L.AT_LIMIT_LIFTOFF, "fail": L.AT_LIMIT_FAIL}
@@ -103,14 +111,66 @@ class StanceContext:
     on_toe: bool = False  # a rolling C-leg past its toe (``stance_segment``)
 
 
-class HybridModel(Protocol):
-    """Protocol of a running model (see the module docstring)."""
+@dataclass(frozen=True)
+class PoincareSection:
+    """The section a model's return map is taken on, and its coordinates there.
 
+    ``coordinates`` name the map's state at an apex (``apex_height`` m, ``apex_speed`` m/s);
+    ``energy_level``: the map lives on one energy level (the speed follows from the height),
+    so its dimension is one less than the apex state's.
+    """
+
+    name: str
+    coordinates: tuple[str, ...]
+    energy_level: bool
+
+    @property
+    def dimension(self) -> int:
+        return len(self.coordinates)
+
+
+ENERGY_LEVEL_SECTION = PoincareSection("apex", ("apex_height",), energy_level=True)
+APEX_SECTION = PoincareSection("apex", ("apex_height", "apex_speed"), energy_level=False)
+
+
+@runtime_checkable
+class HybridModel(Protocol):
+    """Protocol of a running model (see the module docstring).
+
+    Capabilities (read them instead of the model's name): ``conserves_energy``,
+    ``section`` (a :class:`PoincareSection`), ``section_dimension``, ``has_reference_path``,
+    ``has_saltation_jacobian``, ``stance_layout``; ``type_name`` names the family in files
+    and tables.
+    """
+
+    FAMILY: ClassVar[int]
+    type_name: ClassVar[str]
+    conserves_energy: ClassVar[bool]
+    section: ClassVar[PoincareSection]
     mass: float
     gravity: float
-    leg: LegParameters
+    leg: LegLaw
     rules: GaitRules
-    STANCE_LAYOUT: tuple[str, ...]
+
+    @property
+    def section_dimension(self) -> int: ...
+
+    @property
+    def stance_layout(self) -> type[IntEnum]: ...
+
+    @property
+    def has_reference_path(self) -> bool: ...
+
+    @property
+    def has_saltation_jacobian(self) -> bool: ...
+
+    @property
+    def sweep_limit(self) -> float: ...
+
+    @property
+    def touchdown_height(self) -> float: ...
+
+    def energy(self, x: float, y: float, vx: float, vy: float) -> float: ...
 
     def pack(self) -> np.ndarray: ...
 
@@ -124,44 +184,70 @@ class HybridModel(Protocol):
 
     def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray: ...
 
+    def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]: ...
+
+    def stance_segment(
+        self, t: float, z: np.ndarray, ctx: StanceContext
+    ) -> tuple[np.ndarray, StanceContext]: ...
+
+    def stance_work(self, z: np.ndarray) -> dict[str, float]: ...
+
+    def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]: ...
+
 
 def flight_flow(gravity: float, z: np.ndarray) -> np.ndarray:
     """Eq. (1): x'' = 0, y'' = -g."""
-    return np.array([z[2], z[3], 0.0, -gravity])
+    return np.array([z[Flight.VX], z[Flight.VY], 0.0, -gravity])
 
 
 class ModelBase:
     """Shared validation, packing and bookkeeping of the two SLIP families."""
 
-    FAMILY: int = -1
+    FAMILY: ClassVar[int] = -1
+    type_name: ClassVar[str] = ""
+    conserves_energy: ClassVar[bool] = False
+    section: ClassVar[PoincareSection] = APEX_SECTION
     mass: float
     gravity: float
-    leg: LegParameters
+    leg: LegLaw
     rules: GaitRules
+
+    @property
+    def section_dimension(self) -> int:
+        """Dimension of the return map on ``section``."""
+        return self.section.dimension
+
+    @property
+    def has_reference_path(self) -> bool:
+        """The scipy reference path (``engine.reference``) can run this model."""
+        return self.leg.has_reference
+
+    @property
+    def has_saltation_jacobian(self) -> bool:
+        """The exact (saltation-matrix) Jacobian of the return map is available."""
+        return self.leg.has_reference
+
+    def _check_leg(self) -> None:
+        """Refuse a leg this family cannot carry (before any number of the leg is read)."""
 
     def _check_common(self) -> None:
         v.positive("mass", self.mass, "kg")
         v.positive("gravity", self.gravity, "m/s^2")
-        if not isinstance(self.leg, LegParameters):
-            raise SpringlegError(f"leg must be a LegParameters, got {type(self.leg).__name__}")
+        if not isinstance(self.leg, LegLaw):
+            raise SpringlegError(
+                "leg must be a leg law (SpringLeg, PRBMLeg or ElasticaLeg), got "
+                f"{type(self.leg).__name__}"
+            )
         if not isinstance(self.rules, GaitRules):
             raise SpringlegError(f"rules must be a GaitRules, got {type(self.rules).__name__}")
+        self._check_leg()
         # the engine's time scale (its first step, its default largest step)
         v.derived(
             "the natural period 2 pi sqrt(M/k)",
             2.0 * math.pi * math.sqrt(self.mass / self.leg.nominal_stiffness),
             f"mass {v.short(self.mass)} kg and the leg stiffness",
         )
-        limit = self.sweep_limit
-        if self.leg.stiffness_law == "cosine":
-            span = self.leg.stiffness_decay * (limit + self.leg.touchdown_angle)
-            if span >= math.pi / 2:
-                raise SpringlegError(
-                    f"stiffness_decay {v.short(self.leg.stiffness_decay)} makes the cosine "
-                    "stiffness "
-                    f"(eq. 11) reach zero before the sweep limit ({math.degrees(limit):.4g} deg): "
-                    f"use stiffness_decay < {math.pi / 2 / (limit + self.leg.touchdown_angle):.4g}"
-                )
+        self.leg.check_sweep_limit(self.sweep_limit)
 
     @property
     def sweep_limit(self) -> float:
@@ -212,63 +298,22 @@ class ModelBase:
         with np.errstate(over="ignore"):
             return 0.5 * self.mass * (vx * vx + vy * vy) + self.mass * self.gravity * y
 
-    # -------- leg laws in plain numpy, for the reference path (independent of the kernels)
+    # -------- the leg's laws in plain Python, for the reference path (independent of the
+    # kernels); the leg owns them
     def _rest_length(self, phi: float) -> float:
-        if self.leg.rest_length_law == "c-leg":
-            return 2.0 * self.leg.radius * math.cos(phi)  # eq. (5)
-        if self.leg.rest_length_law == "c-leg-toe":
-            return 2.0 * self.leg.radius * math.cos(min(phi, 0.0))  # eq. (5), then the toe
-        return self.leg.rest_length
-
-    def _stiffness(self, phi: float) -> float:
-        if self.leg.stiffness_law == "cosine":  # eq. (11)
-            return self.leg.stiffness * math.cos(
-                self.leg.stiffness_decay * (phi + self.leg.touchdown_angle)
-            )
-        return self.leg.stiffness
+        return self.leg.rest_length_at(phi)
 
     def _rest_length_slope(self, phi: float) -> float:
-        if self.leg.rest_length_law == "c-leg":
-            return -2.0 * self.leg.radius * math.sin(phi)
-        if self.leg.rest_length_law == "c-leg-toe":
-            return -2.0 * self.leg.radius * math.sin(min(phi, 0.0))
-        return 0.0
-
-    def _stiffness_slope(self, phi: float) -> float:
-        if self.leg.stiffness_law == "cosine":
-            c2 = self.leg.stiffness_decay
-            return -self.leg.stiffness * c2 * math.sin(c2 * (phi + self.leg.touchdown_angle))
-        return 0.0
+        return self.leg.rest_length_slope(phi)
 
     def _spring_force(self, r: float, phi: float) -> float:
         """Force along the virtual spring (N, pushing when positive), eq. (6) or the PRBM."""
-        if self.leg.stiffness_law == "prbm":
-            from springleg.legs import cleg
-
-            return cleg.radial_force(
-                self.leg.radius, self.leg.bending_stiffness, self.leg.deflection_point, r, phi
-            )
-        return self._stiffness(phi) * (self._rest_length(phi) - r)
+        return self.leg.force(r, phi)
 
     def _spring_force_slopes(self, r: float, phi: float) -> tuple[float, float]:
         """(dF/dr, dF/dphi), analytic (eq. 6, or the PRBM geometry differentiated)."""
-        if self.leg.stiffness_law == "prbm":
-            from springleg.legs import cleg
-
-            _, dfdr, dfdphi = cleg.radial_force_slopes(
-                self.leg.radius, self.leg.bending_stiffness, self.leg.deflection_point, r, phi
-            )
-            return dfdr, dfdphi
-        l0, dl0 = self._rest_length(phi), self._rest_length_slope(phi)
-        k, dk = self._stiffness(phi), self._stiffness_slope(phi)
-        return -k, dk * (l0 - r) + k * dl0
+        return self.leg.force_slopes(r, phi)
 
     def spring_energy(self, r: float, phi: float) -> float:
         """Energy stored in the leg spring (J) at length r and angle phi."""
-        if self.leg.stiffness_law == "prbm":
-            from springleg.legs import cleg
-
-            return cleg.torsion_energy(
-                self.leg.radius, self.leg.bending_stiffness, self.leg.deflection_point, r, phi
-            )
-        return 0.5 * self._stiffness(phi) * (self._rest_length(phi) - r) ** 2
+        return self.leg.energy(r, phi)

@@ -25,7 +25,8 @@ At touchdown the radial rate is kept and the tangential rate is set to l0 C1 by 
 impulsive change of energy, reported as the touchdown work).  The motor force that holds
 phi'' = 0 is F = M (2 r' C1 - g sin(phi)) - F_damper,t, its torque r F, its power r F C1.
 
-Stance state ``STANCE_LAYOUT = (r, rdot, motor_work, damper_loss, spring_work, slide_work)``.
+Stance state :class:`ClockStance` ``(R, RDOT, MOTOR_WORK, DAMPER_LOSS, SPRING_WORK,
+SLIDE_WORK)``; with the elastica leg, the compiled engine's :class:`ElasticaStance`.
 """
 
 from __future__ import annotations
@@ -33,14 +34,27 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import ClassVar
 
 import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
+from springleg._kernels.state import ClockStance, ElasticaStance, Flight
 from springleg.errors import SpringlegError
-from springleg.legs import LegParameters
-from springleg.models.base import GaitRules, Guard, ModelBase, StanceContext
+from springleg.legs import LegLaw
+from springleg.models.base import (
+    APEX_SECTION,
+    GaitRules,
+    Guard,
+    ModelBase,
+    PoincareSection,
+    StanceContext,
+)
+
+__all__ = ["DAMPING_MODES", "ClockDrivenSLIP", "ClockStance", "ElasticaStance"]
+Z = ClockStance
 
 DAMPING_MODES = {"radial": L.DAMP_RADIAL, "velocity": L.DAMP_VELOCITY}
 
@@ -55,7 +69,9 @@ class ClockDrivenSLIP(ModelBase):
         M, kg (> 0).
     gravity : float
         Magnitude of gravity, m/s^2 (> 0).
-    leg : LegParameters
+    leg : LegLaw
+        A :class:`springleg.SpringLeg`, :class:`springleg.PRBMLeg` or
+        :class:`springleg.ElasticaLeg`.
     damping : float
         b, N s/m (>= 0). The study gives no value.
     sweep_rate : float
@@ -66,13 +82,15 @@ class ClockDrivenSLIP(ModelBase):
     rules : GaitRules
     """
 
-    FAMILY = L.FAMILY_CLOCK
-    STANCE_LAYOUT = ("r", "rdot", "motor_work", "damper_loss", "spring_work", "slide_work")
-    type_name = "clock-driven"
+    FAMILY: ClassVar[int] = L.FAMILY_CLOCK
+    type_name: ClassVar[str] = "clock-driven"
+    # the motor and the damper exchange energy: the map keeps apex height and speed
+    conserves_energy: ClassVar[bool] = False
+    section: ClassVar[PoincareSection] = APEX_SECTION
 
     mass: float
     gravity: float = 9.81
-    leg: LegParameters
+    leg: LegLaw
     damping: float = 0.0
     sweep_rate: float
     centripetal: bool = True
@@ -85,26 +103,22 @@ class ClockDrivenSLIP(ModelBase):
         v.nonnegative("sweep_rate", self.sweep_rate, "rad/s")
         v.flag("centripetal", self.centripetal)
         v.choice("damping_mode", self.damping_mode, DAMPING_MODES)
-        if self.leg.stiffness_law == "elastica":
-            self._check_elastica()
-
-    def _check_elastica(self) -> None:
-        from springleg.legs.elastica_table import PSI
-
-        top = float(PSI[-1])  # the chord's angle on the toe is the leg rotation
-        if self.sweep_limit > top + 1e-12:
-            raise SpringlegError(
-                f"sweep limit {math.degrees(self.sweep_limit):.6g} degrees is beyond the "
-                f"elastica table (up to {math.degrees(top):.4g} degrees): set "
-                "[rules] sweep_limit_deg smaller"
-            )
-        if self.damping_mode != "radial":
+        if self.leg.contact_stance and self.damping_mode != "radial":
             raise SpringlegError(
                 "the elastica leg damps its chord-wise deflection rate: use damping_mode 'radial'"
             )
 
+    @property
+    def stance_layout(self) -> type[IntEnum]:
+        return ElasticaStance if self.leg.contact_stance else ClockStance
+
+    @property
+    def has_saltation_jacobian(self) -> bool:
+        # a rolling foot's flow jumps at the toe
+        return self.leg.has_reference and not self.leg.rolls
+
     def _no_reference(self) -> None:
-        if self.leg.stiffness_law == "elastica":
+        if not self.leg.has_reference:
             raise SpringlegError(
                 "the elastica leg runs in the compiled engine only (no reference path or exact "
                 "Jacobian): use simulate(), and finite-difference Jacobians"
@@ -121,10 +135,10 @@ class ClockDrivenSLIP(ModelBase):
 
     # ------------------------------------------------------------------ protocol
     def _rolls(self) -> bool:
-        return self.leg.foot_motion == "roll"
+        return self.leg.rolls
 
     def _has_toe(self) -> bool:
-        return self.leg.rest_length_law == "c-leg-toe"
+        return self.leg.has_toe
 
     def _sweep(self, t: float, ctx: StanceContext) -> tuple[float, float, float, float]:
         """(phi, phi', foot speed, foot travel since touchdown) at time t.
@@ -136,11 +150,17 @@ class ClockDrivenSLIP(ModelBase):
         if not self._rolls():
             vs = self.leg.roll_speed
             return ctx.phi_touchdown + w * tau, w, vs, vs * tau
-        vc = self.leg.radius * w
+        vc = self._radius * w
         if ctx.on_toe:
             t_toe = -2.0 * ctx.phi_touchdown / w  # psi = 2 phi_td + C1 tau reaches 0
             return w * (tau - t_toe), w, 0.0, vc * t_toe
         return ctx.phi_touchdown + 0.5 * w * tau, 0.5 * w, vc, vc * tau
+
+    @property
+    def _radius(self) -> float:
+        r = self.leg.radius
+        assert r is not None  # a rolling leg is a C-leg (the leg refuses it otherwise)
+        return r
 
     def _phi(self, t: float, ctx: StanceContext) -> float:
         return self._sweep(t, ctx)[0]
@@ -149,7 +169,7 @@ class ClockDrivenSLIP(ModelBase):
         """Eq. (4) and the work quadratures (motor, damper, spring, slide)."""
         self._no_reference()
         m, g, b = self.mass, self.gravity, self.damping
-        r, rd = z[0], z[1]
+        r, rd = z[Z.R], z[Z.RDOT]
         phi, w, v_foot, _ = self._sweep(t, ctx)
         spring = self._spring_force(r, phi)  # eq. (6)
         # damper, eq. (3): along the leg, or against the velocity relative to the foot
@@ -164,10 +184,14 @@ class ClockDrivenSLIP(ModelBase):
         motor_power, slide_power = motor * r * w, v_foot * fx
         if self._rolls():  # the motor moves the contact: the ground does no work
             motor_power, slide_power = motor_power + slide_power, 0.0
-        return np.array([rd, rdd, motor_power, -float(damper @ v_rel), spring * rd, slide_power])
+        out = np.zeros(len(Z))
+        out[Z.R], out[Z.RDOT] = rd, rdd
+        out[Z.MOTOR_WORK], out[Z.DAMPER_LOSS] = motor_power, -float(damper @ v_rel)
+        out[Z.SPRING_WORK], out[Z.SLIDE_WORK] = spring * rd, slide_power
+        return out
 
     def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
-        return z[0], z[1], self._phi(t, ctx)
+        return z[Z.R], z[Z.RDOT], self._phi(t, ctx)
 
     def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
         """The C-leg-toe law has a kink at phi = 0 (the leg reaches its toe); a rolling leg
@@ -185,22 +209,22 @@ class ClockDrivenSLIP(ModelBase):
         r_l C1 + r C1 / 2 to r C1; that energy is motor work."""
         if not (self._rolls() and self._has_toe()) or ctx.on_toe:
             return z, ctx
-        w, r = self.sweep_rate, z[0]
-        v_roll, v_toe = self.leg.radius * w + 0.5 * r * w, r * w
+        w, r = self.sweep_rate, z[Z.R]
+        v_roll, v_toe = self._radius * w + 0.5 * r * w, r * w
         z = z.copy()
-        z[2] += 0.5 * self.mass * (v_toe**2 - v_roll**2)
+        z[Z.MOTOR_WORK] += 0.5 * self.mass * (v_toe**2 - v_roll**2)
         return z, dataclasses.replace(ctx, on_toe=True)
 
     def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
         def liftoff(t: float, z: np.ndarray) -> float:
             phi = self._phi(t, ctx)
             if self.rules.liftoff == "zero-force":
-                spring = self._spring_force(z[0], phi)
-                return -(spring - self.damping * z[1])
-            return z[0] - self._rest_length(phi)
+                spring = self._spring_force(z[Z.R], phi)
+                return -(spring - self.damping * z[Z.RDOT])
+            return z[Z.R] - self._rest_length(phi)
 
         def ground(t: float, z: np.ndarray) -> float:
-            return self.rules.ground_clearance - z[0] * math.cos(self._phi(t, ctx))
+            return self.rules.ground_clearance - z[Z.R] * math.cos(self._phi(t, ctx))
 
         def sweep(t: float, z: np.ndarray) -> float:
             return self._phi(t, ctx) - self.sweep_limit
@@ -221,22 +245,26 @@ class ClockDrivenSLIP(ModelBase):
         # radial rate of the body relative to the foot is kept; the motor sets phi'
         v_foot = self._sweep(t, ctx)[2]
         rd = (vx - v_foot) * math.sin(phi) + vy * math.cos(phi)
-        z = np.array([length, rd, 0.0, 0.0, 0.0, 0.0])
+        z = np.zeros(len(Z))
+        z[Z.R], z[Z.RDOT] = length, rd
         return z, ctx
 
     def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         phi, w, vs, travel = self._sweep(t, ctx)
         s, c = math.sin(phi), math.cos(phi)
-        r, rd = z[0], z[1]
+        r, rd = z[Z.R], z[Z.RDOT]
         foot = ctx.foot_x + travel
-        return np.array([foot + r * s, r * c, vs + rd * s + r * w * c, rd * c - r * w * s])
+        q = np.zeros(len(Flight))
+        q[Flight.X], q[Flight.Y] = foot + r * s, r * c
+        q[Flight.VX], q[Flight.VY] = vs + rd * s + r * w * c, rd * c - r * w * s
+        return q
 
     def stance_work(self, z: np.ndarray) -> dict[str, float]:
         return {
-            "motor": float(z[2]),
-            "damper": float(z[3]),
-            "spring": float(z[4]),
-            "slide": float(z[5]),
+            "motor": float(z[Z.MOTOR_WORK]),
+            "damper": float(z[Z.DAMPER_LOSS]),
+            "spring": float(z[Z.SPRING_WORK]),
+            "slide": float(z[Z.SLIDE_WORK]),
         }
 
     # ------------------------------------------------------------------ linearisation
@@ -249,15 +277,16 @@ class ClockDrivenSLIP(ModelBase):
                 "no saltation Jacobian for a rolling foot (its flow jumps at the toe): use "
                 "finite-difference Jacobians"
             )
-        return np.array([z[0], z[1], t - ctx.t_touchdown], dtype=float)
+        return np.array([z[Z.R], z[Z.RDOT], t - ctx.t_touchdown], dtype=float)
 
     def _ctx_phi(self, w: np.ndarray, ctx: StanceContext) -> float:
         return ctx.phi_touchdown + self.sweep_rate * w[2]
 
     def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        z = np.array([w[0], w[1], 0.0, 0.0, 0.0, 0.0])
+        z = np.zeros(len(Z))
+        z[Z.R], z[Z.RDOT] = w[0], w[1]
         f = self.stance_flow(ctx.t_touchdown + w[2], z, ctx)
-        return np.array([f[0], f[1], 1.0])
+        return np.array([f[Z.R], f[Z.RDOT], 1.0])
 
     def var_matrix(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
         """A = df/dw of eq. (4) with tau' = 1, analytic."""

@@ -7,12 +7,12 @@ Reference: the study's sec. 4, eqs. (1)-(2).
 | ``mass`` | M (2.69 kg for Edubot) | kg |
 | ``gravity`` | -g (the study writes g = -9.8 m/s^2; here g is the magnitude) | m/s^2 |
 | ``leg.touchdown_angle`` | theta0 | rad |
-| ``leg.stiffness`` | k | N/m |
-| ``leg.rest_length`` | l0 | m |
+| ``leg.stiffness.stiffness`` | k | N/m |
+| ``leg.rest_length.length`` | l0 | m |
 
 Stance state (foot frame; the foot slides at ``leg.roll_speed``, zero by default):
-``STANCE_LAYOUT = (dx, y, u, vy, spring_work, slide_work)`` with dx = x - x_foot and
-u = vx - roll_speed.  With constant leg laws and no foot slide the model conserves energy.
+:class:`ConservativeStance` ``(DX, Y, U, VY, SPRING_WORK, SLIDE_WORK)`` with dx = x - x_foot
+and u = vx - roll_speed.  With constant leg laws and no foot slide the model conserves energy.
 With a variable rest length or stiffness, eq. (2) still applies the force along the leg, and
 energy changes by the spring work (reported).
 """
@@ -21,13 +21,26 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import IntEnum
+from typing import ClassVar
 
 import numpy as np
 
 from springleg._kernels import layout as L
+from springleg._kernels.state import ConservativeStance, Flight
 from springleg.errors import SpringlegError
-from springleg.legs import LegParameters
-from springleg.models.base import GaitRules, Guard, ModelBase, StanceContext
+from springleg.legs import LegLaw
+from springleg.models.base import (
+    ENERGY_LEVEL_SECTION,
+    GaitRules,
+    Guard,
+    ModelBase,
+    PoincareSection,
+    StanceContext,
+)
+
+__all__ = ["ConservativeSLIP", "ConservativeStance"]
+Z = ConservativeStance
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -40,45 +53,56 @@ class ConservativeSLIP(ModelBase):
         M, kg (> 0).
     gravity : float
         Magnitude of the gravitational acceleration, m/s^2 (> 0).
-    leg : LegParameters
+    leg : LegLaw
+        A :class:`springleg.SpringLeg` or :class:`springleg.PRBMLeg`.
     rules : GaitRules
 
     Examples
     --------
     >>> import math
-    >>> from springleg import LegParameters
+    >>> from springleg import ConstantRestLength, ConstantStiffness, SpringLeg
     >>> m = ConservativeSLIP(mass=80.0, gravity=9.81,
-    ...     leg=LegParameters(touchdown_angle=math.radians(22), stiffness=2e4, rest_length=1.0))
+    ...     leg=SpringLeg(touchdown_angle=math.radians(22),
+    ...         rest_length=ConstantRestLength(length=1.0),
+    ...         stiffness=ConstantStiffness(stiffness=2e4)))
     >>> round(m.touchdown_height, 4)
     0.9272
     """
 
-    FAMILY = L.FAMILY_CONSERVATIVE
-    STANCE_LAYOUT = ("dx", "y", "u", "vy", "spring_work", "slide_work")
-    type_name = "conservative"
+    FAMILY: ClassVar[int] = L.FAMILY_CONSERVATIVE
+    type_name: ClassVar[str] = "conservative"
+    # a passive leg on a free pivot: the map lives on an energy level (dimension 1)
+    conserves_energy: ClassVar[bool] = True
+    section: ClassVar[PoincareSection] = ENERGY_LEVEL_SECTION
 
     mass: float
     gravity: float = 9.81
-    leg: LegParameters
+    leg: LegLaw
     rules: GaitRules = field(default_factory=GaitRules)
 
     def __post_init__(self) -> None:
         self._check_common()
-        if self.leg.foot_motion == "roll" and self.leg.stiffness_law != "elastica":
-            raise SpringlegError(
-                "foot_motion 'roll' needs the clock-driven model (the rolling leg is turned by "
-                "the hip motor): use foot_motion 'slide' here"
-            )
-        if self.leg.stiffness_law == "elastica":
+
+    def _check_leg(self) -> None:
+        if self.leg.contact_stance:
             raise SpringlegError(
                 "the elastica leg is clamped to a driven hip: use the clock-driven model "
                 "(a free pivot would let the clamped leg turn freely)"
             )
+        if self.leg.rolls:
+            raise SpringlegError(
+                "foot_motion 'roll' needs the clock-driven model (the rolling leg is turned by "
+                "the hip motor): use foot_motion 'slide' here"
+            )
+
+    @property
+    def stance_layout(self) -> type[IntEnum]:
+        return ConservativeStance
 
     # ------------------------------------------------------------------ protocol
     def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         """Eq. (2) with the spring and slide work as quadratures."""
-        dx, y, u, vy = z[0], z[1], z[2], z[3]
+        dx, y, u, vy = z[Z.DX], z[Z.Y], z[Z.U], z[Z.VY]
         r = math.hypot(dx, y)
         theta = math.atan2(dx, y)
         force = self._spring_force(r, theta)  # eq. (6)
@@ -91,8 +115,9 @@ class ConservativeSLIP(ModelBase):
 
     def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
         """(r, r', theta) of a stance state."""
-        r = math.hypot(z[0], z[1])
-        return r, (z[0] * z[2] + z[1] * z[3]) / r, math.atan2(z[0], z[1])
+        dx, y = z[Z.DX], z[Z.Y]
+        r = math.hypot(dx, y)
+        return r, (dx * z[Z.U] + y * z[Z.VY]) / r, math.atan2(dx, y)
 
     def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
         def liftoff(t: float, z: np.ndarray) -> float:
@@ -102,10 +127,10 @@ class ConservativeSLIP(ModelBase):
             return r - self._rest_length(theta)
 
         def ground(t: float, z: np.ndarray) -> float:
-            return self.rules.ground_clearance - z[1]
+            return self.rules.ground_clearance - z[Z.Y]
 
         def sweep(t: float, z: np.ndarray) -> float:
-            return math.atan2(z[0], z[1]) - self.sweep_limit
+            return math.atan2(z[Z.DX], z[Z.Y]) - self.sweep_limit
 
         return (Guard("liftoff", liftoff), Guard("ground", ground), Guard("sweep", sweep))
 
@@ -115,21 +140,26 @@ class ConservativeSLIP(ModelBase):
         x, y, vx, vy = flight
         length = self._rest_length(-angle)
         foot = x + length * math.sin(angle)
-        z = np.array([x - foot, y, vx - self.leg.roll_speed, vy, 0.0, 0.0])
+        z = np.zeros(len(Z))
+        z[Z.DX], z[Z.Y], z[Z.U], z[Z.VY] = x - foot, y, vx - self.leg.roll_speed, vy
         return z, StanceContext(t_touchdown=t, foot_x=foot, phi_touchdown=-angle)
 
     def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         vs = self.leg.roll_speed
         foot = ctx.foot_x + vs * (t - ctx.t_touchdown)
-        return np.array([foot + z[0], z[1], z[2] + vs, z[3]])
+        q = np.zeros(len(Flight))
+        q[Flight.X], q[Flight.Y] = foot + z[Z.DX], z[Z.Y]
+        q[Flight.VX], q[Flight.VY] = z[Z.U] + vs, z[Z.VY]
+        return q
 
     def stance_work(self, z: np.ndarray) -> dict[str, float]:
-        return {"motor": 0.0, "damper": 0.0, "spring": float(z[4]), "slide": float(z[5])}
+        spring, slide = float(z[Z.SPRING_WORK]), float(z[Z.SLIDE_WORK])
+        return {"motor": 0.0, "damper": 0.0, "spring": spring, "slide": slide}
 
     # ------------------------------------------------------------------ linearisation
     # dynamic stance state w = (dx, y, u, vy); flight state q = (y, vx, vy) (x drops out)
     def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        return np.array(z[:4], dtype=float)
+        return np.array(z[Z.DX : Z.VY + 1], dtype=float)
 
     def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
         return self.stance_flow(0.0, np.concatenate([w, [0.0, 0.0]]), ctx)[:4]

@@ -98,7 +98,7 @@ def compute_row(
     """One row of the map (fixed x value): arrays over the y axis."""
     settings = settings if settings is not None else analysis_settings()
     n = y_axis.num
-    dim = 1 if model.type_name == "conservative" else 2
+    dim = model.section_dimension
     out = {
         "apex_height": np.full(n, np.nan),
         "apex_speed": np.full(n, np.nan),
@@ -116,7 +116,7 @@ def compute_row(
         except SpringlegError:
             out["class"][j] = CLASSES.index("fell")
             continue
-        if m.type_name == "conservative":
+        if m.section.energy_level:
             fp, count, cls = _conservative_point(m, energy, mesh, jacobian, settings)
         else:
             fp, count, cls = _clock_point(m, seed, jacobian, settings)
@@ -297,7 +297,7 @@ def check_map(
             _point_model(model, None, [(ax.name, v)])
     guess = guess_arr
     level = energy
-    if model.type_name == "conservative" and level is None:
+    if model.section.energy_level and level is None:
         level = _validate.derived(
             "the energy level", model.energy(0.0, guess[0], guess[1], 0.0), "the guess"
         )
@@ -371,7 +371,7 @@ def stability_map(
     )
     # compile (or load) the kernels here, so forked workers start warm
     warm = ReturnMap(
-        model, energy=level if model.type_name == "conservative" else None, settings=settings
+        model, energy=level if model.section.energy_level else None, settings=settings
     )
     warm(warm.from_apex(guess)[0])
     rows = {int(i): dict(row) for i, row in (done or {}).items() if 0 <= int(i) < x.num}
