@@ -72,6 +72,8 @@ def clock_model(**kw):
     model_kw.update(kw)
     if leg_kw.get("radius") is None:
         leg_kw.pop("radius", None)
+    if leg_kw.get("stiffness_law") != "cosine":  # C2 is a parameter of the cosine law only
+        leg_kw.pop("stiffness_decay", None)
     return sl.ClockDrivenSLIP(leg=leg_from_keys(**leg_kw), **model_kw)
 
 

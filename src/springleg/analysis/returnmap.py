@@ -26,6 +26,7 @@ from springleg.engine.batch import apex_map_batch
 from springleg.engine.outcomes import Outcome
 from springleg.engine.settings import SolverSettings
 from springleg.errors import SpringlegError
+from springleg.models.base import HybridModel
 
 SECTIONS = ("apex", "touchdown")
 
@@ -51,7 +52,7 @@ class ReturnMap:
         Strides per application of the map (2 for period-two gaits).
     """
 
-    model: object
+    model: HybridModel
     section: str = "apex"
     energy: float | None = None
     settings: SolverSettings = field(default_factory=analysis_settings)

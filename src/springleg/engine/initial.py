@@ -89,7 +89,9 @@ class InitialState:
         Raises ``SpringlegError`` if the height overflows (a touchdown speed beyond float64's
         range for its square)."""
         if self.section == "apex":
+            assert self.height is not None  # __post_init__ requires it
             return (float(self.height), float(self.speed))
+        assert self.vertical_speed is not None  # __post_init__ requires it
         vy = float(self.vertical_speed)
         height = model.touchdown_height + vy * vy / (2.0 * model.gravity)
         v.derived("the apex height", height, f"vertical_speed {v.short(vy)} m/s")

@@ -206,6 +206,8 @@ def leg_from_keys(
                 f"stiffness_law '{law}' needs rest_length_law 'c-leg-toe' (its geometry: the "
                 "leg rolls to its toe, then stands on it)"
             )
+        if kw.get("youngs_modulus") is None:
+            raise SpringlegError(f"stiffness_law '{law}' needs youngs_modulus (Pa)")
         length = kw.pop("rest_length", None)
         if length is not None:
             v.positive("rest_length", length, "m")
@@ -217,6 +219,11 @@ def leg_from_keys(
         if law != "prbm":
             kw.pop("deflection_point", None)
         _no_decay(kw)
+        for key in ("second_moment", "width", "thickness"):
+            if kw.get(key) is None:
+                kw.pop(key, None)
+        if law == "prbm" and kw.get("deflection_point") is None:
+            raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
         return BEAM_LEGS[law](touchdown_angle=touchdown_angle, **kw)
     stiffness = kw.pop("stiffness", None)
     if stiffness is None:
@@ -233,6 +240,7 @@ def leg_from_keys(
             "deflection_point applies to stiffness_law 'prbm' only: remove it or set the law"
         )
     kw.pop("deflection_point", None)
+    stiff: CosineStiffness | ConstantStiffness
     if law == "cosine":
         decay = kw.pop("stiffness_decay", 0.0)
         stiff = CosineStiffness(stiffness=stiffness, decay=decay)

@@ -12,8 +12,10 @@ describes the first half of stance only.
 
 Public API (by module; the beam solvers and fits are imported on use):
 
-- ``laws``: ``LegLaw``, ``RestLengthLaw``, ``StiffnessLaw`` (protocols), ``SpringLeg``,
-  ``PRBMLeg``, ``ElasticaLeg``, the rest-length and stiffness laws, ``FOOT_MOTIONS``.
+- ``laws``: ``LegLaw``, ``RestLengthLaw``, ``StiffnessLaw`` (protocols); the legs
+  ``SpringLeg``, ``PRBMLeg``, ``ElasticaLeg``; the rest-length laws ``ConstantRestLength``,
+  ``CLegRestLength``, ``CLegToeRestLength``; the stiffness laws ``ConstantStiffness``,
+  ``CosineStiffness``; ``FOOT_MOTIONS``.
 - ``elastica``: ``ElasticaSolution``, ``solve_elastica``, ``cantilever_closed_form``.
 - ``prbm``: ``PRBMFit``, ``fit_prbm``: Howell's pseudo-rigid-body fit.
 - ``cleg``: ``prbm_parameters``, ``effective_stiffness``: the PRBM C-leg law (eqs. 6-20).

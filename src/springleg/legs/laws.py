@@ -159,7 +159,10 @@ class RestLengthLaw(Protocol):
 class StiffnessLaw(Protocol):
     """A stiffness k(phi) of a spring leg (N/m); ``phi0`` is the leg's touchdown angle."""
 
-    stiffness: float  # k at touchdown, N/m
+    @property
+    def stiffness(self) -> float:
+        """k at touchdown, N/m."""
+        ...
 
     @property
     def kernel_code(self) -> int | None:
@@ -196,9 +199,14 @@ class LegLaw(Protocol):
     for the reference path and the exact Jacobian).
     """
 
-    touchdown_angle: float
-    roll_speed: float
-    foot_motion: str
+    @property
+    def touchdown_angle(self) -> float: ...
+
+    @property
+    def roll_speed(self) -> float: ...
+
+    @property
+    def foot_motion(self) -> str: ...
 
     @property
     def radius(self) -> float | None: ...
@@ -271,7 +279,7 @@ class CLegRestLength:
     """Eq. (5): l0 = 2 r_l cos(phi), the chord of a rigid half circle of radius ``radius``
     (m) from the hip to its lowest point, over the whole stance."""
 
-    radius: float  # type: ignore[misc]
+    radius: float
     kernel_code: ClassVar[int | None] = L.REST_CLEG
     has_toe: ClassVar[bool] = False
 
@@ -290,7 +298,7 @@ class CLegToeRestLength:
     """Eq. (5) while the leg rolls towards its toe (phi < 0), then 2 r_l on the toe
     (``springleg.legs.cleg``)."""
 
-    radius: float  # type: ignore[misc]
+    radius: float
     kernel_code: ClassVar[int | None] = L.REST_CLEG_TOE
     has_toe: ClassVar[bool] = True
 
@@ -385,6 +393,11 @@ class _Leg:
     def packed_size(self) -> int:
         """Length of the kernel parameter vector for this leg."""
         return L.N_P
+
+    @property
+    def nominal_stiffness(self) -> float:
+        """k at touchdown (N/m), the engine's stiffness scale."""
+        raise NotImplementedError
 
     def pack_into(self, P: np.ndarray) -> None:
         raise NotImplementedError
@@ -551,24 +564,18 @@ class _BeamLeg(_Leg):
     """A C-leg built from its material and section; its rest length is c-leg-toe."""
 
     touchdown_angle: float
-    radius: float | None = None  # type: ignore[assignment]
-    youngs_modulus: float | None = None
+    radius: float
+    youngs_modulus: float
     second_moment: float | None = None
     width: float | None = None
     thickness: float | None = None
     roll_speed: float = 0.0
 
     has_toe: ClassVar[bool] = True
-    _LAW: ClassVar[str] = ""  # the law's name in messages
 
     def _check_beam(self) -> float:
         _check_touchdown_angle(self.touchdown_angle)
-        law = self._LAW
-        if self.radius is None:
-            raise SpringlegError(f"stiffness_law '{law}' needs the C-leg radius: set radius")
         r = v.positive("radius", self.radius, "m")
-        if self.youngs_modulus is None:
-            raise SpringlegError(f"stiffness_law '{law}' needs youngs_modulus (Pa)")
         v.positive("youngs_modulus", self.youngs_modulus, "Pa")
         if self.second_moment is not None:
             if self.width is not None or self.thickness is not None:
@@ -611,7 +618,7 @@ class _BeamLeg(_Leg):
         inertia = self.second_moment
         if inertia is None:
             inertia = self._section_moment()
-        return float(self.youngs_modulus) * inertia  # type: ignore[arg-type]
+        return self.youngs_modulus * inertia
 
     def _section_moment(self) -> float:
         """I = w t^3 / 12 of the rectangular section; inf where it overflows (refused)."""
@@ -620,23 +627,19 @@ class _BeamLeg(_Leg):
         except OverflowError:
             return math.inf
 
-    @property
-    def _r(self) -> float:
-        return float(self.radius)  # type: ignore[arg-type]
-
     def rest_length_at(self, phi: float) -> float:
         """Rest length (m) at leg angle ``phi`` (rad): eq. (5) while rolling, then 2 r_l."""
-        return 2.0 * self._r * math.cos(min(float(phi), 0.0))
+        return 2.0 * self.radius * math.cos(min(float(phi), 0.0))
 
     def rest_length_slope(self, phi: float) -> float:
-        return -2.0 * self._r * math.sin(min(float(phi), 0.0))
+        return -2.0 * self.radius * math.sin(min(float(phi), 0.0))
 
     def _pack_beam(self, P: np.ndarray) -> None:
         self._pack_common(P)
         P[L.P_REST_LENGTH] = 0.0
         P[L.P_STIFFNESS] = self.nominal_stiffness
         P[L.P_BENDING] = self.bending_stiffness
-        P[L.P_RADIUS] = self._r
+        P[L.P_RADIUS] = self.radius
         P[L.P_DECAY] = 0.0
         P[L.P_REST_LAW] = L.REST_CLEG_TOE
 
@@ -662,14 +665,11 @@ class PRBMLeg(_BeamLeg):
         As for :class:`SpringLeg`.
     """
 
-    deflection_point: float | None = None
+    deflection_point: float
     foot_motion: str = "slide"
-    _LAW: ClassVar[str] = "prbm"
 
     def __post_init__(self) -> None:
         r = self._check_beam()
-        if self.deflection_point is None:
-            raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
         d = v.finite("deflection_point", self.deflection_point)
         if not 0.0 <= d < math.pi * r:
             raise SpringlegError(
@@ -690,21 +690,20 @@ class PRBMLeg(_BeamLeg):
         self._check_foot(True)
 
     @property
-    def _d(self) -> float:
-        return float(self.deflection_point)  # type: ignore[arg-type]
-
-    @property
     def law_kind(self) -> int:
         return L.LAW_PRBM
+
+    @property
+    def _beam(self) -> tuple[float, float, float]:
+        """(r_l, E I, d): what the PRBM geometry of ``springleg.legs.cleg`` reads."""
+        return self.radius, self.bending_stiffness, self.deflection_point
 
     @functools.cached_property
     def nominal_stiffness(self) -> float:
         """The effective radial stiffness at touchdown (N/m)."""
         from springleg.legs.cleg import effective_stiffness
 
-        return float(
-            effective_stiffness(self._r, self.bending_stiffness, self._d, -self.touchdown_angle)
-        )
+        return float(effective_stiffness(*self._beam, -self.touchdown_angle))
 
     def table(self) -> np.ndarray:
         """The PRBM spline appended to the kernel vector: rows (curvature, rho, K_Theta,
@@ -713,7 +712,7 @@ class PRBMLeg(_BeamLeg):
 
     @property
     def packed_size(self) -> int:
-        n_phi = _phi_nodes(self._r, self._d)[2]
+        n_phi = _phi_nodes(self.radius, self.deflection_point)[2]
         return L.N_P + 5 * len(_spline_rows()) + L.N_PHI_ROW * n_phi
 
     def pack_into(self, P: np.ndarray) -> None:
@@ -721,7 +720,7 @@ class PRBMLeg(_BeamLeg):
         size P with ``packed_size``)."""
         self._pack_beam(P)
         tab = self.table()
-        P[L.P_DEFLECT] = self._d
+        P[L.P_DEFLECT] = self.deflection_point
         P[L.P_TABLE_N] = tab.size // 5
         P[L.N_P : L.N_P + tab.size] = tab
         P[L.P_STIFF_LAW] = L.STIFF_PRBM
@@ -738,36 +737,36 @@ class PRBMLeg(_BeamLeg):
         """The PRBM law's leg-angle interpolants, built once per leg (every model packs it)."""
         tab = self.table()
         P = np.zeros(L.N_P + tab.size)
-        P[L.P_RADIUS] = self._r
+        P[L.P_RADIUS] = self.radius
         P[L.P_BENDING] = self.bending_stiffness
-        P[L.P_DEFLECT] = self._d
+        P[L.P_DEFLECT] = self.deflection_point
         P[L.P_TABLE_N] = tab.size // 5
         P[L.N_P :] = tab
-        return _phi_spline(P, self._r, self._d)
+        return _phi_spline(P, self.radius, self.deflection_point)
 
     def stiffness_at(self, phi: float) -> float:
         """Effective radial stiffness (N/m) at leg angle ``phi`` (rad)."""
         from springleg.legs.cleg import effective_stiffness
 
-        return float(effective_stiffness(self._r, self.bending_stiffness, self._d, float(phi)))
+        return float(effective_stiffness(*self._beam, float(phi)))
 
     def force(self, r: float, phi: float) -> float:
         from springleg.legs import cleg
 
-        return float(cleg.radial_force(self._r, self.bending_stiffness, self._d, r, phi))
+        return float(cleg.radial_force(*self._beam, r, phi))
 
     def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
         from springleg.legs import cleg
 
         _, dfdr, dfdphi = cleg.radial_force_slopes(
-            self._r, self.bending_stiffness, self._d, r, phi
+            self.radius, self.bending_stiffness, self.deflection_point, r, phi
         )
         return float(dfdr), float(dfdphi)
 
     def energy(self, r: float, phi: float) -> float:
         from springleg.legs import cleg
 
-        return float(cleg.torsion_energy(self._r, self.bending_stiffness, self._d, r, phi))
+        return float(cleg.torsion_energy(*self._beam, r, phi))
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -781,7 +780,6 @@ class ElasticaLeg(_BeamLeg):
 
     foot_motion: str = "roll"
     contact_stance: ClassVar[bool] = True
-    _LAW: ClassVar[str] = "elastica"
 
     def __post_init__(self) -> None:
         self._check_beam()
@@ -814,7 +812,7 @@ class ElasticaLeg(_BeamLeg):
         from springleg.legs.elastica_table import chord_stiffness
 
         k = chord_stiffness(-2.0 * self.touchdown_angle)
-        return float(k * self.bending_stiffness / self._r**3)
+        return float(k * self.bending_stiffness / self.radius**3)
 
     def pack_into(self, P: np.ndarray) -> None:
         from springleg.legs.elastica_table import grid_vector
