@@ -140,13 +140,20 @@ def instance(name: str, value, kinds, fix: str):
     return value
 
 
-def model(value):
-    """A model of this package (ConservativeSLIP or ClockDrivenSLIP)."""
-    from springleg.models.base import ModelBase
+# what the engine and the analyses read of a model: the members of
+# ``springleg.models.HybridModel`` they call (checked by name, so that this module, which
+# every layer imports, imports no layer itself)
+MODEL_MEMBERS = ("FAMILY", "pack", "leg", "rules", "section", "stance_flow", "touchdown")
 
-    return instance(
-        "model", value, ModelBase, "a ConservativeSLIP or ClockDrivenSLIP (springleg.models)"
-    )
+
+def model(value):
+    """A model that follows the hybrid-model protocol (ConservativeSLIP, ClockDrivenSLIP)."""
+    if isinstance(value, type) or not all(hasattr(value, m) for m in MODEL_MEMBERS):
+        raise SpringlegError(
+            "model must be a ConservativeSLIP or ClockDrivenSLIP (springleg.models), got "
+            f"{type(value).__name__} {short(value)}"
+        )
+    return value
 
 
 def settings(value):

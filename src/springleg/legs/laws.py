@@ -90,7 +90,9 @@ def _phi_nodes(radius: float, deflection_point: float) -> tuple[float, float, in
     return -g0, step, n, m
 
 
-def _phi_spline(P: np.ndarray, radius: float, deflection_point: float):
+def _phi_spline(
+    P: np.ndarray, radius: float, deflection_point: float
+) -> tuple[tuple[float, float, int, int], np.ndarray]:
     """((first node, spacing, count, nodes per knot), rows) of the cubic Hermite interpolants
     of the PRBM law's leg-angle-only parts (``_kernels.laws.prbm_coefficients``, which reads
     the leg's fields and table from ``P``): rows (A, B, C, k_t and their slopes along phi)."""
@@ -733,7 +735,7 @@ class PRBMLeg(_BeamLeg):
         P[at : at + rows.size] = rows
 
     @functools.cached_property
-    def _prbm_phi_spline(self):
+    def _prbm_phi_spline(self) -> tuple[tuple[float, float, int, int], np.ndarray]:
         """The PRBM law's leg-angle interpolants, built once per leg (every model packs it)."""
         tab = self.table()
         P = np.zeros(L.N_P + tab.size)

@@ -164,7 +164,9 @@ class ConservativeSLIP(ModelBase):
     def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
         return self.stance_flow(0.0, np.concatenate([w, [0.0, 0.0]]), ctx)[:4]
 
-    def _geometry(self, w: np.ndarray):
+    def _geometry(
+        self, w: np.ndarray
+    ) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
         dx, y = w[0], w[1]
         r = math.hypot(dx, y)
         s, c = dx / r, y / r
