@@ -117,9 +117,27 @@ REST_LENGTH_LAWS: dict[str, type] = {
     "c-leg": CLegRestLength,
     "c-leg-toe": CLegToeRestLength,
 }
-STIFFNESS_LAWS: dict[str, type] = {"constant": ConstantStiffness, "cosine": CosineStiffness}
+# a stiffness law: its class and its [leg] keys, each with the field of the class it sets
+STIFFNESS_LAWS: dict[str, tuple[type, dict[str, str]]] = {
+    "constant": (ConstantStiffness, {"stiffness": "stiffness"}),
+    "cosine": (CosineStiffness, {"stiffness": "stiffness", "stiffness_decay": "decay"}),
+}
 BEAM_LEGS: dict[str, type] = {"prbm": PRBMLeg, "elastica": ElasticaLeg}  # from the material
 BEAM_KEYS = ("youngs_modulus", "second_moment", "width", "thickness")
+
+
+def _law_keys() -> dict[str, list[str]]:
+    """Each stiffness-law key but ``stiffness`` (every law's), with the laws that read it."""
+    out: dict[str, list[str]] = {}
+    for name, (_, keys) in STIFFNESS_LAWS.items():
+        for key in keys:
+            if key != "stiffness":
+                out.setdefault(key, []).append(name)
+    return out
+
+
+for _key in _law_keys():
+    SCHEMA["leg"].setdefault(_key, NUMBER)
 
 
 def _name_of(table: dict[str, type], obj: object) -> str:
@@ -135,8 +153,14 @@ def _name_of(table: dict[str, type], obj: object) -> str:
 def law_names(leg: LegLaw) -> tuple[str, str]:
     """(rest_length_law, stiffness_law) names of ``leg`` as a config file writes them."""
     if isinstance(leg, SpringLeg):
-        return _name_of(REST_LENGTH_LAWS, leg.rest_length), _name_of(STIFFNESS_LAWS, leg.stiffness)
+        return _name_of(REST_LENGTH_LAWS, leg.rest_length), _name_of(
+            _stiffness_table(), leg.stiffness
+        )
     return "c-leg-toe", _name_of(BEAM_LEGS, leg)
+
+
+def _stiffness_table() -> dict[str, type]:
+    return {name: cls for name, (cls, _) in STIFFNESS_LAWS.items()}
 
 
 def _rest_length_law(name: str, kw: dict[str, Any]):
@@ -169,12 +193,17 @@ def _check_diameter(length: float | None, radius: float) -> None:
         )
 
 
-def _no_decay(kw: dict[str, Any]) -> None:
-    decay = v.nonnegative("stiffness_decay", kw.pop("stiffness_decay", 0.0))
-    if decay != 0.0:
-        raise SpringlegError(
-            "stiffness_decay applies to stiffness_law 'cosine' only: remove it or set the law"
-        )
+def _no_other_law_keys(kw: dict[str, Any], law: str) -> None:
+    """Refuse a key of another stiffness law; 0 is accepted (the laws' neutral value, which
+    files written before this check give for every leg)."""
+    for key, users in _law_keys().items():
+        if law in users or key not in kw:
+            continue
+        if v.finite(key, kw.pop(key)) != 0.0:
+            names = " or ".join(f"'{u}'" for u in users)
+            raise SpringlegError(
+                f"{key} applies to stiffness_law {names} only: remove it or set the law"
+            )
 
 
 def leg_from_keys(
@@ -218,15 +247,14 @@ def leg_from_keys(
             )
         if law != "prbm":
             kw.pop("deflection_point", None)
-        _no_decay(kw)
+        _no_other_law_keys(kw, law)
         for key in ("second_moment", "width", "thickness"):
             if kw.get(key) is None:
                 kw.pop(key, None)
         if law == "prbm" and kw.get("deflection_point") is None:
             raise SpringlegError("stiffness_law 'prbm' needs deflection_point (m)")
         return BEAM_LEGS[law](touchdown_angle=touchdown_angle, **kw)
-    stiffness = kw.pop("stiffness", None)
-    if stiffness is None:
+    if kw.get("stiffness") is None:
         raise SpringlegError("the leg needs stiffness (N/m)")
     for name in BEAM_KEYS:
         if kw.get(name) is not None:
@@ -240,14 +268,9 @@ def leg_from_keys(
             "deflection_point applies to stiffness_law 'prbm' only: remove it or set the law"
         )
     kw.pop("deflection_point", None)
-    stiff: CosineStiffness | ConstantStiffness
-    if law == "cosine":
-        decay = kw.pop("stiffness_decay", 0.0)
-        stiff = CosineStiffness(stiffness=stiffness, decay=decay)
-    else:
-        v.positive("stiffness", stiffness, "N/m")
-        _no_decay(kw)
-        stiff = ConstantStiffness(stiffness=stiffness)
+    cls, keys_of = STIFFNESS_LAWS[law]
+    stiff = cls(**{fld: kw.pop(key) for key, fld in keys_of.items() if key in kw})
+    _no_other_law_keys(kw, law)
     rest = _rest_length_law(rest_length_law, kw)
     return SpringLeg(touchdown_angle=touchdown_angle, rest_length=rest, stiffness=stiff, **kw)
 
@@ -477,7 +500,8 @@ def dump_config(model, initial, *, comment: str = "") -> str:
     rest_name, stiff_name = law_names(leg)
     lines += ["", "[leg]", f"touchdown_angle_deg = {val(_m.degrees(leg.touchdown_angle))}"]
     if isinstance(leg, SpringLeg):
-        lines.append(f"stiffness = {val(leg.stiffness.stiffness)}")
+        for key, fld in STIFFNESS_LAWS[stiff_name][1].items():
+            lines.append(f"{key} = {val(getattr(leg.stiffness, fld))}")
         if isinstance(leg.rest_length, ConstantRestLength):
             lines.append(f"rest_length = {val(leg.rest_length.length)}")
     for key in (*BEAM_KEYS, "deflection_point"):
@@ -489,8 +513,6 @@ def dump_config(model, initial, *, comment: str = "") -> str:
         f"rest_length_law = {val(rest_name)}",
         f"stiffness_law = {val(stiff_name)}",
     ]
-    if isinstance(leg, SpringLeg) and isinstance(leg.stiffness, CosineStiffness):
-        lines.append(f"stiffness_decay = {val(leg.stiffness.decay)}")
     lines += [
         f"roll_speed = {val(leg.roll_speed)}",
         f"foot_motion = {val(leg.foot_motion)}",

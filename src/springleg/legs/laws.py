@@ -152,7 +152,7 @@ class RestLengthLaw(Protocol):
         """l0(phi), m."""
         ...
 
-    def slope(self, phi: float) -> float:
+    def derivative(self, phi: float) -> float:
         """dl0/dphi, m/rad."""
         ...
 
@@ -175,7 +175,7 @@ class StiffnessLaw(Protocol):
         """k(phi), N/m."""
         ...
 
-    def slope(self, phi: float, phi0: float) -> float:
+    def derivative(self, phi: float, phi0: float) -> float:
         """dk/dphi, N/(m rad)."""
         ...
 
@@ -272,7 +272,7 @@ class ConstantRestLength:
     def value(self, phi: float) -> float:
         return self.length
 
-    def slope(self, phi: float) -> float:
+    def derivative(self, phi: float) -> float:
         return 0.0
 
 
@@ -291,7 +291,7 @@ class CLegRestLength:
     def value(self, phi: float) -> float:
         return 2.0 * self.radius * math.cos(phi)  # eq. (5)
 
-    def slope(self, phi: float) -> float:
+    def derivative(self, phi: float) -> float:
         return -2.0 * self.radius * math.sin(phi)
 
 
@@ -310,7 +310,7 @@ class CLegToeRestLength:
     def value(self, phi: float) -> float:
         return 2.0 * self.radius * math.cos(min(phi, 0.0))  # eq. (5), then the toe
 
-    def slope(self, phi: float) -> float:
+    def derivative(self, phi: float) -> float:
         return -2.0 * self.radius * math.sin(min(phi, 0.0))
 
 
@@ -328,7 +328,7 @@ class ConstantStiffness:
     def value(self, phi: float, phi0: float) -> float:
         return self.stiffness
 
-    def slope(self, phi: float, phi0: float) -> float:
+    def derivative(self, phi: float, phi0: float) -> float:
         return 0.0
 
     def pack_into(self, P: np.ndarray) -> None:
@@ -355,7 +355,7 @@ class CosineStiffness:
     def value(self, phi: float, phi0: float) -> float:
         return self.stiffness * math.cos(self.decay * (phi + phi0))  # eq. (11)
 
-    def slope(self, phi: float, phi0: float) -> float:
+    def derivative(self, phi: float, phi0: float) -> float:
         c2 = self.decay
         return -self.stiffness * c2 * math.sin(c2 * (phi + phi0))
 
@@ -536,7 +536,7 @@ class SpringLeg(_Leg):
         return self.rest_length.value(float(phi))
 
     def rest_length_slope(self, phi: float) -> float:
-        return self.rest_length.slope(float(phi))
+        return self.rest_length.derivative(float(phi))
 
     def stiffness_at(self, phi: float) -> float:
         """Radial stiffness (N/m) at leg angle ``phi`` (rad)."""
@@ -549,8 +549,8 @@ class SpringLeg(_Leg):
     def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
         """(dF/dr, dF/dphi) of eq. (6), analytic."""
         phi0 = self.touchdown_angle
-        l0, dl0 = self.rest_length.value(phi), self.rest_length.slope(phi)
-        k, dk = self.stiffness.value(phi, phi0), self.stiffness.slope(phi, phi0)
+        l0, dl0 = self.rest_length.value(phi), self.rest_length.derivative(phi)
+        k, dk = self.stiffness.value(phi, phi0), self.stiffness.derivative(phi, phi0)
         return -k, dk * (l0 - r) + k * dl0
 
     def energy(self, r: float, phi: float) -> float:

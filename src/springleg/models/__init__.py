@@ -8,13 +8,22 @@ Public API:
 | ``ClockDrivenSLIP`` | the damped clock-driven SLIP (eqs. 3-4) |
 | ``GaitRules`` | what ends stance, the sweep limit, a low apex |
 | ``HybridModel``, ``Guard`` | the protocol every model follows |
+| ``Linearisable`` | what the exact Jacobian reads of a model |
 | ``PoincareSection`` | the section a model's return map is taken on (``model.section``) |
 | ``Flight``, ``ConservativeStance``, ``ClockStance``, ``ElasticaStance`` | state layouts |
 | ``FLIGHT``, ``STANCE`` | phase names |
 """
 
 from springleg._kernels.state import ClockStance, ConservativeStance, ElasticaStance, Flight
-from springleg.models.base import FLIGHT, STANCE, GaitRules, Guard, HybridModel, PoincareSection
+from springleg.models.base import (
+    FLIGHT,
+    STANCE,
+    GaitRules,
+    Guard,
+    HybridModel,
+    Linearisable,
+    PoincareSection,
+)
 from springleg.models.clock import ClockDrivenSLIP
 from springleg.models.conservative import ConservativeSLIP
 
@@ -30,5 +39,6 @@ __all__ = [
     "GaitRules",
     "Guard",
     "HybridModel",
+    "Linearisable",
     "PoincareSection",
 ]

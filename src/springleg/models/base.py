@@ -195,6 +195,27 @@ class HybridModel(Protocol):
     def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]: ...
 
 
+class Linearisable(HybridModel, Protocol):
+    """What the exact (saltation-matrix) Jacobian reads of a model whose
+    ``has_saltation_jacobian`` is True (``springleg.analysis.jacobian``): a dynamic stance
+    state ``w``, its flow and that flow's Jacobian, the resets' Jacobians and the guards'
+    gradients, all analytic; the flight state at the section is q = (y, vx, vy)."""
+
+    def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray: ...
+
+    def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray: ...
+
+    def var_matrix(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray: ...
+
+    def var_touchdown(self, q: np.ndarray, angle: float) -> np.ndarray: ...
+
+    def var_liftoff(
+        self, w: np.ndarray, ctx: StanceContext
+    ) -> tuple[np.ndarray, np.ndarray]: ...
+
+    def var_guard_gradient(self, name: str, w: np.ndarray, ctx: StanceContext) -> np.ndarray: ...
+
+
 def flight_flow(gravity: float, z: np.ndarray) -> np.ndarray:
     """Eq. (1): x'' = 0, y'' = -g."""
     return np.array([z[Flight.VX], z[Flight.VY], 0.0, -gravity])
