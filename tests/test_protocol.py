@@ -138,6 +138,9 @@ def test_capabilities_agree_with_what_the_models_do():
     clock = clock_model()
     assert isinstance(human, HybridModel) and isinstance(clock, HybridModel)
     assert human.conserves_energy and not clock.conserves_energy
+    # laws of the leg angle do work on the body: no energy level to keep, the section stays
+    cleg = sl.ConservativeSLIP(mass=2.69, leg=_cosine_leg(), rules=sl.GaitRules(sweep_limit=0.5))
+    assert not cleg.conserves_energy and cleg.section_dimension == 1
     assert (human.section_dimension, clock.section_dimension) == (1, 2)
     # the return map reads the section: on an energy level for the conservative model only
     e = human.energy(0.0, 1.1, 5.0, 0.0)

@@ -148,6 +148,11 @@ class RestLengthLaw(Protocol):
         """The law has a kink at phi = 0 (the leg reaches its toe)."""
         ...
 
+    @property
+    def depends_on_angle(self) -> bool:
+        """l0 changes with the leg angle (the leg force is then not conservative)."""
+        ...
+
     def value(self, phi: float) -> float:
         """l0(phi), m."""
         ...
@@ -169,6 +174,11 @@ class StiffnessLaw(Protocol):
     @property
     def kernel_code(self) -> int | None:
         """``STIFF_*`` code the compiled spring kernel dispatches on; None: no kernel yet."""
+        ...
+
+    @property
+    def depends_on_angle(self) -> bool:
+        """k changes with the leg angle (the leg force is then not conservative)."""
         ...
 
     def value(self, phi: float, phi0: float) -> float:
@@ -196,9 +206,11 @@ class LegLaw(Protocol):
     ``foot_motion`` ("slide" or "roll"), ``radius`` (m or None), ``law_kind`` (the kernel
     kind code, ``_kernels.layout.LAW_*``), ``nominal_stiffness`` (N/m, at touchdown),
     ``touchdown_height`` (m), ``packed_size``; capabilities ``rolls`` (the foot rolls),
-    ``has_toe`` (a kink at phi = 0), ``contact_stance`` (a stance state of its own: needs the
-    clock-driven model and ends by its own guard), ``has_reference`` (plain-Python force laws
-    for the reference path and the exact Jacobian).
+    ``has_toe`` (a kink at phi = 0), ``conservative`` (the force depends on the leg's
+    length alone and the foot is fixed: a free pivot conserves energy), ``contact_stance``
+    (a stance state of its own: needs the clock-driven model and ends by its own guard),
+    ``has_reference`` (plain-Python force laws for the reference path and the exact
+    Jacobian).
     """
 
     @property
@@ -230,6 +242,9 @@ class LegLaw(Protocol):
 
     @property
     def has_toe(self) -> bool: ...
+
+    @property
+    def conservative(self) -> bool: ...
 
     @property
     def contact_stance(self) -> bool: ...
@@ -265,6 +280,7 @@ class ConstantRestLength:
     kernel_code: ClassVar[int | None] = L.REST_CONSTANT
     radius: ClassVar[float | None] = None
     has_toe: ClassVar[bool] = False
+    depends_on_angle: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         v.positive("rest_length", self.length, "m")
@@ -284,6 +300,7 @@ class CLegRestLength:
     radius: float
     kernel_code: ClassVar[int | None] = L.REST_CLEG
     has_toe: ClassVar[bool] = False
+    depends_on_angle: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         v.positive("radius", self.radius, "m")
@@ -303,6 +320,7 @@ class CLegToeRestLength:
     radius: float
     kernel_code: ClassVar[int | None] = L.REST_CLEG_TOE
     has_toe: ClassVar[bool] = True
+    depends_on_angle: ClassVar[bool] = True
 
     def __post_init__(self) -> None:
         v.positive("radius", self.radius, "m")
@@ -321,6 +339,7 @@ class ConstantStiffness:
 
     stiffness: float
     kernel_code: ClassVar[int | None] = L.STIFF_CONSTANT
+    depends_on_angle: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         v.positive("stiffness", self.stiffness, "N/m")
@@ -352,6 +371,10 @@ class CosineStiffness:
         v.positive("stiffness", self.stiffness, "N/m")
         v.nonnegative("stiffness_decay", self.decay)
 
+    @property
+    def depends_on_angle(self) -> bool:
+        return self.decay != 0.0
+
     def value(self, phi: float, phi0: float) -> float:
         return self.stiffness * math.cos(self.decay * (phi + phi0))  # eq. (11)
 
@@ -381,6 +404,11 @@ class _Leg:
     roll_speed: float
     foot_motion: str
     contact_stance: ClassVar[bool] = False
+
+    @property
+    def conservative(self) -> bool:
+        """The leg force depends on the leg's length alone and the foot is fixed."""
+        return False
 
     @property
     def has_reference(self) -> bool:
@@ -507,6 +535,11 @@ class SpringLeg(_Leg):
     @property
     def has_toe(self) -> bool:
         return self.rest_length.has_toe
+
+    @property
+    def conservative(self) -> bool:
+        laws = (self.rest_length, self.stiffness)
+        return not any(law.depends_on_angle for law in laws) and self.roll_speed == 0.0
 
     @property
     def law_kind(self) -> int:

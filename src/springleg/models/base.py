@@ -145,12 +145,14 @@ class HybridModel(Protocol):
 
     FAMILY: ClassVar[int]
     type_name: ClassVar[str]
-    conserves_energy: ClassVar[bool]
     section: ClassVar[PoincareSection]
     mass: float
     gravity: float
     leg: LegLaw
     rules: GaitRules
+
+    @property
+    def conserves_energy(self) -> bool: ...
 
     @property
     def section_dimension(self) -> int: ...
@@ -226,12 +228,17 @@ class ModelBase:
 
     FAMILY: ClassVar[int] = -1
     type_name: ClassVar[str] = ""
-    conserves_energy: ClassVar[bool] = False
     section: ClassVar[PoincareSection] = APEX_SECTION
     mass: float
     gravity: float
     leg: LegLaw
     rules: GaitRules
+
+    @property
+    def conserves_energy(self) -> bool:
+        """The body's mechanical energy is the same at every apex (no motor, damper or
+        work done by a law that changes with the leg angle)."""
+        return False
 
     @property
     def section_dimension(self) -> int:

@@ -85,7 +85,6 @@ class ClockDrivenSLIP(ModelBase):
     FAMILY: ClassVar[int] = L.FAMILY_CLOCK
     type_name: ClassVar[str] = "clock-driven"
     # the motor and the damper exchange energy: the map keeps apex height and speed
-    conserves_energy: ClassVar[bool] = False
     section: ClassVar[PoincareSection] = APEX_SECTION
 
     mass: float

@@ -72,7 +72,6 @@ class ConservativeSLIP(ModelBase):
     FAMILY: ClassVar[int] = L.FAMILY_CONSERVATIVE
     type_name: ClassVar[str] = "conservative"
     # a passive leg on a free pivot: the map lives on an energy level (dimension 1)
-    conserves_energy: ClassVar[bool] = True
     section: ClassVar[PoincareSection] = ENERGY_LEVEL_SECTION
 
     mass: float
@@ -98,6 +97,12 @@ class ConservativeSLIP(ModelBase):
     @property
     def stance_layout(self) -> type[IntEnum]:
         return ConservativeStance
+
+    @property
+    def conserves_energy(self) -> bool:
+        """A free pivot conserves energy when the leg force depends on its length alone
+        (constant laws, no foot slide); a law of the leg angle does work (reported)."""
+        return self.leg.conservative
 
     # ------------------------------------------------------------------ protocol
     def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
