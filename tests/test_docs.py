@@ -93,7 +93,9 @@ def test_python_blocks_run(path, monkeypatch):
     monkeypatch.chdir(ROOT)
     namespace: dict = {"__name__": "__docs__"}
     for k, block in enumerate(_blocks(path, "python")):
-        code = compile(block, f"{path.name}, python block {k + 1}", "exec")
+        # not under this module's ``from __future__ import annotations``: a document's
+        # dataclass reads its annotations as written
+        code = compile(block, f"{path.name}, python block {k + 1}", "exec", dont_inherit=True)
         exec(code, namespace)  # noqa: S102 - the documents' own examples
 
 
