@@ -31,7 +31,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
-from typing import ClassVar, Protocol, runtime_checkable
+from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
@@ -893,3 +893,19 @@ class ElasticaLeg(_BeamLeg):
                 f"elastica table (up to {math.degrees(top):.4g} degrees): set "
                 "[rules] sweep_limit_deg smaller"
             )
+
+
+if TYPE_CHECKING:  # the type checker holds each class to the protocol it follows
+
+    def _rest_length_laws(
+        a: ConstantRestLength, b: CLegRestLength, c: CLegToeRestLength
+    ) -> tuple[RestLengthLaw, RestLengthLaw, RestLengthLaw]:
+        return a, b, c
+
+    def _stiffness_laws(
+        a: ConstantStiffness, b: CosineStiffness
+    ) -> tuple[StiffnessLaw, StiffnessLaw]:
+        return a, b
+
+    def _legs(a: SpringLeg, b: PRBMLeg, c: ElasticaLeg) -> tuple[LegLaw, LegLaw, LegLaw]:
+        return a, b, c

@@ -146,10 +146,18 @@ class HybridModel(Protocol):
     FAMILY: ClassVar[int]
     type_name: ClassVar[str]
     section: ClassVar[PoincareSection]
-    mass: float
-    gravity: float
-    leg: LegLaw
-    rules: GaitRules
+
+    @property
+    def mass(self) -> float: ...
+
+    @property
+    def gravity(self) -> float: ...
+
+    @property
+    def leg(self) -> LegLaw: ...
+
+    @property
+    def rules(self) -> GaitRules: ...
 
     @property
     def conserves_energy(self) -> bool: ...

@@ -35,7 +35,7 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from enum import IntEnum
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
@@ -48,6 +48,7 @@ from springleg.models.base import (
     APEX_SECTION,
     GaitRules,
     Guard,
+    Linearisable,
     ModelBase,
     PoincareSection,
     StanceContext,
@@ -332,3 +333,9 @@ class ClockDrivenSLIP(ModelBase):
             dfdr, dfdphi = self._spring_force_slopes(r, phi)
             return np.array([-dfdr, self.damping, -om * dfdphi])
         return np.array([1.0, 0.0, -self._rest_length_slope(phi) * om])
+
+
+if TYPE_CHECKING:  # the type checker holds the class to the protocol it follows
+
+    def _follows_the_protocol(model: ClockDrivenSLIP) -> Linearisable:
+        return model

@@ -22,7 +22,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from enum import IntEnum
-from typing import ClassVar
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 
@@ -34,6 +34,7 @@ from springleg.models.base import (
     ENERGY_LEVEL_SECTION,
     GaitRules,
     Guard,
+    Linearisable,
     ModelBase,
     PoincareSection,
     StanceContext,
@@ -214,3 +215,9 @@ class ConservativeSLIP(ModelBase):
             dfdr, dfdtheta = self._spring_force_slopes(r, theta)
             return -(dfdr * grad_r + dfdtheta * grad_theta)
         return grad_r - self._rest_length_slope(theta) * grad_theta
+
+
+if TYPE_CHECKING:  # the type checker holds the class to the protocol it follows
+
+    def _follows_the_protocol(model: ConservativeSLIP) -> Linearisable:
+        return model
