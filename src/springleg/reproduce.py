@@ -411,9 +411,7 @@ def run(
     base = legs["1-linear"]
     res = simulate(base, InitialState(height=START[0], speed=START[1]), 30, dense=True)
     _figure(figures.figure4, res, out / "figure4.png", title="leg 1, k = 4200 N/m, b = 10 N s/m")
-    literal = dataclasses.replace(
-        base, damping=5.0, leg=dataclasses.replace(base.leg, stiffness=1400.0)
-    )
+    literal = dataclasses.replace(with_parameter(base, "stiffness", 1400.0), damping=5.0)
     lit = simulate(literal, InitialState(height=START[0], speed=START[1]), 30, dense=True)
     _figure(
         figures.figure4,

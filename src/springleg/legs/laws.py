@@ -445,11 +445,6 @@ class _Leg:
         P[L.P_ROLL_SPEED] = self.roll_speed
         P[L.P_FOOT_MOTION] = FOOT_MOTIONS[self.foot_motion]
 
-    def _packed(self) -> np.ndarray:
-        P = np.zeros(self.packed_size)
-        self.pack_into(P)
-        return P
-
     @property
     def touchdown_height(self) -> float:
         """Hip height (m) at touchdown: l0(-phi0) cos(phi0)."""
