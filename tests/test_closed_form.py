@@ -59,7 +59,7 @@ def test_vertical_bounce_closed_form():
         assert s["stance_time"][i] == pytest.approx(t_stance, rel=1e-9)
         assert s["liftoff_vy"][i] == pytest.approx(v0, rel=1e-9)
         assert s["apex_height"][i] == pytest.approx(h_i, rel=1e-9)
-        # step points only approximate the deepest compression
+        # the cubic through each step's ends approximates the deepest compression
         assert s["max_compression"][i] == pytest.approx(max_comp, rel=1e-3)
     assert np.all(s["apex_speed"] == 0.0)
 

@@ -665,18 +665,15 @@ def test_keyboard_interrupt_lands_between_chunks(monkeypatch):
 
     cfg = sl.load_config(ROOT / "examples/human.toml")
     sl.simulate(cfg.model, cfg.initial, 2)  # compiled before the clock starts
-    kernels = dict(engine_simulate.ENTRY_POINTS)
+    kernel = engine_simulate.run_strides
     ran = []
 
-    def counting(key):
-        def run_chunk(*args):
-            out = kernels[key](*args)
-            ran.append(out[1])
-            return out
+    def run_chunk(*args):
+        out = kernel(*args)
+        ran.append(out[1])
+        return out
 
-        return run_chunk
-
-    monkeypatch.setattr(engine_simulate, "ENTRY_POINTS", {key: counting(key) for key in kernels})
+    monkeypatch.setattr(engine_simulate, "run_strides", run_chunk)
     timer = threading.Timer(0.3, _thread.interrupt_main)
     timer.start()
     try:

@@ -10,7 +10,7 @@ from scipy.optimize import brentq
 
 import springleg as sl
 from conftest import clock_model
-from springleg._kernels.rk import crossing_fraction
+from springleg._kernels.events import crossing_fraction
 
 
 def test_liftoff_guard_is_zero_at_recorded_liftoffs():
@@ -110,7 +110,12 @@ def test_engine_finds_a_fall_inside_one_step():
     leg = sl.LegParameters(touchdown_angle=0.0, stiffness=k, rest_length=l0)
     model = sl.ConservativeSLIP(mass=m, gravity=g, leg=leg)
     res = sl.simulate(
-        model, sl.InitialState(height=h, speed=0.0), 1, settings=sl.SolverSettings(fixed_step=step)
+        model,
+        sl.InitialState(height=h, speed=0.0),
+        1,
+        # DP5 locates on real sub-steps; DOP853's dense output of a step this far beyond its
+        # accuracy would not hold the fall (adaptive steps never get there)
+        settings=sl.SolverSettings(fixed_step=step, method="dp5"),
     )
     assert res.outcome is sl.Outcome.FELL
     t_hit = brentq(y, 0.0, t_bottom)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import springleg as sl
-from springleg._kernels import laws
+from springleg._kernels.laws import prbm as laws
 from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
 from springleg.analysis.returnmap import ReturnMap
 from springleg.engine.reference import simulate_reference

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 import springleg as sl
-from springleg._kernels import elastic, stance
+from springleg._kernels import elastic, tags
+from springleg._kernels.families import clock
 from springleg.cli import main
 from springleg.engine.reference import simulate_reference
 from springleg.errors import SpringlegError
@@ -38,14 +39,14 @@ def test_rigid_rolling_matches_the_elastica_legs_unloaded_kinematics():
     toe: two derivations of the same kinematics."""
     m = rolling_model()
     P = m.pack()
-    law = m.leg.law_kind
+    law = tags.law(m.leg.law_kind)
     phi_td = -m.leg.touchdown_angle
     w = m.sweep_rate
     foot0 = 0.3
     origin = foot0 - R_L * (math.pi + 2 * phi_td)  # the rolling origin of the elastica leg
     t_toe = -2 * phi_td / w
     for t in np.linspace(0.0, 1.6 * t_toe, 17):
-        phi, phid, vf, travel = stance.sweep(law, P, phi_td, t)
+        phi, phid, vf, travel = clock.sweep(law, P, phi_td, t)
         l0, dl0 = m.leg.rest_length_at(phi), None
         hip = np.array([foot0 + travel + l0 * math.sin(phi), l0 * math.cos(phi)])
         dl0 = (m.leg.rest_length_at(phi + 1e-7) - m.leg.rest_length_at(phi - 1e-7)) / 2e-7
@@ -101,10 +102,10 @@ def test_unloaded_leg_feels_no_impulse_at_the_toe():
     energy matches the velocity jump."""
     m = rolling_model()
     P = m.pack()
-    assert stance.toe_impulse(P, 2 * R_L) == pytest.approx(0.0, abs=1e-15)
+    assert clock.toe_impulse(P, 2 * R_L) == pytest.approx(0.0, abs=1e-15)
     r = 2 * R_L - 0.01
     before, after = R_L * 8.0 + r * 4.0, r * 8.0
-    assert stance.toe_impulse(P, r) == pytest.approx(0.5 * 2.69 * (after**2 - before**2))
+    assert clock.toe_impulse(P, r) == pytest.approx(0.5 * 2.69 * (after**2 - before**2))
 
 
 def test_rolling_gait_is_the_fixed_point_the_simulation_settles_on():

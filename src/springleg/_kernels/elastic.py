@@ -1,4 +1,4 @@
-"""The elastica C-leg in the compiled engine: a hip-foot vector with two compliant directions.
+"""The elastica C-leg's table and kinematics (its stance is ``families/elastica.py``).
 
 The leg's force comes from the precomputed table of the elastica in rolling contact (see
 ``springleg.legs.elastica_cleg``), interpolated by a triquadratic B-spline through the nodes:
@@ -31,14 +31,9 @@ import math
 from springleg._kernels._jit import njit
 from springleg._kernels.layout import (
     P_BENDING,
-    P_DAMPING,
     P_EL_GRID,
     P_EL_INV,
-    P_GRAVITY,
-    P_GROUND_CLEARANCE,
-    P_MASS,
     P_RADIUS,
-    P_SWEEP_LIMIT,
     P_SWEEP_RATE,
 )
 
@@ -258,85 +253,3 @@ def frame(P, phi_td, t, y):
     ex = y[0] / rl - hx
     ey = y[1] / rl - hy
     return psi, w, a, da, sa, ca, ex * sa + ey * ca, ex * ca - ey * sa, hx1, hy1, hx2, hy2
-
-
-@njit
-def elastic_rhs(P, T, phi_td, t, y, out):
-    """Stance flow of the elastica C-leg (module docstring)."""
-    m = P[P_MASS]
-    g = P[P_GRAVITY]
-    b = P[P_DAMPING]
-    rl = P[P_RADIUS]
-    ei = P[P_BENDING]
-    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
-    vfr, vft, vm0 = leg_forces(P, T, psi, dr, dt)
-    fscale = ei / (rl * rl)
-    fr = fscale * vfr
-    ft = fscale * vft
-    vrx = rl * hx1 * w  # velocity of the hip on the unloaded leg
-    vry = rl * hy1 * w
-    ddr = (y[2] - vrx) * sa + (y[3] - vry) * ca  # chord-wise deflection rate
-    fd = -b * ddr
-    fx = (fr + fd) * sa + ft * ca
-    fy = (fr + fd) * ca - ft * sa
-    out[0] = y[2]
-    out[1] = y[3]
-    out[2] = fx / m
-    out[3] = fy / m - g
-    out[4] = ei / rl * vm0 * w - b * ddr * (vrx * sa + vry * ca)
-    out[5] = b * ddr * ddr
-
-
-@njit
-def elastic_guards(P, T, phi_td, t, y, f, gv, dgv):
-    """Liftoff (normal force falls to zero), ground, sweep limit, and their rates."""
-    b = P[P_DAMPING]
-    rl = P[P_RADIUS]
-    ei = P[P_BENDING]
-    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
-    # rates of the table coordinates; e_r' = a' e_t, e_t' = -a' e_r
-    dex = y[2] / rl - hx1 * w
-    dey = y[3] / rl - hy1 * w
-    ddr_ = dex * sa + dey * ca + da * dt
-    ddt_ = dex * ca - dey * sa - da * dr
-    vfr, fr_a, fr_b, fr_c, vft, ft_a, ft_b, ft_c = leg_forces_slopes(P, T, psi, dr, dt)
-    fscale = ei / (rl * rl)
-    fr = fscale * vfr
-    ft = fscale * vft
-    dfr = fscale * (fr_a * w + fr_b * ddr_ + fr_c * ddt_)
-    dft = fscale * (ft_a * w + ft_b * ddr_ + ft_c * ddt_)
-    # damper: fd = -b q with q = (V - v_rigid) . e_r
-    vrx = rl * hx1 * w
-    vry = rl * hy1 * w
-    q = (y[2] - vrx) * sa + (y[3] - vry) * ca
-    ax = f[2]
-    ay = f[3]
-    arx = rl * hx2 * w * w
-    ary = rl * hy2 * w * w
-    dq = (ax - arx) * sa + (ay - ary) * ca + da * ((y[2] - vrx) * ca - (y[3] - vry) * sa)
-    fa = fr - b * q
-    dfa = dfr - b * dq
-    # normal force F_y = fa cos(a) - ft sin(a)
-    fy = fa * ca - ft * sa
-    dfy = dfa * ca - fa * sa * da - dft * sa - ft * ca * da
-    gv[0] = -fy
-    dgv[0] = -dfy
-    gv[1] = P[P_GROUND_CLEARANCE] - y[1]
-    dgv[1] = -y[3]
-    gv[2] = a - P[P_SWEEP_LIMIT]
-    dgv[2] = da
-
-
-@njit
-def elastic_polar(P, T, phi_td, t, y):
-    """(r, r', phi, phi') of the hip relative to the contact point; the contact's velocity is
-    taken as the unloaded leg's (r_l psi' while rolling, 0 on the toe)."""
-    xc, _, _, _ = contact_and_energy(P, T, phi_td, t, y)
-    psi, w, _, _, _, _, _, _, _, _, _, _ = kinematics(P, phi_td, t)
-    vc = P[P_RADIUS] * w if psi < 0.0 else 0.0
-    dx = y[0] - xc
-    yy = y[1]
-    r2 = dx * dx + yy * yy
-    r = math.sqrt(r2)
-    u = y[2] - vc
-    return r, (dx * u + yy * y[3]) / r, math.atan2(dx, yy), (u * yy - dx * y[3]) / r2

@@ -78,13 +78,23 @@ S_MAX_STEPS = 5  # integration steps allowed in one stride
 S_MAX_STANCE_TIME = 6  # s
 S_SAMPLE_DT = 7  # flight sampling interval of dense output, s
 S_MAX_EVENT_ITER = 8
-N_S = 9
+S_METHOD = 9  # METHOD_DP5 or METHOD_DOP853 (what the settings resolved; tags pick the code)
+N_S = 10
+
+METHOD_DP5 = 0
+METHOD_DOP853 = 1
 
 # ---------------------------------------------------------------- stance state (kernel view)
 # conservative: [x - x_foot, y, vx - v_slide, vy, W_spring, W_slide]
 # clock-driven: [r, r', W_motor, W_damper, W_spring, W_slide]
 # elastica C-leg (clock-driven): [X - O, Y, VX, VY, W_motor, W_damper]
 N_STANCE = 6
+
+# ---------------------------------------------------------------- stance guards
+G_LIFTOFF = 0  # spring back at rest length (or leg force zero): stance ends normally
+G_GROUND = 1  # body reaches the ground
+G_SWEEP = 2  # leg angle reaches the sweep limit
+N_GUARDS = 3
 
 # ---------------------------------------------------------------- sections and phases
 SECTION_APEX = 0
@@ -140,11 +150,13 @@ R_W_DAMPER = 24  # energy dissipated by the damper, J (>= 0)
 R_W_SPRING = 25  # work of the spring force on the body, foot frame, J
 R_W_SLIDE = 26  # work of the leg force through the sliding foot, J
 R_U_LO = 27  # spring energy left in the leg at liftoff (lost), J
-R_MAX_COMPRESSION = 28  # largest l0 - r seen at step points, m
+R_MAX_COMPRESSION = 28  # largest l0 - r, m: the cubic through each step's ends, at most
 R_END_EVENT = 29  # END_* code
 R_STEPS = 30  # accepted integration steps in the stride
 R_X_FOOT_LO = 31
-N_REC = 32
+R_REJECTED = 32  # rejected integration steps in the stance
+R_EVENT_ITER = 33  # iterations of the event locator in the stance
+N_REC = 34
 
 # ---------------------------------------------------------------- dense samples
 D_T = 0

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from springleg._kernels.batch import APEX_MAPS
+from springleg.engine.kernels import apex_map, specialisation
 from springleg.engine.settings import SolverSettings
 from springleg.errors import SpringlegError
 
@@ -47,7 +47,7 @@ def apex_map_batch(
     S = settings.pack(model.mass, model.leg.nominal_stiffness)
     out = np.empty_like(states)
     codes = np.empty(states.shape[0], dtype=np.int64)
-    run = APEX_MAPS[(model.FAMILY, model.leg.law_kind)]
+    fam, law, method = specialisation(model, S)
     T = model.leg.kernel_table()
     one = Ps.shape[0] == 1
     # blocks of states, so that Ctrl-C (raised when control returns to Python) stops a large
@@ -55,5 +55,8 @@ def apex_map_batch(
     for i in range(0, states.shape[0], _BLOCK):
         j = min(i + _BLOCK, states.shape[0])
         with np.errstate(all="ignore"):  # overflows are outcomes (plain-Python kernels warn)
-            run(Ps if one else Ps[i:j], T, S, states[i:j], int(strides), out[i:j], codes[i:j])
+            apex_map(
+                fam, law, method, Ps if one else Ps[i:j], T, S, states[i:j], int(strides),
+                out[i:j], codes[i:j],
+            )  # fmt: skip
     return out, codes

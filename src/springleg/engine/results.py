@@ -44,6 +44,8 @@ _COLUMNS = {
     "spring_energy_lost": L.R_U_LO,
     "max_compression": L.R_MAX_COMPRESSION,
     "steps": L.R_STEPS,
+    "rejected_steps": L.R_REJECTED,
+    "event_iterations": L.R_EVENT_ITER,
 }
 
 UNITS = {
@@ -72,7 +74,9 @@ class StrideTable:
     Columns (``names``): touchdown, liftoff and apex times and states, ``stance_time``,
     ``flight_time``, ``touchdown_leg_angle`` and ``liftoff_leg_angle``, energies (J) and works (J:
     ``motor_work``, ``touchdown_work``, ``damper_loss``, ``spring_work``, ``slide_work``,
-    ``spring_energy_lost``), ``max_compression`` (m), ``liftoff_event`` (how stance ended).
+    ``spring_energy_lost``), ``max_compression`` (m), ``liftoff_event`` (how stance ended),
+    and the stance integrator's statistics: ``steps`` (accepted), ``rejected_steps``,
+    ``event_iterations`` (of the event locator).
     Columns are formed when first read.
 
     Angles (rad) follow one convention, the program's leg angle phi: the angle of the leg

@@ -11,6 +11,11 @@ from springleg import _validate as v
 from springleg._kernels import layout as L
 from springleg.errors import SpringlegError
 
+METHODS = {"auto": None, "dp5": L.METHOD_DP5, "dop853": L.METHOD_DOP853}
+DOP853_BELOW = 1e-6  # "auto": DOP853 for rtol below this, DP5 at and above
+# the default largest step: the natural period over this many steps, per method
+STEPS_PER_PERIOD = {L.METHOD_DP5: 20.0, L.METHOD_DOP853: 6.0}
+
 
 @dataclass(frozen=True, kw_only=True)
 class SolverSettings:
@@ -19,16 +24,23 @@ class SolverSettings:
     Parameters
     ----------
     rtol, atol : float
-        Relative and absolute error tolerances of the adaptive Dormand-Prince 5(4) stance
-        integrator (flight is closed form).  The default rtol = 1e-11 keeps the conservative
+        Relative and absolute error tolerances of the adaptive stance integrator (flight is
+        closed form).  The default rtol = 1e-11 keeps the conservative
         model's energy within 1e-9 relative over 200 strides (docs/engine.md; 1e-10 drifted
         3.4e-9 for the human-scale runner and 5.9e-9 for Edubot's conservative gait).
+    method : {"auto", "dp5", "dop853"}
+        The stance integrator: Dormand-Prince 5(4) (``"dp5"``) or 8(5,3) (``"dop853"``,
+        events located on its 7th-order dense output).  ``"auto"`` (default) picks by
+        tolerance: DOP853 for rtol below ``DOP853_BELOW`` (1e-6), where its higher order
+        takes fewer, longer steps; DP5 above.  ``resolved_method`` says which.
     max_step : float or None
-        Largest stance step (s). None: 1/20 of the leg's natural period 2 pi sqrt(M/k).
+        Largest stance step (s). None: the leg's natural period 2 pi sqrt(M/k) divided by
+        ``STEPS_PER_PERIOD`` of the method (20 for DP5, 6 for DOP853).
     fixed_step : float or None
         If set, stance uses this fixed step (s) and no error control (for order studies).
     event_tol : float
-        Events are located to ``event_tol * max(|t|, 1 s)`` in time.
+        Events are located to ``event_tol * max(tau, 1 s)`` in time, tau the time since
+        touchdown (each stance runs on its own clock).
     max_steps_per_stride : int
         Integration step attempts allowed in one stance before the outcome ``chatter``.
     max_stance_time : float
@@ -41,6 +53,7 @@ class SolverSettings:
 
     rtol: float = 1e-11
     atol: float = 1e-12
+    method: str = "auto"
     max_step: float | None = None
     fixed_step: float | None = None
     event_tol: float = 1e-12
@@ -50,6 +63,7 @@ class SolverSettings:
     max_event_iterations: int = 100
 
     def __post_init__(self) -> None:
+        v.choice("method", self.method, METHODS)
         for name in ("rtol", "atol", "event_tol", "max_stance_time", "sample_dt"):
             v.positive(name, getattr(self, name))
         if self.rtol < 1e-14:
@@ -59,6 +73,13 @@ class SolverSettings:
                 v.positive(name, getattr(self, name), "s")
         for name in ("max_steps_per_stride", "max_event_iterations"):
             v.whole(name, getattr(self, name))
+
+    @property
+    def resolved_method(self) -> str:
+        """The integrator these settings run: ``"dp5"`` or ``"dop853"``."""
+        if self.method != "auto":
+            return self.method
+        return "dop853" if self.rtol < DOP853_BELOW else "dp5"
 
     def pack(self, mass: float, stiffness: float) -> np.ndarray:
         """The settings vector of the kernels, for a body of ``mass`` on a leg of ``stiffness``.
@@ -73,7 +94,10 @@ class SolverSettings:
         natural = 2.0 * math.pi * math.sqrt(float(mass) / k)
         if self.max_step is None:
             v.derived("the natural period 2 pi sqrt(M/k)", natural, "mass and the leg stiffness")
-        S[L.S_MAX_STEP] = self.max_step if self.max_step is not None else natural / 20.0
+        method = METHODS[self.resolved_method]
+        S[L.S_METHOD] = method
+        per_period = STEPS_PER_PERIOD[method]
+        S[L.S_MAX_STEP] = self.max_step if self.max_step is not None else natural / per_period
         S[L.S_FIXED_STEP] = self.fixed_step if self.fixed_step is not None else 0.0
         S[L.S_EVENT_TOL] = self.event_tol
         S[L.S_MAX_STEPS] = self.max_steps_per_stride

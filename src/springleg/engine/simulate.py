@@ -8,8 +8,8 @@ import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
-from springleg._kernels.stride import ENTRY_POINTS
 from springleg.engine.initial import InitialState
+from springleg.engine.kernels import run_strides, specialisation
 from springleg.engine.outcomes import Outcome
 from springleg.engine.results import FinalState, Samples, SimulationResult, StrideTable
 from springleg.engine.settings import SolverSettings
@@ -97,7 +97,7 @@ def simulate(
         )
     rec = np.empty((n, L.N_REC))
     final = np.zeros(L.N_FINAL)
-    run = ENTRY_POINTS[(model.FAMILY, model.leg.law_kind)]
+    fam, law, method = specialisation(model, S)
     pieces = []
     section, done, h, chunk = initial.section_code, 0, 0.0, _FIRST_CHUNK
     code = L.OUT_STRIDE_LIMIT
@@ -112,10 +112,14 @@ def simulate(
         # an overflow ends the run as Outcome.NON_FINITE; numpy's warnings (raised when the
         # kernels run as plain Python) would only repeat it on stderr
         with np.errstate(all="ignore"):
-            code, k_done, nd = run(P, T, S, section, z0, k, rec[done:], buf, final, h)
+            code, k_done, nd = run_strides(
+                fam, law, method, P, T, S, section, z0, k, rec[done:], buf, final, h
+            )
             if dense and nd > buf.shape[0]:
                 buf = np.empty((nd + 1, L.N_DENSE))
-                code, k_done, nd = run(P, T, S, section, z0, k, rec[done:], buf, final, h)
+                code, k_done, nd = run_strides(
+                fam, law, method, P, T, S, section, z0, k, rec[done:], buf, final, h
+            )
         done += k_done
         if dense:
             # a chunk that ran to its end closes with the apex, where the next one starts

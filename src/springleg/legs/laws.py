@@ -11,6 +11,9 @@ import numpy as np
 from springleg import _validate as v
 from springleg._kernels import laws as _k
 from springleg._kernels import layout as L
+from springleg._kernels import tags as _tags
+from springleg._kernels.laws import prbm as _prbm
+from springleg._kernels.laws import spring as _spring
 from springleg.errors import SpringlegError
 
 
@@ -62,7 +65,7 @@ def _phi_spline(P: np.ndarray, radius: float, deflection_point: float):
     the leg's fields and table from ``P``): rows (A, B, C, k_t and their slopes along phi)."""
     x0, step, n, m = _phi_nodes(radius, deflection_point)
     phi = x0 + step * np.arange(n)
-    rows = np.array([_k.prbm_coefficients(P, float(-x)) for x in phi])
+    rows = np.array([_prbm.prbm_coefficients(P, float(-x)) for x in phi])
     rows[:, 4:] *= -1.0  # d/dphi = -d/dgamma
     return (x0, step, n, m), rows.ravel()
 
@@ -426,7 +429,7 @@ class LegParameters:
 
     def rest_length_at(self, phi: float) -> float:
         """Rest length (m) at leg angle ``phi`` (rad)."""
-        return float(_k.rest_length(self.law_kind, self._packed(), float(phi))[0])
+        return float(_k.rest_length(_tags.law(self.law_kind), self._packed(), float(phi))[0])
 
     def stiffness_at(self, phi: float) -> float:
         """Radial stiffness (N/m) at leg angle ``phi`` (rad); effective, for the PRBM law."""
@@ -436,9 +439,11 @@ class LegParameters:
             return effective_stiffness(
                 self.radius, self.bending_stiffness, self.deflection_point, float(phi)
             )
-        return float(_k.stiffness(self._packed(), float(phi))[0])
+        return float(_spring.stiffness(self._packed(), float(phi))[0])
 
     @property
     def touchdown_height(self) -> float:
         """Hip height (m) at touchdown: l0(-phi0) cos(phi0)."""
-        return float(_k.touchdown_height(self.law_kind, self._packed(), self.touchdown_angle))
+        return float(
+            _k.touchdown_height(_tags.law(self.law_kind), self._packed(), self.touchdown_angle)
+        )

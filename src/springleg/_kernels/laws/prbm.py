@@ -1,16 +1,8 @@
-"""Leg laws: rest length and stiffness as functions of the leg angle.
+"""The pseudo-rigid-body C-leg, eqs. (6)-(10), (12)-(20), on the c-leg-toe rest length.
 
-Each law returns its value and its derivative with respect to the leg angle phi (rad), so that
-guards can be differentiated along the flow and energy bookkeeping stays exact.
-
-| code name | study | unit |
-|---|---|---|
-| ``phi`` | phi (theta in sec. 4), leg angle from the vertical, < 0 with the foot ahead | rad |
-| ``P[P_REST_LENGTH]`` | l0 of a straight leg | m |
-| ``P[P_RADIUS]`` | r_l, C-leg radius | m |
-| ``P[P_STIFFNESS]`` | k, or k0 of eq. (11) | N/m |
-| ``P[P_DECAY]`` | C2 of eq. (11) | 1 |
-| ``P[P_TD_ANGLE]`` | phi0, nominal touchdown angle | rad |
+The curvature table of the PRBM (rho and K_Theta against h / r_l, a natural cubic spline) and
+the leg-angle interpolant of the angle-only parts are packed after ``P[N_P]`` by
+``springleg.legs``; see ``prbm_force``.
 """
 
 from __future__ import annotations
@@ -18,92 +10,19 @@ from __future__ import annotations
 import math
 
 from springleg._kernels._jit import njit
+from springleg._kernels.laws.spring import cleg_toe
 from springleg._kernels.layout import (
-    LAW_PRBM,
-    LAW_SPRING,
     N_P,
     N_PHI_ROW,
     P_BENDING,
-    P_DECAY,
     P_DEFLECT,
+    P_PHI_KNOT,
     P_PHI_N,
     P_PHI_START,
     P_PHI_STEP,
     P_RADIUS,
-    P_REST_LAW,
-    P_REST_LENGTH,
-    P_STIFF_LAW,
-    P_STIFFNESS,
     P_TABLE_N,
-    P_TD_ANGLE,
-    REST_CLEG,
-    STIFF_COSINE,
 )
-
-
-@njit
-def rest_length(law, P, phi):
-    """Rest length l0(phi) and dl0/dphi.
-
-    Constant law: l0.  C-leg law, eq. (5): l0 = 2 r_l cos(phi), the chord of a rigid half circle
-    from the hip to its lowest point on flat ground.  C-leg-toe law (the kernels of kinds
-    LAW_SPRING_TOE and LAW_PRBM, compiled apart so that the plain laws stay lean): eq. (5)
-    while phi < 0 (the leg rolls towards its toe), 2 r_l once the chord is the diameter.
-    """
-    if law == LAW_SPRING:
-        if int(P[P_REST_LAW]) == REST_CLEG:
-            two_r = 2.0 * P[P_RADIUS]
-            return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5)
-        return P[P_REST_LENGTH], 0.0
-    two_r = 2.0 * P[P_RADIUS]
-    if phi > 0.0:
-        return two_r, 0.0  # on the toe
-    return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5) while rolling
-
-
-@njit
-def stiffness(P, phi):
-    """Radial stiffness k(phi) and dk/dphi.
-
-    Constant law: k.  Cosine law, eq. (11): k = k0 cos(C2 (phi + phi0)), so k = k0 at touchdown
-    (phi = -phi0) and falls through stance.
-    """
-    k0 = P[P_STIFFNESS]
-    if int(P[P_STIFF_LAW]) == STIFF_COSINE:
-        c2 = P[P_DECAY]
-        arg = c2 * (phi + P[P_TD_ANGLE])
-        return k0 * math.cos(arg), -k0 * c2 * math.sin(arg)  # eq. (11)
-    return k0, 0.0
-
-
-@njit
-def touchdown_height(law, P, angle):
-    """Hip height when the leg touches down at ``angle`` (rad, >= 0) at rest length."""
-    l0, _ = rest_length(law, P, -angle)
-    return l0 * math.cos(angle)
-
-
-@njit
-def angle_for_height(law, P, height, min_angle):
-    """Touchdown angle in [min_angle, pi/2) whose touchdown height is ``height`` (bisection).
-
-    Touchdown height l0(-a) cos(a) falls monotonically with a on [0, pi/2) for every law here,
-    so a hip lower than the nominal touchdown height meets the ground at a larger angle.
-    Returns -1 when ``height`` is above the touchdown height at ``min_angle``.
-    """
-    if height > touchdown_height(law, P, min_angle):
-        return -1.0
-    lo = min_angle
-    hi = 0.5 * math.pi
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if touchdown_height(law, P, mid) > height:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo < 1e-15:
-            break
-    return 0.5 * (lo + hi)
 
 
 @njit
@@ -310,38 +229,43 @@ def prbm_force(P, r, phi, slopes=True):
 
 
 @njit
-def spring_force(law, P, r, phi):
-    """Force along the virtual spring (pushing when positive), dF/dr and dF/dphi.
-
-    ``law`` (LAW_SPRING or LAW_PRBM) is a compile-time constant: each kind is compiled apart,
-    so the PRBM's code does not weigh on the plain spring.  Constant and cosine laws:
-    F = k(phi) (l0(phi) - r), eq. (6).  PRBM law: ``prbm_force``.
-    """
-    if law == LAW_PRBM:
-        f, dfdr, dfdphi, _, _ = prbm_force(P, r, phi)
-        return f, dfdr, dfdphi
-    l0, dl0 = rest_length(law, P, phi)
-    k, dk = stiffness(P, phi)
-    return k * (l0 - r), -k, dk * (l0 - r) + k * dl0
+def rest_length(P, phi):
+    """The c-leg-toe rest length (the PRBM's geometry: the leg rolls to its toe)."""
+    return cleg_toe(P, phi)
 
 
 @njit
-def spring_force_value(law, P, r, phi):
-    """The force alone (N): what the flows need, without the slopes' extra work."""
-    if law == LAW_PRBM:
-        f, _, _, _, _ = prbm_force(P, r, phi, False)
-        return f
-    l0, _ = rest_length(law, P, phi)
-    k, _ = stiffness(P, phi)
-    return k * (l0 - r)
+def force(P, r, phi):
+    """The leg force alone (N)."""
+    f, _, _, _, _ = prbm_force(P, r, phi, False)
+    return f
 
 
 @njit
-def spring_energy(law, P, r, phi):
-    """Energy stored in the leg (J): k (l0 - r)^2 / 2, or k_t alpha^2 / 2 for the PRBM."""
-    if law == LAW_PRBM:
-        _, _, _, k_t, alpha = prbm_force(P, r, phi, False)
-        return 0.5 * k_t * alpha * alpha
-    l0, _ = rest_length(law, P, phi)
-    k, _ = stiffness(P, phi)
-    return 0.5 * k * (l0 - r) ** 2
+def force_slopes(P, r, phi):
+    """(F, dF/dr, dF/dphi)."""
+    f, dfdr, dfdphi, _, _ = prbm_force(P, r, phi)
+    return f, dfdr, dfdphi
+
+
+@njit
+def energy(P, r, phi):
+    """Energy stored in the leg (J): k_t alpha^2 / 2, eq. (9)."""
+    _, _, _, k_t, alpha = prbm_force(P, r, phi, False)
+    return 0.5 * k_t * alpha * alpha
+
+
+@njit
+def knot_after(P, phi):
+    """The first knot of the curvature table's spline above the leg angle ``phi`` (its third
+    derivative jumps there: a step that straddles one costs the error control a rejection)."""
+    x0 = P[P_PHI_START]
+    span = P[P_PHI_STEP] * P[P_PHI_KNOT]
+    k = math.floor((phi - x0) / span + 1e-9) + 1.0
+    return x0 + k * span
+
+
+@njit
+def has_toe(P):
+    """The leg rolls to its toe at phi = 0, where the law kinks."""
+    return True

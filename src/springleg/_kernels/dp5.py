@@ -1,0 +1,159 @@
+"""The Dormand-Prince 5(4) method: step, error norm, step control and event location.
+
+Coefficients: J. R. Dormand and P. J. Prince, "A family of embedded Runge-Kutta formulae",
+J. Comput. Appl. Math. 6 (1980) 19-26 (the 5th-order solution is propagated, FSAL).
+"""
+
+from __future__ import annotations
+
+import math
+
+from springleg._kernels import families, work
+from springleg._kernels._jit import njit
+from springleg._kernels.control import Controller
+
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 5.0
+EXPONENT = 1.0 / 5.0  # 1 / (order of the error estimate + 1)
+
+C2, C3, C4, C5 = 1.0 / 5.0, 3.0 / 10.0, 4.0 / 5.0, 8.0 / 9.0
+A21 = 1.0 / 5.0
+A31, A32 = 3.0 / 40.0, 9.0 / 40.0
+A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+A61, A62, A63, A64, A65 = (
+    9017.0 / 3168.0,
+    -355.0 / 33.0,
+    46732.0 / 5247.0,
+    49.0 / 176.0,
+    -5103.0 / 18656.0,
+)
+B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+# difference between the 5th- and 4th-order weights
+E1 = 71.0 / 57600.0
+E3 = -71.0 / 16695.0
+E4 = 71.0 / 1920.0
+E5 = -17253.0 / 339200.0
+E6 = 22.0 / 525.0
+E7 = -1.0 / 40.0
+
+
+@njit
+def controller():
+    """The step controller of the method."""
+    return Controller(SAFETY, MIN_FACTOR, MAX_FACTOR, EXPONENT)
+
+
+@njit
+def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
+    """One Dormand-Prince step of size h from (t, y) with f0 = f(t, y).
+
+    Writes the 5th-order solution to ``ynew``, f at it to ``fnew`` (FSAL) and the embedded
+    error estimate of the dynamic components to ``yerr[0]``.  ``K`` is a (>= 6, n) work array.
+    The components past ``n_dynamic(family)`` are quadratures (works) that no flow reads, so
+    their intermediate stage values are never formed: only their final combination.
+    """
+    n = y.shape[0]
+    nd = families.n_dynamic(family, law)
+    k2 = K[0]
+    k3 = K[1]
+    k4 = K[2]
+    k5 = K[3]
+    k6 = K[4]
+    tmp = K[5]
+    for i in range(nd):
+        tmp[i] = y[i] + h * A21 * f0[i]
+    families.flow(family, law, P, T, phi_td, t + C2 * h, tmp, k2)
+    for i in range(nd):
+        tmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
+    families.flow(family, law, P, T, phi_td, t + C3 * h, tmp, k3)
+    for i in range(nd):
+        tmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
+    families.flow(family, law, P, T, phi_td, t + C4 * h, tmp, k4)
+    for i in range(nd):
+        tmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
+    families.flow(family, law, P, T, phi_td, t + C5 * h, tmp, k5)
+    for i in range(nd):
+        tmp[i] = y[i] + h * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
+    families.flow(family, law, P, T, phi_td, t + h, tmp, k6)
+    for i in range(n):
+        ynew[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i])
+    families.flow(family, law, P, T, phi_td, t + h, ynew, fnew)
+    e = yerr[0]
+    for i in range(nd):
+        e[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fnew[i])
+
+
+@njit
+def error(y, ynew, yerr, n_err, rtol, atol, h):
+    """RMS of the error estimate over the first ``n_err`` components, scaled by tolerance."""
+    acc = 0.0
+    for i in range(n_err):
+        sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+        e = yerr[0, i] / sc
+        acc += e * e
+    return math.sqrt(acc / n_err)
+
+
+@njit
+def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, gt, dgt, tol, max_iter, h):
+    """Root of guard ``i`` in a step from (t, y): safeguarded Newton on real sub-steps.
+
+    Each trial time is reached by a Dormand-Prince step of that length from the step start, so
+    the located state lies on the integrator's own solution; the guard's time derivative along
+    the flow gives the Newton step, and the bracket [0, hb] (guard < 0 at 0, >= 0 at hb) keeps
+    every iterate inside.  The first trial is ``h_guess``, the root of the guard's cubic
+    interpolant.  Returns (the sub-step length of the event to ``tol``, or -1 if the
+    interpolant's hint of a crossing was a false alarm; the iterations spent).
+    """
+    y = W[work.Y]
+    f = W[work.F]
+    yt = W[work.YT]
+    ft = W[work.FT]
+    K = W[work.K0 : work.K0 + 6]
+    ye = W[work.YE : work.YE + 2]
+    step(family, law, P, T, phi_td, t, y, f, hb, K, yt, ft, ye)
+    families.guards(family, law, P, T, phi_td, t + hb, yt, ft, gt, dgt)
+    gb = gt[i]
+    if not gb >= 0.0:
+        return -1.0, 1
+    ha = 0.0
+    h = h_guess if 0.0 < h_guess < hb else 0.5 * hb
+    for it in range(max_iter):
+        step(family, law, P, T, phi_td, t, y, f, h, K, yt, ft, ye)
+        families.guards(family, law, P, T, phi_td, t + h, yt, ft, gt, dgt)
+        g = gt[i]
+        if g >= 0.0:
+            hb = h
+            gb = g
+        else:
+            ha = h
+            ga = g
+        dg = dgt[i]
+        hn = h - g / dg if dg > 0.0 else -1.0
+        if not (ha < hn < hb):
+            hn = hb - gb * (hb - ha) / (gb - ga)  # regula falsi inside the bracket
+            if not (ha < hn < hb):
+                hn = 0.5 * (ha + hb)
+        if abs(hn - h) <= tol or hb - ha <= tol:
+            return hn, it + 2
+        h = hn
+    return hb, max_iter + 1
+
+
+@njit
+def advance_to(family, law, P, T, phi_td, t, W, he, yn, fn, h):
+    """The state and its derivative a sub-step ``he`` into the step of size h: a real step
+    of that length, on the integrator's own solution."""
+    if he == h:
+        return
+    K = W[work.K0 : work.K0 + 6]
+    ye = W[work.YE : work.YE + 2]
+    step(family, law, P, T, phi_td, t, W[work.Y], W[work.F], he, K, yn, fn, ye)
+
+
+@njit
+def prepare_dense(family, law, P, T, phi_td, t, W, h):
+    """Nothing to prepare: events are located on real sub-steps."""
+    return None

@@ -1,0 +1,173 @@
+"""Conservative SLIP, eqs. (1)-(2): a point mass on a massless leg with a free pivot at the foot.
+
+Stance state ``[dx, y, u, v, W_spring, W_slide]`` in the frame of the foot, which slides at the
+constant speed ``v_s`` (Fig. 5; the frame is inertial, so eq. (2) keeps its form there),
+dx = x - x_foot, u = vx - v_s::
+
+    x'' = (F/M) sin(theta),   y'' = -g + (F/M) cos(theta),   F = F(r, theta)      eq. (2)
+
+g is the magnitude (the study folds the sign into g = -9.8).  The spring and slide work are
+quadratures: dE_body = W_spring + W_slide.
+"""
+
+from __future__ import annotations
+
+import math
+
+from springleg._kernels import laws
+from springleg._kernels._jit import njit
+from springleg._kernels.layout import (
+    END_REST_LENGTH,
+    END_ZERO_FORCE,
+    G_GROUND,
+    G_LIFTOFF,
+    G_SWEEP,
+    LIFTOFF_ZERO_FORCE,
+    P_GRAVITY,
+    P_GROUND_CLEARANCE,
+    P_LIFTOFF_RULE,
+    P_MASS,
+    P_ROLL_SPEED,
+    P_SWEEP_LIMIT,
+    R_U_LO,
+    R_W_DAMPER,
+    R_W_MOTOR,
+    R_W_SLIDE,
+    R_W_SPRING,
+)
+
+# stance state
+DX, Y, U, VY, W_SPRING, W_SLIDE = 0, 1, 2, 3, 4, 5
+N_DYNAMIC = 4
+
+
+@njit
+def n_dynamic(law):
+    """Leading state components the flow reads (the rest are quadratures)."""
+    return N_DYNAMIC
+
+
+@njit
+def flow(law, P, T, phi_td, t, y, out):
+    """Eq. (2) in the foot frame, with the spring and slide work as quadratures."""
+    m = P[P_MASS]
+    dx = y[DX]
+    yy = y[Y]
+    u = y[U]
+    v = y[VY]
+    r = math.sqrt(dx * dx + yy * yy)
+    f = laws.force(law, P, r, math.atan2(dx, yy))  # eq. (6): pushing when positive
+    s = dx / r
+    c = yy / r
+    out[DX] = u
+    out[Y] = v
+    out[U] = f / m * s  # eq. (2)
+    out[VY] = -P[P_GRAVITY] + f / m * c  # eq. (2)
+    out[W_SPRING] = f * (s * u + c * v)
+    out[W_SLIDE] = P[P_ROLL_SPEED] * f * s
+
+
+@njit
+def polar(law, P, T, phi_td, t, y):
+    """(r, r', theta, theta') of the hip about the foot."""
+    dx = y[DX]
+    yy = y[Y]
+    r2 = dx * dx + yy * yy
+    r = math.sqrt(r2)
+    rd = (dx * y[U] + yy * y[VY]) / r
+    return r, rd, math.atan2(dx, yy), (y[U] * yy - dx * y[VY]) / r2
+
+
+@njit
+def guards(law, P, T, phi_td, t, y, f, gv, dgv):
+    """Liftoff (r - l0(theta), or minus the leg force), ground (clearance - y), sweep
+    (theta - limit), and their time derivatives along the flow; each fires on - to +."""
+    r, rd, phi, phid = polar(law, P, T, phi_td, t, y)
+    if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
+        # r'' from the Cartesian acceleration: r'' = (a . e_r) + r phi'^2
+        fs, dfdr, dfdphi = laws.force_slopes(law, P, r, phi)
+        gv[G_LIFTOFF] = -fs
+        dgv[G_LIFTOFF] = -(dfdr * rd + dfdphi * phid)
+    else:
+        l0, dl0 = laws.rest_length(law, P, phi)
+        gv[G_LIFTOFF] = r - l0
+        dgv[G_LIFTOFF] = rd - dl0 * phid
+    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - y[Y]
+    dgv[G_GROUND] = -y[VY]
+    gv[G_SWEEP] = phi - P[P_SWEEP_LIMIT]
+    dgv[G_SWEEP] = phid
+
+
+@njit
+def touchdown(law, P, T, angle, x_td, y_td, vx, vy, ys):
+    """The reset flight -> stance: the foot placed at rest length, ``angle`` ahead of the hip;
+    the velocity is kept.  Returns (phi_td, foot, foot as recorded, energy after)."""
+    l0, _ = laws.rest_length(law, P, -angle)
+    foot = x_td + l0 * math.sin(angle)
+    ys[DX] = x_td - foot
+    ys[Y] = y_td
+    ys[U] = vx - P[P_ROLL_SPEED]
+    ys[VY] = vy
+    ys[W_SPRING] = 0.0
+    ys[W_SLIDE] = 0.0
+    m = P[P_MASS]
+    return -angle, foot, foot, 0.5 * m * (vx * vx + vy * vy) + m * P[P_GRAVITY] * y_td
+
+
+@njit
+def to_ground(law, P, T, phi_td, t, y, foot0):
+    """Body position and velocity in the ground frame at stance time t, and the foot's place."""
+    vs = P[P_ROLL_SPEED]
+    foot = foot0 + vs * t
+    return foot + y[DX], y[Y], vs + y[U], y[VY], foot
+
+
+@njit
+def compression(law, P, T, phi_td, t, y):
+    """(l0 - r, its rate, True): the leg's compression, never out of range."""
+    r, rd, phi, phid = polar(law, P, T, phi_td, t, y)
+    l0, dl0 = laws.rest_length(law, P, phi)
+    return l0 - r, dl0 * phid - rd, True
+
+
+@njit
+def kink_time(law, P, phi_td):
+    """No known time of the law's kink: the leg angle is free (-1)."""
+    return -1.0
+
+
+@njit
+def next_break(law, P, phi_td, t, t_kink):
+    """No break times: the leg angle's course is not known in advance."""
+    return t_kink
+
+
+@njit
+def jumps_at_kink(law, P):
+    """The flow is continuous everywhere."""
+    return False
+
+
+@njit
+def at_kink(law, P, T, phi_td, t, y):
+    """Nothing happens at a kink."""
+    return None
+
+
+@njit
+def liftoff_end(law, P):
+    """How a liftoff guard ends stance (END_REST_LENGTH or END_ZERO_FORCE)."""
+    if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
+        return END_ZERO_FORCE
+    return END_REST_LENGTH
+
+
+@njit
+def records(law, P, T, phi_td, t, y, row):
+    """The stance's work and the energy left in the leg at liftoff into the stride's row."""
+    r, _, phi, _ = polar(law, P, T, phi_td, t, y)
+    row[R_W_MOTOR] = 0.0
+    row[R_W_DAMPER] = 0.0
+    row[R_W_SPRING] = y[W_SPRING]
+    row[R_W_SLIDE] = y[W_SLIDE]
+    row[R_U_LO] = laws.energy(law, P, r, phi)

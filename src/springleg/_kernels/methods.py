@@ -1,0 +1,41 @@
+"""Integration methods: one module each (``dp5.py``, ``dop853.py``), the same functions in each.
+
+| function | what it does |
+|---|---|
+| ``controller()`` | the step controller (safety factor, step factor bounds, exponent) |
+| ``step(fam, law, P, T, phi_td, t, y, f, h, K, ynew, fnew, yerr)`` | one step, FSAL |
+| ``error(y, ynew, yerr, n_err, rtol, atol, h)`` | the error norm (accept when <= 1) |
+| ``prepare_dense(fam, law, P, T, phi_td, t, W, h)`` | what event location needs |
+| ``locate(fam, law, ..., tol, max_iter, h)`` | a guard's root inside the step |
+| ``advance_to(fam, law, P, T, phi_td, t, W, he, yn, fn, h)`` | the state at the event |
+
+The generic functions take the method's tag first (``tags.DP5``, ``tags.DOP853``).
+"""
+
+from __future__ import annotations
+
+from springleg._kernels import dop853, dp5, tags
+from springleg._kernels._jit import dispatch
+
+METHODS = {tags.DP5: dp5, tags.DOP853: dop853}
+
+_ARITY = {
+    "controller": 0,
+    "step": 13,
+    "error": 7,
+    "prepare_dense": 8,
+    "locate": 16,
+    "advance_to": 11,
+}
+
+
+def _generic(name):
+    return dispatch(name, _ARITY[name], {tag: getattr(mod, name) for tag, mod in METHODS.items()})
+
+
+controller = _generic("controller")
+step = _generic("step")
+error = _generic("error")
+prepare_dense = _generic("prepare_dense")
+locate = _generic("locate")
+advance_to = _generic("advance_to")
