@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import warnings
 from pathlib import Path
 
 DISABLED = os.environ.get("SPRINGLEG_DISABLE_JIT", "0").strip().lower() not in (
@@ -60,10 +61,13 @@ if not DISABLED:
     if numba.config.DISABLE_JIT:
         DISABLED = True
     _CACHE = str(cache_folder())
+    # numba's inliner checks its own IR pedantically and warns about variables it renamed
+    # while inlining (an internal check, not an error in the compiled code)
+    warnings.filterwarnings("ignore", category=numba.core.errors.NumbaIRAssumptionWarning)
 
 if DISABLED:
 
-    def njit(func=None, **_):
+    def njit(func=None, *, inline=False):
         """Return ``func`` unchanged: kernels run as plain Python."""
         if func is None:
             return lambda f: f
@@ -71,25 +75,29 @@ if DISABLED:
 
 else:
 
-    def njit(func=None, **_):
-        """Compile ``func`` in nopython mode, cached on disk (in ``cache_folder()``)."""
+    def njit(func=None, *, inline=False):
+        """Compile ``func`` in nopython mode, cached on disk (in ``cache_folder()``);
+        ``inline=True`` inlines it into its callers (the hot path's small pieces, whose calls
+        would cost more than they do)."""
         if func is None:
-            return njit
+            return lambda f: njit(f, inline=inline)
+        opts = dict(OPTIONS, inline="always") if inline else OPTIONS
         # numba fixes a function's cache folder when it is decorated: point it at ours for
         # that moment only, so other libraries' caches stay where they are
         saved = _config.CACHE_DIR
         _config.CACHE_DIR = _CACHE
         try:
-            return numba.njit(**OPTIONS)(func)
+            return numba.njit(**opts)(func)
         finally:
             _config.CACHE_DIR = saved
 
 
-def dispatch(name: str, arity: int, impls: dict):
+def dispatch(name: str, arity: int, impls: dict, *, inline: bool = False):
     """A generic kernel ``name(tag, a1, ..., a_arity)`` that calls ``impls[type(tag)]``.
 
-    ``impls`` maps a tag class to a kernel taking the remaining ``arity`` arguments; it may be
-    filled after this call (families register as they are imported).
+    ``impls`` maps a tag class to a kernel taking the remaining ``arity`` arguments.
+    ``inline=True`` inlines the call into its callers (the flows and leg laws, evaluated many
+    times a step, where a call would cost more than the work; inlining costs compile time).
     """
     args = ", ".join(f"a{i}" for i in range(arity))
 
@@ -114,5 +122,10 @@ def dispatch(name: str, arity: int, impls: dict):
     exec(f"def typing(tag, {args}):\n    return typer(tag, {args})\n", scope)  # noqa: S102
     # the implementation is compiled into its callers, whose cache holds it
     inline_options = {k: val for k, val in OPTIONS.items() if k != "cache"}
-    overload(generic, jit_options=inline_options, prefer_literal=False)(scope["typing"])
+    overload(
+        generic,
+        jit_options=inline_options,
+        prefer_literal=False,
+        inline="always" if inline else "never",
+    )(scope["typing"])
     return generic

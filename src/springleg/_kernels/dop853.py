@@ -43,7 +43,7 @@ def controller():
     return Controller(SAFETY, MIN_FACTOR, MAX_FACTOR, EXPONENT)
 
 
-@njit
+@njit(inline=True)
 def _stage(family, law, P, T, phi_td, t, y, h, K, s, nd, tmp):
     """Stage ``s`` into K[s]: the flow at t + C[s] h and y + h sum_j A[s, j] K[j].  Only the
     dynamic components of the stage state are formed (the quadratures are read by no flow)."""

@@ -44,8 +44,12 @@ _ARITY = {
 }
 
 
+_INLINE = ("flow",)  # evaluated many times a step
+
+
 def _generic(name):
-    return dispatch(name, _ARITY[name], {tag: getattr(mod, name) for tag, mod in FAMILIES.items()})
+    impls = {tag: getattr(mod, name) for tag, mod in FAMILIES.items()}
+    return dispatch(name, _ARITY[name], impls, inline=name in _INLINE)
 
 
 n_dynamic = _generic("n_dynamic")

@@ -71,13 +71,13 @@ def n_dynamic(law):
     return N_DYNAMIC
 
 
-@njit
+@njit(inline=True)
 def rolls(P):
     """Whether the foot rolls (FOOT_ROLL) rather than slides."""
     return int(P[P_FOOT_MOTION]) == FOOT_ROLL
 
 
-@njit
+@njit(inline=True)
 def sweep(law, P, phi_td, t):
     """Leg angle phi, its rate, the foot's speed and its travel since touchdown, at time t of
     a stance.  Sliding foot: phi = phi_td + C1 t, eq. (4), and the foot at v_s.  Rolling foot
@@ -106,7 +106,7 @@ def toe_impulse(P, r):
     return 0.5 * P[P_MASS] * (after * after - before * before)
 
 
-@njit
+@njit(inline=True)
 def flow(law, P, T, phi_td, t, y, out):
     """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work."""
     m = P[P_MASS]

@@ -47,7 +47,7 @@ def n_dynamic(law):
     return N_DYNAMIC
 
 
-@njit
+@njit(inline=True)
 def flow(law, P, T, phi_td, t, y, out):
     """Eq. (2) in the foot frame, with the spring and slide work as quadratures."""
     m = P[P_MASS]

@@ -71,8 +71,12 @@ KINDS = {
 }
 
 
+_INLINE = ("rest_length", "force")  # read by the flows, many times a step
+
+
 def _generic(name, arity):
-    return dispatch(name, arity, {tag: row[name] for tag, row in KINDS.items()})
+    impls = {tag: row[name] for tag, row in KINDS.items()}
+    return dispatch(name, arity, impls, inline=name in _INLINE)
 
 
 rest_length = _generic("rest_length", 2)

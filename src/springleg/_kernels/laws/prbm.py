@@ -234,7 +234,7 @@ def rest_length(P, phi):
     return cleg_toe(P, phi)
 
 
-@njit
+@njit(inline=True)
 def force(P, r, phi):
     """The leg force alone (N)."""
     f, _, _, _, _ = prbm_force(P, r, phi, False)

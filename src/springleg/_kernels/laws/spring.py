@@ -35,7 +35,7 @@ from springleg._kernels.layout import (
 )
 
 
-@njit
+@njit(inline=True)
 def cleg_toe(P, phi):
     """l0(phi) and dl0/dphi of the rolling C-leg: 2 r_l cos(phi), eq. (5), while it rolls
     towards its toe (phi < 0), then 2 r_l on the toe."""
@@ -45,7 +45,7 @@ def cleg_toe(P, phi):
     return two_r * math.cos(phi), -two_r * math.sin(phi)  # eq. (5) while rolling
 
 
-@njit
+@njit(inline=True)
 def rest_length(P, phi):
     """Rest length l0(phi) and dl0/dphi: constant l0; eq. (5) l0 = 2 r_l cos(phi), the chord
     of a rigid half circle from the hip to its lowest point on flat ground; or c-leg-toe."""
@@ -58,7 +58,7 @@ def rest_length(P, phi):
     return P[P_REST_LENGTH], 0.0
 
 
-@njit
+@njit(inline=True)
 def stiffness(P, phi):
     """Radial stiffness k(phi) and dk/dphi: constant k, or eq. (11) k = k0 cos(C2 (phi + phi0)),
     k0 at touchdown (phi = -phi0) and falling through stance."""
@@ -76,7 +76,7 @@ def hooke(l0, dl0, k, dk, r):
     return k * (l0 - r), -k, dk * (l0 - r) + k * dl0
 
 
-@njit
+@njit(inline=True)
 def force(P, r, phi):
     """The leg force alone (N): what the flows read."""
     l0, _ = rest_length(P, phi)
