@@ -36,8 +36,8 @@ from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from springleg import _validate as v
-from springleg._kernels import laws as _k
 from springleg._kernels import layout as L
+from springleg._kernels.laws import prbm as _prbm
 from springleg.errors import SpringlegError
 
 __all__ = [
@@ -94,11 +94,11 @@ def _phi_spline(
     P: np.ndarray, radius: float, deflection_point: float
 ) -> tuple[tuple[float, float, int, int], np.ndarray]:
     """((first node, spacing, count, nodes per knot), rows) of the cubic Hermite interpolants
-    of the PRBM law's leg-angle-only parts (``_kernels.laws.prbm_coefficients``, which reads
+    of the PRBM law's leg-angle-only parts (``_kernels.laws.prbm.prbm_coefficients``, which reads
     the leg's fields and table from ``P``): rows (A, B, C, k_t and their slopes along phi)."""
     x0, step, n, m = _phi_nodes(radius, deflection_point)
     phi = x0 + step * np.arange(n)
-    rows = np.array([_k.prbm_coefficients(P, float(-x)) for x in phi])
+    rows = np.array([_prbm.prbm_coefficients(P, float(-x)) for x in phi])
     rows[:, 4:] *= -1.0  # d/dphi = -d/dgamma
     return (x0, step, n, m), rows.ravel()
 
@@ -488,7 +488,7 @@ class SpringLeg(_Leg):
     foot_motion : {"slide", "roll"}
         "slide" (default): the study's foot end, sliding at ``roll_speed``, while the hip
         turns the chord at the sweep rate.  "roll": the exact kinematics of the rigid half
-        circle rolling without slip (``springleg._kernels.stance``): the hip turns the leg
+        circle rolling without slip (``springleg._kernels.families.clock``): the hip turns the leg
         at the sweep rate, the chord turns at half of it and the contact advances r_l per
         radian while the leg rolls, then (c-leg-toe) the leg turns about its toe.  Needs a
         C-leg rest length and the clock-driven model, and roll_speed 0.
