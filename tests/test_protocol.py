@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import springleg as sl
 from conftest import ROOT, clock_model, straight_leg
@@ -259,3 +261,52 @@ def test_no_law_name_is_compared_below_the_config_reader():
             bare = re.sub(r"\"[^\"\n]*\"|'[^'\n]*'", "", code)  # and so may messages
             hits += [f"{path.name}: {m.group(0)}" for m in OLD_FIELDS.finditer(bare)]
     assert not hits
+
+
+REST_LAWS = (
+    lambda: sl.ConstantRestLength(length=2.0 * R_L),
+    lambda: sl.CLegRestLength(radius=R_L),
+    lambda: sl.CLegToeRestLength(radius=R_L),
+)
+
+
+@settings(max_examples=60)
+@given(
+    rest=st.integers(0, 2),
+    cosine=st.booleans(),
+    k=st.floats(1e2, 1e5),
+    decay=st.floats(0.0, 1.5),
+    angle=st.floats(0.05, 0.7),
+    phi=st.floats(-0.7, 0.7),
+    squeeze=st.floats(0.0, 0.5),
+)
+def test_leg_classes_and_kernels_compute_the_same_law(rest, cosine, k, decay, angle, phi, squeeze):
+    """The plain-Python laws of the reference path and the compiled spring kind (read from the
+    packed vector) are two codes of eq. (6), (5), (11): they agree, and the analytic slopes
+    (what the exact Jacobian reads) agree with central differences of the force."""
+    from springleg._kernels import laws as kernel_laws
+    from springleg._kernels import tags
+
+    stiff = sl.CosineStiffness(stiffness=k, decay=decay) if cosine else sl.ConstantStiffness(
+        stiffness=k
+    )
+    leg = sl.SpringLeg(touchdown_angle=angle, rest_length=REST_LAWS[rest](), stiffness=stiff)
+    if leg.has_toe and abs(phi) < 1e-6:
+        phi = 1e-3  # off the toe's kink, where the slope along phi is one-sided
+    r = leg.rest_length_at(phi) * (1.0 - squeeze)
+    P = np.zeros(leg.packed_size)
+    leg.pack_into(P)
+    kind = tags.law(leg.law_kind)
+    f_k, dfdr_k, dfdphi_k = kernel_laws.force_slopes(kind, P, r, phi)
+    dfdr, dfdphi = leg.force_slopes(r, phi)
+    scale = k * 2.0 * R_L
+    assert abs(leg.force(r, phi) - f_k) <= 1e-12 * scale
+    assert abs(dfdr - dfdr_k) <= 1e-12 * k and abs(dfdphi - dfdphi_k) <= 1e-12 * scale
+    assert abs(leg.energy(r, phi) - kernel_laws.energy(kind, P, r, phi)) <= 1e-12 * scale * R_L
+    h = 1e-6
+    fd_phi = (leg.force(r, phi + h) - leg.force(r, phi - h)) / (2 * h)
+    fd_r = (leg.force(r + h * R_L, phi) - leg.force(r - h * R_L, phi)) / (2 * h * R_L)
+    assert abs(fd_phi - dfdphi) <= 1e-6 * scale and abs(fd_r - dfdr) <= 1e-6 * k
+    assert leg.touchdown_height == pytest.approx(
+        kernel_laws.touchdown_height(kind, P, angle), rel=1e-14
+    )
