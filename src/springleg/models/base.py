@@ -13,9 +13,10 @@ state layout of the model's own, an ``IntEnum`` (``stance_layout``; the enums li
 - ``pack()``: the float vector the compiled kernels read;
 
 and states what it can do, so that analyses, sweeps and the CLI ask instead of comparing
-names: ``conserves_energy`` (its return map lives on an energy level), ``section`` and
-``section_dimension`` (the Poincare section's coordinates), ``has_reference_path``,
-``has_saltation_jacobian``, ``stance_layout``.
+names: ``section`` and ``section_dimension`` (the Poincare section: its coordinates, and
+whether the map lives on an energy level, as the conservative family's does),
+``conserves_energy`` (the apex energy stays as it is, for this model and leg),
+``has_reference_path``, ``has_saltation_jacobian``, ``stance_layout``.
 
 The return map, fixed-point search and the reference simulator are written once over this
 protocol (``springleg.engine.reference``).
