@@ -15,6 +15,10 @@ settings.register_profile("default", derandomize=True, deadline=None)
 settings.register_profile("explore", derandomize=False, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 
+# the engine's notes while it compiles (stderr) would change what the command-line tests read
+# on stderr depending on which test first needs a kernel; test_engine_v2 checks the notes
+os.environ["SPRINGLEG_COMPILE_NOTE"] = "0"
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 

@@ -44,6 +44,19 @@ MAP = [
 BRANCH = ["continue", HUMAN, "--param", "level_speed", "--from", "5", "--to", "3"]
 
 
+@pytest.fixture(scope="module", autouse=True)
+def _compiled_map():
+    """The map's kernels compiled (or loaded) here first, so that the worker processes of the
+    signal tests load them from the cache instead of each compiling them under a deadline."""
+    from springleg.engine.batch import apex_map_batch
+    from springleg.engine.kernels import INTERPRET_STRIDES
+
+    cfg = sl.load_config(HUMAN)
+    states = np.tile([1.0, 5.0], (INTERPRET_STRIDES + 1, 1))
+    apex_map_batch(cfg.model, states, settings=cfg.analysis_settings())
+    sl.simulate(cfg.model, cfg.initial, INTERPRET_STRIDES + 1, settings=cfg.analysis_settings())
+
+
 def _env():
     env = dict(os.environ)
     src = str(ROOT / "src")

@@ -974,6 +974,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"springleg: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
+        from springleg.engine.kernels import abandon_compiles
+
+        abandon_compiles()  # an interrupted run does not wait at exit for a compile
         # only the commands that record chunks resume; the others redo their work
         resumable = getattr(args, "out", None) is not None and args.command in RESUMABLE
         print(

@@ -34,10 +34,11 @@ DISABLED = os.environ.get("SPRINGLEG_DISABLE_JIT", "0").strip().lower() not in (
 OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
 
 
-def source_digest() -> str:
-    """A digest of every kernel source file (names and contents)."""
+def source_digest(root: Path | None = None) -> str:
+    """A digest of every kernel source file (names and contents) under ``root`` (default:
+    this package)."""
     h = hashlib.sha256()
-    root = Path(__file__).parent
+    root = Path(__file__).parent if root is None else Path(root)
     for path in sorted(root.rglob("*.py")):
         h.update(str(path.relative_to(root)).encode())
         h.update(path.read_bytes())

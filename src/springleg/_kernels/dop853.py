@@ -14,15 +14,34 @@ puts the event's state on the integrator's own solution.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _c
 
 from springleg._kernels import families, work
 from springleg._kernels._jit import njit
 from springleg._kernels.control import Controller
 
+
+def _coefficients():
+    """scipy's table of the DOP853 coefficients, read from its file: importing it through
+    ``scipy.integrate`` would load all of that package (half a second at start-up)."""
+    spec = importlib.util.find_spec("scipy")
+    path = Path(spec.origin).parent / "integrate" / "_ivp" / "dop853_coefficients.py"
+    try:
+        file_spec = importlib.util.spec_from_file_location("_springleg_dop853", path)
+        module = importlib.util.module_from_spec(file_spec)
+        file_spec.loader.exec_module(module)
+        return module
+    except (OSError, ImportError):  # a scipy laid out otherwise: the public route
+        from scipy.integrate._ivp import dop853_coefficients
+
+        return dop853_coefficients
+
+
+_c = _coefficients()
 N_STAGES = 12
 A = np.ascontiguousarray(_c.A, dtype=np.float64)  # (16, 16), rows 13-15: dense output
 B = np.ascontiguousarray(_c.B, dtype=np.float64)

@@ -118,8 +118,8 @@ def simulate(
             if dense and nd > buf.shape[0]:
                 buf = np.empty((nd + 1, L.N_DENSE))
                 code, k_done, nd = run_strides(
-                fam, law, method, P, T, S, section, z0, k, rec[done:], buf, final, h
-            )
+                    fam, law, method, P, T, S, section, z0, k, rec[done:], buf, final, h
+                )
         done += k_done
         if dense:
             # a chunk that ran to its end closes with the apex, where the next one starts

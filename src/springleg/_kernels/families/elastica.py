@@ -54,7 +54,7 @@ def n_dynamic(law):
     return N_DYNAMIC
 
 
-@njit
+@njit(inline=True)
 def flow(law, P, T, phi_td, t, y, out):
     """Stance flow of the elastica C-leg (module docstring)."""
     m = P[P_MASS]

@@ -166,7 +166,7 @@ def prbm_coefficients(P, gam):
     )
 
 
-@njit
+@njit(inline=True)
 def prbm_force(P, r, phi, slopes=True):
     """F_r of the PRBM C-leg, eqs. (6)-(10), (12)-(20), with dF/dr, dF/dphi (zero unless
     ``slopes``), k_t and alpha.

@@ -1,0 +1,149 @@
+"""The engine's structure: static dispatch tables, methods by tolerance, per-stance statistics,
+the plain stand-in while a kernel compiles, and the compile cache's invalidation."""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import springleg as sl
+from conftest import ROOT, clock_model
+from springleg._kernels import _jit, _plain, families, laws, methods, tags
+from springleg._kernels import layout as L
+from springleg.engine.kernels import specialisation
+from springleg.errors import SpringlegError
+
+CONFIGS = ["human", "edubot-tripod", "edubot-prbm", "edubot-rolling", "edubot-elastica"]
+
+
+def test_every_family_law_and_method_has_every_function():
+    """A family, leg-force kind or method is a module with the same functions: a missing one
+    would only fail when a user first compiled that combination."""
+    for module in families.FAMILIES.values():
+        for name in families._ARITY:
+            assert callable(getattr(module, name)), (module.__name__, name)
+    for row in laws.KINDS.values():
+        assert set(row) == {"rest_length", "force", "force_slopes", "energy", "knot_after",
+                            "has_toe"}  # fmt: skip
+    for module in methods.METHODS.values():
+        for name in methods._ARITY:
+            assert callable(getattr(module, name)), (module.__name__, name)
+    for fam, law in tags.ENTRIES.values():
+        assert type(fam) in families.FAMILIES and type(law) in laws.KINDS
+
+
+def test_method_is_picked_by_tolerance_and_can_be_named():
+    assert sl.SolverSettings(rtol=1e-9).resolved_method == "dop853"
+    assert sl.SolverSettings(rtol=1e-5, atol=1e-6).resolved_method == "dp5"
+    assert sl.SolverSettings(rtol=1e-12, method="dp5").resolved_method == "dp5"
+    with pytest.raises(SpringlegError, match="method"):
+        sl.SolverSettings(method="rk4")
+    model = clock_model()
+    for method, tag in (("dp5", tags.DP5), ("dop853", tags.DOP853)):
+        S = sl.SolverSettings(method=method).pack(model.mass, model.leg.nominal_stiffness)
+        assert isinstance(specialisation(model, S)[2], tag)
+
+
+@pytest.mark.parametrize("method", ["dp5", "dop853"])
+def test_both_methods_conserve_energy_and_agree(human, method):
+    """The conservative SLIP keeps its energy with either method, and the two methods give the
+    same strides to their tolerance."""
+    ini = sl.InitialState(height=1.0, speed=5.0)
+    res = sl.simulate(human, ini, 20, settings=sl.SolverSettings(method=method))
+    e = res.strides["energy"]
+    assert np.max(np.abs(e - e[0])) / e[0] < 1e-9
+    other = sl.simulate(
+        human, ini, 20, settings=sl.SolverSettings(method="dp5" if method == "dop853" else "dop853")
+    )
+    np.testing.assert_allclose(res.strides["apex_height"], other.strides["apex_height"], rtol=1e-9)
+
+
+def test_per_stance_statistics(human):
+    """Accepted and rejected steps and event iterations are counted per stance: a fixed step
+    rejects none, a tighter tolerance takes more steps, every stance locates its liftoff."""
+    ini = sl.InitialState(height=1.0, speed=5.0)
+    fixed = sl.simulate(human, ini, 3, settings=sl.SolverSettings(fixed_step=2e-3)).strides
+    assert np.all(fixed["rejected_steps"] == 0) and np.all(fixed["steps"] > 0)
+    loose = sl.simulate(human, ini, 3, settings=sl.SolverSettings(rtol=1e-6, atol=1e-8)).strides
+    tight = sl.simulate(human, ini, 3, settings=sl.SolverSettings(rtol=1e-12)).strides
+    assert np.all(tight["steps"] > loose["steps"])
+    for s in (fixed, loose, tight):
+        assert np.all(s["event_iterations"] >= 1)
+        for name in ("steps", "rejected_steps", "event_iterations"):
+            assert np.all(s[name] == np.round(s[name])) and np.all(s[name] >= 0)
+
+
+@pytest.mark.parametrize("name", CONFIGS)
+def test_plain_stand_in_agrees_with_the_compiled_kernel_to_the_last_bit(name):
+    """While a kernel compiles, small calls run on the same source as plain Python: both give
+    the same strides, bit for bit."""
+    cfg = sl.load_config(ROOT / "examples" / f"{name}.toml")
+    m = cfg.model
+    P, T = m.pack(), m.leg.kernel_table()
+    S = cfg.settings.pack(m.mass, m.leg.nominal_stiffness)
+    fam, law, method = specialisation(m, S)
+    z0 = cfg.initial.vector(m)
+    out = []
+    for run, tagged in (
+        (_plain.load()["stride"].run_strides, [_plain.plain_tag(t) for t in (fam, law, method)]),
+        (__import__("springleg._kernels.stride", fromlist=["x"]).run_strides, [fam, law, method]),
+    ):
+        rec, final = np.empty((3, L.N_REC)), np.empty(L.N_FINAL)
+        with np.errstate(all="ignore"):
+            code, n, _ = run(*tagged, P, T, S, cfg.initial.section_code, z0.copy(), 3, rec,
+                             np.empty((0, L.N_DENSE)), final, 0.0)  # fmt: skip
+        out.append((code, n, rec[:n].copy(), final.copy()))
+    assert out[0][:2] == out[1][:2]
+    np.testing.assert_array_equal(out[0][2], out[1][2])
+    np.testing.assert_array_equal(out[0][3], out[1][3])
+
+
+def test_cache_folder_follows_every_kernel_source(tmp_path):
+    """A cached kernel is checked by numba against its own file only: the cache folder is named
+    by a digest of all kernel sources, so an edit to any callee moves it."""
+    copy = tmp_path / "_kernels"
+    shutil.copytree(ROOT / "src" / "springleg" / "_kernels", copy)
+    before = _jit.source_digest(copy)
+    assert before == _jit.source_digest(ROOT / "src" / "springleg" / "_kernels")
+    laws_file = copy / "laws" / "spring.py"
+    laws_file.write_text(laws_file.read_text() + "\n# an edit\n")
+    assert _jit.source_digest(copy) != before
+    assert _jit.cache_folder().name == f"kernels-{_jit.source_digest()}"
+
+
+SCRIPT = """
+import time, springleg as sl
+t = time.perf_counter()
+cfg = sl.load_config("examples/edubot-tripod.toml")
+res = sl.simulate(cfg.model, cfg.initial, 1)
+print(res.outcome.label, repr(float(res.strides["apex_height"][0])), time.perf_counter() - t,
+      flush=True)
+"""
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(_jit.DISABLED, reason="the kernels run uncompiled")
+def test_first_stride_of_a_fresh_cache_needs_no_compile(tmp_path):
+    """With an empty compile cache the first stride comes from the plain stand-in while the
+    kernel compiles in the background, with a note on stderr; the next process loads the
+    compiled kernel from the cache, silently, and gives the same stride."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path), SPRINGLEG_COMPILE_NOTE="1")
+    env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    runs = []
+    for _ in range(2):
+        done = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, check=True,
+                              capture_output=True, text=True, timeout=900)  # fmt: skip
+        runs.append(done)
+    first, second = runs
+    assert "springleg: compiling the engine for clock-driven, spring leg" in first.stderr
+    assert "springleg: compiled." in first.stderr
+    assert second.stderr == ""
+    label, apex, _ = first.stdout.split()
+    assert label == "stride_limit" and second.stdout.split()[:2] == [label, apex]
+    assert math.isfinite(float(apex))
