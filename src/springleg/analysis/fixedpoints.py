@@ -16,12 +16,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import brentq
+from scipy.optimize import elementwise
 
 from springleg import _validate as v
 from springleg._solvers import CONVERGED, ResidualTest
-from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
-from springleg.analysis.returnmap import ReturnMap
+from springleg.analysis.jacobian import fd_jacobian, fd_jacobians, saltation_jacobian
+from springleg.analysis.returnmap import MapSet, ReturnMap
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
 from springleg.limits import MAX_MESH_POINTS
@@ -111,6 +111,8 @@ class FixedPoint:
 
 
 def _multipliers(J: np.ndarray) -> tuple[complex, ...]:
+    if J.shape == (1, 1):  # the reduced map of an energy level: the multiplier is J itself
+        return (complex(float(J[0, 0]), 0.0),)
     ev = np.linalg.eigvals(J)
     ev = sorted(ev, key=lambda z: (-abs(z), -z.real, -z.imag))
     return tuple(complex(z.real, 0.0) if abs(z.imag) < 1e-14 else complex(z) for z in ev)
@@ -128,15 +130,24 @@ def _stability(rmap: ReturnMap, x: np.ndarray, method: str) -> tuple[np.ndarray,
 def _result(rmap, x, converged, iterations, message, jacobian) -> FixedPoint:
     x = np.asarray(x, dtype=float).ravel()
     px, outcome = rmap(x)
-    res = float(np.max(np.abs(px - x))) if np.all(np.isfinite(px)) else float("inf")
-    apex = rmap.to_apex(x)[0]
-    mults: tuple[complex, ...] = ()
     J = np.full((rmap.dim, rmap.dim), np.nan)
     method = "none"
     if converged:
         J, method = _stability(rmap, x, jacobian)
-        if np.all(np.isfinite(J)):
-            mults = _multipliers(J)
+    return _assemble(rmap, x, px, outcome, converged, iterations, message, J, method)
+
+
+def _assemble(
+    rmap, x, px, outcome, converged, iterations, message, J, method, apex=None
+) -> FixedPoint:
+    """The :class:`FixedPoint` of state ``x`` of ``rmap``, from its image ``px`` (and the
+    ``outcome`` of that stride) and its Jacobian ``J`` found by ``method``; ``apex`` is
+    ``rmap.to_apex(x)[0]`` where the caller has it."""
+    res = float(np.max(np.abs(px - x))) if np.all(np.isfinite(px)) else float("inf")
+    apex = rmap.to_apex(x)[0] if apex is None else apex
+    mults: tuple[complex, ...] = ()
+    if converged and np.all(np.isfinite(J)):
+        mults = _multipliers(J)
     energy = rmap.energy if rmap.energy is not None else rmap.energy_of(apex[0], apex[1])
     drop = float(apex[0]) - rmap.model.touchdown_height
     descent = math.sqrt(2.0 * drop / rmap.model.gravity) if drop >= 0.0 else float("nan")
@@ -204,6 +215,153 @@ def _newton(rmap: ReturnMap, x0: np.ndarray, tol: float, max_iter: int):
     return x, ok, max_iter, "converged" if ok else "no convergence within the iteration limit"
 
 
+def _newton_batch(maps: MapSet, which, X0, tol: float, max_iter: int):
+    """:func:`_newton` from each row of ``X0`` on the map ``which[i]``, all at once: every
+    finite-difference Jacobian of an iteration in one batched call, and each halving of the
+    line search in one call over the states still searching.  Each state keeps its own stop
+    rule (a :class:`ResidualTest` on max|F| in SI units), so it stops where, and with the
+    message that, :func:`_newton` would.
+
+    Returns ``(X, ok, iterations, messages)``.
+    """
+    which = np.asarray(which, dtype=np.int64).ravel()
+    X = np.array(X0, dtype=float).reshape(which.size, -1)
+    m, n = X.shape
+    ok = np.zeros(m, dtype=bool)
+    its = np.zeros(m, dtype=np.int64)
+    msgs = ["no convergence within the iteration limit"] * m
+    if m == 0:
+        return X, ok, its, msgs
+    px, _ = maps.batch(which, X)
+    F = px - X
+    tests = [ResidualTest(scale=1.0, rtol=tol, accept=ACCEPT_FLOOR) for _ in range(m)]
+    active = np.all(np.isfinite(F), axis=1)
+    for i in np.flatnonzero(~active):
+        msgs[i] = "the map is undefined at the guess"
+    for it in range(1, max_iter + 1):
+        for i in np.flatnonzero(active):
+            if tests[i].update(np.max(np.abs(F[i]))) == CONVERGED:
+                ok[i], its[i], msgs[i], active[i] = True, it - 1, "converged", False
+        idx = np.flatnonzero(active)
+        if idx.size == 0:
+            break
+        J, _, _ = fd_jacobians(maps, which[idx], X[idx])
+        J -= np.eye(n)
+        good = np.all(np.isfinite(J), axis=(1, 2))
+        for i in idx[~good]:
+            its[i], msgs[i], active[i] = it, "the map is undefined next to the iterate", False
+        idx, J = idx[good], J[good]
+        dx = np.empty((idx.size, n))
+        solved = np.ones(idx.size, dtype=bool)
+        for r, i in enumerate(idx):
+            try:
+                dx[r] = np.linalg.solve(J[r], -F[i])
+            except np.linalg.LinAlgError:
+                solved[r] = False
+                its[i], msgs[i], active[i] = it, "singular Jacobian (a fold?)", False
+        idx, dx = idx[solved], dx[solved]
+        norm = np.max(np.abs(F[idx]), axis=1)
+        lam = np.ones(idx.size)
+        Xt = np.empty((idx.size, n))
+        Ft = np.empty((idx.size, n))
+        searching = np.ones(idx.size, dtype=bool)
+        for _ in range(30):
+            s = np.flatnonzero(searching)
+            if s.size == 0:
+                break
+            xt = X[idx[s]] + lam[s, None] * dx[s]
+            pt, _ = maps.batch(which[idx[s]], xt)
+            ft = pt - xt
+            Xt[s], Ft[s] = xt, ft
+            with np.errstate(invalid="ignore"):
+                better = np.all(np.isfinite(ft), axis=1) & (np.max(np.abs(ft), axis=1) < norm[s])
+            searching[s[better]] = False
+            lam[s[~better]] *= 0.5
+        for r in np.flatnonzero(searching):
+            i = idx[r]
+            its[i], active[i] = it, False
+            if tests[i].acceptable(norm[r]):
+                ok[i], msgs[i] = True, "converged (at the rounding floor of the map)"
+            else:
+                msgs[i] = "Newton made no progress"
+        moved = idx[~searching]
+        X[moved], F[moved] = Xt[~searching], Ft[~searching]
+    for i in np.flatnonzero(active):
+        r = np.max(np.abs(F[i]))
+        ok[i] = tests[i].update(r) == CONVERGED or tests[i].acceptable(r)
+        its[i] = max_iter
+        msgs[i] = "converged" if ok[i] else "no convergence within the iteration limit"
+    return X, ok, its, msgs
+
+
+def find_fixed_point_batch(
+    maps: MapSet,
+    seeds,
+    *,
+    tol: float = 1e-10,
+    max_iter: int = 40,
+    settle_strides: int = 200,
+    jacobian: str = "exact",
+) -> list[FixedPoint]:
+    """:func:`find_fixed_point` from ``seeds[i]`` (section states) on the map ``i`` of
+    ``maps``, for every map at once: the Newton iterations, the settling strides and the
+    Jacobians of all maps batched together.  Returns, per map, what
+    ``find_fixed_point(map.model, apex of seeds[i], ...)`` returns."""
+    if not isinstance(maps, MapSet):
+        raise SpringlegError(f"maps must be a MapSet, got {type(maps).__name__}")
+    v.choice("jacobian", jacobian, JACOBIANS)
+    v.positive("tol", tol)
+    max_iter = v.whole("max_iter", max_iter, 1)
+    settle_strides = v.whole("settle_strides", settle_strides, 0)
+    n = len(maps)
+    which = np.arange(n)
+    X0 = np.array(seeds, dtype=float).reshape(n, maps.dim)
+    X, ok, its, msgs = _newton_batch(maps, which, X0, tol, max_iter)
+    if settle_strides > 0 and not np.all(ok):
+        # a stable gait attracts: iterate the map, then polish with Newton
+        Y = X0.copy()
+        going = ~ok
+        for _ in range(settle_strides):
+            g = np.flatnonzero(going)
+            if g.size == 0:
+                break
+            py, codes = maps.batch(g, Y[g])
+            ran = (codes == Outcome.STRIDE_LIMIT.code) & np.all(np.isfinite(py), axis=1)
+            going[g[~ran]] = False
+            g, py = g[ran], py[ran]
+            near = np.max(np.abs(py - Y[g]), axis=1) < 1e-7
+            Y[g] = py
+            going[g[near]] = False
+        retry = np.flatnonzero(~ok & np.all(np.isfinite(Y), axis=1))
+        X2, ok2, its2, msgs2 = _newton_batch(maps, retry, Y[retry], tol, max_iter)
+        for r, i in enumerate(retry):
+            if ok2[r]:
+                X[i], ok[i], its[i], msgs[i] = X2[r], True, its[i] + its2[r], msgs2[r]
+    return _results(maps, which, X, ok, its, msgs, jacobian)
+
+
+def _results(maps: MapSet, which, X, ok, its, msgs, jacobian: str) -> list[FixedPoint]:
+    """:func:`_result` of each state ``X[i]`` of the map ``which[i]`` (batched map and
+    finite-difference Jacobians)."""
+    J, px, codes = fd_jacobians(maps, which, X)
+    apex = maps.to_apex(which, X)
+    out = []
+    for i, k in enumerate(which):
+        rmap = maps.maps[k]
+        Ji, method = J[i], "finite-difference"
+        if not ok[i]:
+            Ji, method = np.full((maps.dim, maps.dim), np.nan), "none"
+        elif jacobian == "exact":
+            Ji, method = _stability(rmap, X[i], jacobian)
+        outcome = Outcome.from_code(int(codes[i]))
+        out.append(
+            _assemble(
+                rmap, X[i], px[i], outcome, bool(ok[i]), int(its[i]), msgs[i], Ji, method, apex[i]
+            )
+        )
+    return out
+
+
 def find_fixed_point(
     model,
     guess,
@@ -256,23 +414,137 @@ def find_fixed_point(
     return _result(rmap, x, ok, it, msg, jacobian)
 
 
-class _Undefined(Exception):
-    pass
+# A bracket of the mesh search is refined until |F| <= REFINE_FTOL * tol (F = P(x) - x in the
+# section's SI units, m for apex heights; the map's own noise at the analysis settings is
+# about 1e-13) or until it is a few ulps wide: far inside the tolerance that a fixed point
+# must meet, so that the root moves by less than REFINE_FTOL * tol / |1 - mu| (mu the
+# multiplier) when the stop rule changes.
+REFINE_FTOL = 1e-2
 
 
-def _bracketed_root(f, a: float, b: float) -> float | None:
-    """Brent's method on [a, b]; None if the map is undefined somewhere it looks."""
+def _refine(maps: MapSet, which, a, b, fa, fb, tol: float) -> np.ndarray:
+    """Roots of F = P(x) - x in the brackets [a_i, b_i] of the maps ``which_i`` (F(a) and
+    F(b) of opposite signs), all at once: one batched call of the compiled maps per
+    iteration of Chandrupatla's method (``scipy.optimize.elementwise.find_root``).  NaN
+    where the map is undefined somewhere the refinement looked (the bracket spans a region
+    where it fails)."""
+    which = np.asarray(which, dtype=np.int64)
+    if which.size == 0:
+        return np.empty(0)
+    known = [(a, fa), (b, fb)]  # the mesh has computed F at the ends already
 
-    def g(v):
-        r = f(v)
-        if not np.isfinite(r):
-            raise _Undefined
-        return r
+    def F(x, w):
+        while known:
+            xs, fs = known.pop(0)
+            if x.shape == xs.shape and np.array_equal(x, xs):
+                return np.array(fs, dtype=float)
+        px, _ = maps.batch(w.astype(np.int64), x.reshape(-1, 1))
+        return px[:, 0] - x
 
-    try:
-        return brentq(g, a, b, xtol=1e-15, rtol=1e-15)
-    except _Undefined:
-        return None
+    res = elementwise.find_root(
+        F,
+        (np.asarray(a, dtype=float), np.asarray(b, dtype=float)),
+        args=(which.astype(float),),
+        tolerances={"fatol": REFINE_FTOL * tol},
+        maxiter=200,
+    )
+    return np.where(res.status == 0, res.x, np.nan)
+
+
+def _search_1d(maps: MapSet, boxes: np.ndarray, mesh: int, tol: float, jacobian: str):
+    """The mesh search of :func:`find_fixed_points` on one-coordinate maps, for every map of
+    ``maps`` at once (box ``boxes[k]`` for map ``k``)."""
+    n = len(maps)
+    xs = np.linspace(boxes[:, 0], boxes[:, 1], mesh, axis=1)  # (n, mesh)
+    which = np.repeat(np.arange(n), mesh)
+    px, _ = maps.batch(which, xs.reshape(-1, 1))
+    F = px[:, 0].reshape(n, mesh) - xs
+    a, b = F[:, :-1], F[:, 1:]
+    ok = np.isfinite(a) & np.isfinite(b) & (a * b <= 0)
+    exact = ok & (a == 0)  # the mesh point is the root
+    skip = ok & (a != 0) & (b == 0)  # the next cell starts at this root
+    bracket = ok & ~exact & ~skip
+    roots = [[] for _ in range(n)]
+    k, i = np.nonzero(exact)
+    for kk, ii in zip(k, i, strict=True):
+        roots[kk].append((ii, xs[kk, ii]))
+    k, i = np.nonzero(bracket)
+    r = _refine(maps, k, xs[k, i], xs[k, i + 1], a[k, i], b[k, i], tol)
+    for kk, ii, rr in zip(k, i, r, strict=True):
+        if np.isfinite(rr):
+            roots[kk].append((ii, rr))
+    # in mesh order, as the one-map search finds them
+    owner = [kk for kk in range(n) for _ in sorted(roots[kk], key=lambda t: t[0])]
+    xr = np.array(
+        [rr for kk in range(n) for _, rr in sorted(roots[kk], key=lambda t: t[0])], dtype=float
+    )
+    return _fixed_points(maps, np.array(owner, dtype=np.int64), xr[:, None], tol, jacobian)
+
+
+def _fixed_points(maps: MapSet, owner, X, tol: float, jacobian: str) -> list[list[FixedPoint]]:
+    """Converged states ``X[i]`` of the maps ``owner[i]`` as the distinct fixed points of
+    each map of ``maps``, with their multipliers (finite differences in one batched call)."""
+    n = len(maps)
+    out: list[list[FixedPoint]] = [[] for _ in range(n)]
+    if owner.size == 0:
+        return out
+    J, px, codes = fd_jacobians(maps, owner, X)
+    apex = maps.to_apex(owner, X)
+    points: list[list[FixedPoint]] = [[] for _ in range(n)]
+    for i, k in enumerate(owner):
+        rmap = maps.maps[k]
+        Ji, method = J[i], "finite-difference"
+        if jacobian == "exact":
+            Ji, method = _stability(rmap, X[i], jacobian)
+        outcome = Outcome.from_code(int(codes[i]))
+        points[k].append(
+            _assemble(rmap, X[i], px[i], outcome, True, 0, "converged", Ji, method, apex[i])
+        )
+    for k in range(n):
+        out[k] = _distinct(points[k], tol)
+    return out
+
+
+def _distinct(points: list[FixedPoint], tol: float) -> list[FixedPoint]:
+    distinct: list[FixedPoint] = []
+    for p in sorted(points, key=lambda q: q.state):
+        if p.residual > ACCEPT_FLOOR * tol:
+            continue
+        if not any(np.allclose(p.state, q.state, rtol=1e-7, atol=1e-9) for q in distinct):
+            distinct.append(p)
+    return distinct
+
+
+def find_fixed_points_batch(
+    maps: MapSet, boxes, *, mesh: int = 40, tol: float = 1e-10, jacobian: str = "exact"
+) -> list[list[FixedPoint]]:
+    """:func:`find_fixed_points` for every map of ``maps`` (one-coordinate maps: the
+    conservative model on an energy level), the mesh search and the refinement of all maps
+    batched together.
+
+    ``boxes`` is one (low, high) range per map.  Returns, per map, what
+    ``find_fixed_points(map.model, box, mesh=mesh, section=..., energy=..., tol=tol,
+    jacobian=jacobian, settings=...)`` returns.
+    """
+    if not isinstance(maps, MapSet):
+        raise SpringlegError(f"maps must be a MapSet, got {type(maps).__name__}")
+    if maps.dim != 1:
+        raise SpringlegError("find_fixed_points_batch searches one-coordinate maps only")
+    v.choice("jacobian", jacobian, JACOBIANS)
+    v.positive("tol", tol)
+    mesh = v.whole("mesh", mesh, 3, MAX_MESH_POINTS, "(springleg.limits.MAX_MESH_POINTS)")
+    boxes = np.asarray(boxes, dtype=float).reshape(len(maps), 2)
+    y_td = maps.touchdown_heights
+    bad = ~(np.all(np.isfinite(boxes), axis=1) & (boxes[:, 0] < boxes[:, 1]))
+    if maps.maps[0].section == "apex":
+        bad |= boxes[:, 1] <= y_td
+    else:
+        bad |= boxes[:, 0] >= 0
+    if np.any(bad):
+        k = int(np.flatnonzero(bad)[0])
+        _check_box(maps.maps[k], boxes[k])  # the one-map check says what is wrong
+        raise SpringlegError(f"box {k} {boxes[k].tolist()} is not a valid range")
+    return _search_1d(maps, boxes, mesh, tol, jacobian)
 
 
 def _check_box(rmap: ReturnMap, box) -> np.ndarray:
@@ -325,51 +597,23 @@ def find_fixed_points(
         "(springleg.limits.MAX_MESH_POINTS)",
     )
     mesh = int(mesh)
-    found: list[np.ndarray] = []
     if rmap.dim == 1:
-        xs = np.linspace(box[0, 0], box[0, 1], mesh)
-        px, _ = rmap.batch(xs[:, None])
-        F = px[:, 0] - xs
-
-        def f(v):
-            p, _ = rmap(np.array([v]))
-            return float(p[0] - v)
-
-        for i in range(mesh - 1):
-            a, b = F[i], F[i + 1]
-            if np.isfinite(a) and np.isfinite(b) and a * b <= 0:
-                if a == 0:
-                    root = xs[i]
-                elif b == 0:
-                    continue
-                else:
-                    root = _bracketed_root(f, xs[i], xs[i + 1])
-                    if root is None:
-                        continue  # the sign change spans a region where the map fails
-                found.append(np.array([root]))
-        points = [_result(rmap, x, True, 0, "converged", jacobian) for x in found]
-    else:
-        g0 = np.linspace(box[0, 0], box[0, 1], mesh)
-        g1 = np.linspace(box[1, 0], box[1, 1], mesh)
-        X0, X1 = np.meshgrid(g0, g1, indexing="ij")
-        pts = np.column_stack([X0.ravel(), X1.ravel()])
-        px, _ = rmap.batch(pts)
-        F = (px - pts).reshape(mesh, mesh, 2)
-        for i in range(mesh - 1):
-            for j in range(mesh - 1):
-                c = F[i : i + 2, j : j + 2].reshape(4, 2)
-                if not np.all(np.isfinite(c)):
-                    continue
-                if (c[:, 0].min() <= 0 <= c[:, 0].max()) and (c[:, 1].min() <= 0 <= c[:, 1].max()):
-                    centre = np.array([0.5 * (g0[i] + g0[i + 1]), 0.5 * (g1[j] + g1[j + 1])])
-                    x, ok, _, _ = _newton(rmap, centre, tol, 40)
-                    if ok:
-                        found.append(x)
-        points = [_result(rmap, x, True, 0, "converged", jacobian) for x in found]
-    distinct: list[FixedPoint] = []
-    for p in sorted(points, key=lambda q: q.state):
-        if p.residual > ACCEPT_FLOOR * tol:
-            continue
-        if not any(np.allclose(p.state, q.state, rtol=1e-7, atol=1e-9) for q in distinct):
-            distinct.append(p)
-    return distinct
+        return _search_1d(MapSet((rmap,)), box.reshape(1, 2), mesh, tol, jacobian)[0]
+    found: list[np.ndarray] = []
+    g0 = np.linspace(box[0, 0], box[0, 1], mesh)
+    g1 = np.linspace(box[1, 0], box[1, 1], mesh)
+    X0, X1 = np.meshgrid(g0, g1, indexing="ij")
+    pts = np.column_stack([X0.ravel(), X1.ravel()])
+    px, _ = rmap.batch(pts)
+    F = (px - pts).reshape(mesh, mesh, 2)
+    for i in range(mesh - 1):
+        for j in range(mesh - 1):
+            c = F[i : i + 2, j : j + 2].reshape(4, 2)
+            if not np.all(np.isfinite(c)):
+                continue
+            if (c[:, 0].min() <= 0 <= c[:, 0].max()) and (c[:, 1].min() <= 0 <= c[:, 1].max()):
+                centre = np.array([0.5 * (g0[i] + g0[i + 1]), 0.5 * (g1[j] + g1[j + 1])])
+                x, ok, _, _ = _newton(rmap, centre, tol, 40)
+                if ok:
+                    found.append(x)
+    return _distinct([_result(rmap, x, True, 0, "converged", jacobian) for x in found], tol)

@@ -69,6 +69,41 @@ def fd_jacobian(rmap, x, *, rel_step: float = 1e-5, floor: float = 0.1) -> np.nd
     return J
 
 
+def fd_jacobians(maps, which, X, *, rel_step: float = 1e-5, floor: float = 0.1):
+    """:func:`fd_jacobian` at many states at once: ``X[i]`` on the map ``which[i]`` of the
+    :class:`~springleg.analysis.returnmap.MapSet` ``maps``, the 2 dim + 1 points of every state
+    in one batched call.
+
+    Returns ``(J, centre, codes)``: the Jacobians (m, dim, dim), with the same steps and the
+    same one-sided columns as :func:`fd_jacobian`, and the map and outcome codes at each
+    ``X[i]`` itself (its residual comes with its Jacobian).
+    """
+    which = np.asarray(which, dtype=np.int64).ravel()
+    X = np.asarray(X, dtype=float).reshape(which.size, -1)
+    m, n = X.shape
+    steps = rel_step * np.maximum(np.abs(X), floor)
+    pts = np.repeat(X[:, None, :], 2 * n + 1, axis=1)
+    for i in range(n):
+        pts[:, 2 * i, i] += steps[:, i]
+        pts[:, 2 * i + 1, i] -= steps[:, i]
+    out, codes = maps.batch(np.repeat(which, 2 * n + 1), pts.reshape(-1, n))
+    out = out.reshape(m, 2 * n + 1, n)
+    centre = out[:, 2 * n]
+    J = np.full((m, n, n), np.nan)
+    for i in range(n):
+        up, down = out[:, 2 * i], out[:, 2 * i + 1]
+        ok_up = np.all(np.isfinite(up), axis=1)
+        ok_down = np.all(np.isfinite(down), axis=1)
+        h = steps[:, i : i + 1]
+        both = ok_up & ok_down
+        J[both, :, i] = ((up - down) / (2.0 * h))[both]
+        only = ok_up & ~ok_down
+        J[only, :, i] = ((up - centre) / h)[only]
+        only = ok_down & ~ok_up
+        J[only, :, i] = ((centre - down) / h)[only]
+    return J, centre, codes.reshape(m, 2 * n + 1)[:, 2 * n]
+
+
 def _saltation(DR, f_minus, f_plus, grad):
     denom = float(grad @ f_minus)
     if denom == 0.0:

@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from springleg import _validate as v
-from springleg.engine.batch import apex_map_batch
+from springleg.engine.batch import apex_map_batch, apex_map_groups
 from springleg.engine.outcomes import Outcome
 from springleg.engine.settings import SolverSettings
 from springleg.errors import SpringlegError
@@ -183,3 +183,158 @@ class ReturnMap:
 
     def energy_of(self, apex_height: float, apex_speed: float) -> float:
         return self.model.energy(0.0, apex_height, apex_speed, 0.0)
+
+
+@dataclass(frozen=True)
+class MapSet:
+    """The return maps of many models (the points of a grid) at one section, applied in one
+    batched call: each state carries the index of its map.
+
+    Parameters
+    ----------
+    maps : sequence of ReturnMap
+        Maps with the same section, strides and settings, all on an energy level or none
+        (their states have one size).
+
+    Notes
+    -----
+    A state of map ``k`` gives exactly what ``maps[k]`` gives it (the same packed parameters
+    and settings reach the same compiled call), however the states are batched.
+    """
+
+    maps: tuple[ReturnMap, ...]
+    _groups: tuple = field(init=False, repr=False, compare=False)
+    _params: tuple = field(init=False, repr=False, compare=False)
+    _consts: np.ndarray = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        maps = tuple(self.maps)
+        if not maps or not all(isinstance(m, ReturnMap) for m in maps):
+            raise SpringlegError("maps must be a non-empty sequence of ReturnMap")
+        first = maps[0]
+        for m in maps[1:]:
+            if (m.section, m.strides, m.settings, m.dim) != (
+                first.section,
+                first.strides,
+                first.settings,
+                first.dim,
+            ):
+                raise SpringlegError(
+                    "the maps of a MapSet share section, strides, settings and energy levels"
+                )
+        object.__setattr__(self, "maps", maps)
+        # the kernels' settings vector depends on the model (mass and leg stiffness set the
+        # default step): states are grouped by everything a compiled call takes once
+        keys: dict = {}
+        group = np.empty(len(maps), dtype=np.int64)
+        params = []
+        for k, m in enumerate(maps):
+            leg = m.model.leg
+            P = m.model.pack()
+            T = leg.kernel_table()
+            key = (m.model.FAMILY, leg.law_kind, id(T), P.size, m.model.mass, leg.nominal_stiffness)
+            group[k] = keys.setdefault(key, len(keys))
+            params.append(P)
+        reps: dict[int, int] = {}
+        members: dict[int, list[int]] = {}
+        pos = np.empty(len(maps), dtype=np.int64)
+        for k, g in enumerate(group):
+            reps.setdefault(int(g), k)
+            pos[k] = len(members.setdefault(int(g), []))
+            members[int(g)].append(k)
+        object.__setattr__(self, "_groups", (group, tuple(reps[g] for g in range(len(keys)))))
+        # each group's packed parameters as one array, row pos[k] for map k
+        stacked = tuple(np.stack([params[k] for k in members[g]]) for g in range(len(keys)))
+        object.__setattr__(self, "_params", (stacked, pos))
+        consts = np.array(
+            [
+                (
+                    m.model.mass,
+                    m.model.gravity,
+                    m.model.touchdown_height,
+                    m.energy if m.energy is not None else np.nan,
+                )
+                for m in maps
+            ]
+        )
+        object.__setattr__(self, "_consts", consts)
+
+    def __len__(self) -> int:
+        return len(self.maps)
+
+    @property
+    def touchdown_heights(self) -> np.ndarray:
+        """The touchdown height (m) of each map's model."""
+        return self._consts[:, 2].copy()
+
+    @property
+    def dim(self) -> int:
+        return self.maps[0].dim
+
+    def to_apex(self, which: np.ndarray, x: np.ndarray) -> np.ndarray:
+        """:meth:`ReturnMap.to_apex` of each row ``x[i]`` by the map ``which[i]``."""
+        which = np.asarray(which, dtype=np.int64).ravel()
+        x = np.asarray(x, dtype=float).reshape(-1, self.dim)
+        m, g, y_td, energy = self._consts[which].T
+        on_level = self.maps[0].energy is not None
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.maps[0].section == "apex":
+                if not on_level:
+                    return x.copy()
+                h = x[:, 0]
+                v2 = 2.0 * (energy / m - g * h)
+                return np.column_stack([h, np.where(v2 >= 0, np.sqrt(v2), np.nan)])
+            if on_level:
+                vy = x[:, 0]
+                vx2 = 2.0 * (energy / m - g * y_td) - vy**2
+                vx = np.where(vx2 >= 0, np.sqrt(vx2), np.nan)
+            else:
+                vx, vy = x[:, 0], x[:, 1]
+            h = np.where(vy < 0, y_td + vy**2 / (2.0 * g), np.nan)
+        return np.column_stack([h, vx])
+
+    def from_apex(self, which: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """:meth:`ReturnMap.from_apex` of each row ``a[i]`` by the map ``which[i]``."""
+        which = np.asarray(which, dtype=np.int64).ravel()
+        a = np.asarray(a, dtype=float).reshape(-1, 2)
+        if self.maps[0].section == "apex":
+            return a[:, :1].copy() if self.dim == 1 else a.copy()
+        _, g, y_td, _ = self._consts[which].T
+        with np.errstate(invalid="ignore"):
+            vy = -np.sqrt(2.0 * g * (a[:, 0] - y_td))
+        vy = np.where(a[:, 0] > y_td, vy, np.nan)
+        return vy[:, None] if self.dim == 1 else np.column_stack([a[:, 1], vy])
+
+    def batch(self, which, x) -> tuple[np.ndarray, np.ndarray]:
+        """Apply map ``which[i]`` to state ``x[i]``: returns (mapped (n, dim), codes (n,))."""
+        which = np.asarray(which, dtype=np.int64).ravel()
+        x = np.asarray(x, dtype=float).reshape(-1, self.dim)
+        if which.size != x.shape[0]:
+            raise SpringlegError(f"{which.size} map indices for {x.shape[0]} states")
+        apex = self.to_apex(which, x)
+        bad = ~np.all(np.isfinite(apex), axis=1)
+        safe = np.where(bad[:, None], [[1.0, 0.0]], apex)
+        group, reps = self._groups
+        gw = group[which]
+        order = np.argsort(gw, kind="stable")
+        cuts = np.flatnonzero(np.diff(gw[order])) + 1
+        parts = np.split(order, cuts) if order.size else []
+        jobs = []
+        for idx in parts:
+            g = int(gw[idx[0]])
+            stacked, pos = self._params
+            jobs.append((self.maps[reps[g]].model, safe[idx], stacked[g][pos[which[idx]]]))
+        out = np.empty((x.shape[0], 2))
+        codes = np.empty(x.shape[0], dtype=np.int64)
+        first = self.maps[0]
+        for idx, (o, c) in zip(
+            parts,
+            apex_map_groups(jobs, strides=first.strides, settings=first.settings),
+            strict=True,
+        ):
+            out[idx] = o
+            codes[idx] = c
+        codes = np.where(bad, Outcome.NO_TOUCHDOWN.code, codes)
+        mapped = self.from_apex(which, out)
+        mapped[bad] = np.nan
+        return mapped, codes

@@ -1,14 +1,133 @@
-"""Many one-stride runs in one compiled call: the hot path of return maps and sweeps."""
+"""Many one-stride runs in one compiled call: the hot path of return maps and sweeps.
+
+The compiled maps release the GIL (``nogil=True``), so a large batch is split into blocks run
+by a pool of threads, one per core: both cores work without starting processes or pickling
+anything.  A small batch (fewer than ``THREAD_MIN`` states) runs in the calling thread, where
+a thread hand-off would cost more than it saves.  Each state's run is independent of the
+blocking, so the answers do not depend on the number of threads.
+"""
 
 from __future__ import annotations
 
+import contextlib
+import os
+import threading
+from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
+
 import numpy as np
 
+from springleg._kernels._jit import DISABLED
 from springleg._kernels.batch import APEX_MAPS
 from springleg.engine.settings import SolverSettings
 from springleg.errors import SpringlegError
 
-_BLOCK = 4096  # states per compiled call
+_BLOCK = 4096  # states per compiled call (Ctrl-C is seen between calls)
+THREAD_MIN = 64  # states below which a batch runs in the calling thread
+_THREAD_BLOCK_MIN = 16  # smallest block handed to a thread
+
+_pool_lock = threading.Lock()
+_pool: ThreadPoolExecutor | None = None
+_pool_pid = -1
+_threads: int | None = None  # None: os.cpu_count()
+
+
+def set_threads(n: int | None) -> None:
+    """Threads of the batched maps: ``None`` one per core (the default), 1 the calling
+    thread only (as in each worker of a process pool, whose cores are already taken)."""
+    global _threads
+    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n < 1):
+        raise SpringlegError(f"threads must be a whole number >= 1 or None, got {n!r}")
+    _threads = n
+
+
+@contextlib.contextmanager
+def thread_limit(n: int | None):
+    """Within the block, the batched maps use ``n`` threads (``None``: one per core)."""
+    global _threads
+    previous = _threads
+    set_threads(n)
+    try:
+        yield
+    finally:
+        _threads = previous
+
+
+def threads() -> int:
+    """Threads the batched maps use now (1 when the kernels run as plain Python)."""
+    if DISABLED:
+        return 1  # plain-Python kernels hold the GIL: threads would only add hand-offs
+    return _threads if _threads is not None else max(1, os.cpu_count() or 1)
+
+
+def _executor(n: int) -> ThreadPoolExecutor:
+    """The module's thread pool, made again in a forked child (threads do not survive a
+    fork) or when the thread count changed."""
+    global _pool, _pool_pid
+    with _pool_lock:
+        if _pool is None or _pool_pid != os.getpid() or _pool._max_workers != n:
+            if _pool is not None and _pool_pid == os.getpid():
+                _pool.shutdown(wait=False)
+            _pool = ThreadPoolExecutor(max_workers=n, thread_name_prefix="springleg-batch")
+            _pool_pid = os.getpid()
+        return _pool
+
+
+def _run_all(calls) -> None:
+    """Run the compiled calls ``(run, args)``: in this thread, or over the pool.
+
+    Ctrl-C reaches this (the main) thread while it waits: the blocks not yet started are
+    cancelled, the running ones (short, and not interruptible inside compiled code) finish,
+    and the interrupt propagates, as it did between the blocks of the serial loop.
+    """
+    with np.errstate(all="ignore"):  # overflows are outcomes (plain-Python kernels warn)
+        n = threads()
+        if n == 1 or len(calls) == 1:
+            for run, args in calls:
+                run(*args)
+            return
+        pool = _executor(n)
+        # many small calls (one per model of a grid) go in a few bundles of about equal
+        # size, so that a thread hand-off is paid per bundle, not per call
+        bundles = [[] for _ in range(min(len(calls), 4 * n))]
+        loads = [0] * len(bundles)
+        for call in sorted(calls, key=lambda c: -c[1][3].shape[0]):
+            k = loads.index(min(loads))
+            bundles[k].append(call)
+            loads[k] += call[1][3].shape[0]
+        futures = [pool.submit(_run_bundle, b) for b in bundles if b]
+        try:
+            done, _ = wait(futures, return_when=FIRST_EXCEPTION)
+            for fut in done:
+                fut.result()  # a failed block raises here
+        except BaseException:
+            for fut in futures:
+                fut.cancel()
+            wait(futures)
+            raise
+
+
+def _run_bundle(calls) -> None:
+    with np.errstate(all="ignore"):
+        for run, args in calls:
+            run(*args)
+
+
+def _blocks(n_states: int, n_threads: int) -> int:
+    """States per compiled call: at most ``_BLOCK``; over threads, about four blocks per
+    thread so that the threads finish together although strides differ in cost."""
+    if n_threads == 1 or n_states < THREAD_MIN:
+        return _BLOCK
+    return int(min(_BLOCK, max(_THREAD_BLOCK_MIN, -(-n_states // (4 * n_threads)))))
+
+
+def _prepare(model, states, params, settings):
+    states = np.ascontiguousarray(states, dtype=float).reshape(-1, 2)
+    Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
+    if Ps.ndim != 2 or Ps.shape[0] not in (1, states.shape[0]):
+        raise SpringlegError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
+    S = settings.pack(model.mass, model.leg.nominal_stiffness)
+    run = APEX_MAPS[(model.FAMILY, model.leg.law_kind)]
+    return states, Ps, S, run, model.leg.kernel_table()
 
 
 def apex_map_batch(
@@ -39,21 +158,34 @@ def apex_map_batch(
     outcomes : array (n,) of int
         Outcome codes (``Outcome.from_code``); ``Outcome.STRIDE_LIMIT.code`` where it ran.
     """
+    return apex_map_groups([(model, states, params)], strides=strides, settings=settings)[0]
+
+
+def apex_map_groups(
+    jobs, *, strides: int = 1, settings: SolverSettings | None = None
+) -> list[tuple[np.ndarray, np.ndarray]]:
+    """:func:`apex_map_batch` of several ``(model, states, params)`` jobs, run together.
+
+    The settings vector of the kernels depends on the model (its mass and leg stiffness set
+    the default largest step), so points of a grid whose stiffness varies are one job per
+    model; their blocks share the thread pool, so that many small jobs still use every core.
+    Returns one ``(mapped, outcomes)`` pair per job, as :func:`apex_map_batch` does.
+    """
     settings = settings or SolverSettings()
-    states = np.ascontiguousarray(states, dtype=float).reshape(-1, 2)
-    Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
-    if Ps.shape[0] not in (1, states.shape[0]):
-        raise SpringlegError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
-    S = settings.pack(model.mass, model.leg.nominal_stiffness)
-    out = np.empty_like(states)
-    codes = np.empty(states.shape[0], dtype=np.int64)
-    run = APEX_MAPS[(model.FAMILY, model.leg.law_kind)]
-    T = model.leg.kernel_table()
-    one = Ps.shape[0] == 1
-    # blocks of states, so that Ctrl-C (raised when control returns to Python) stops a large
-    # mesh between blocks; each state's run is independent of the blocking
-    for i in range(0, states.shape[0], _BLOCK):
-        j = min(i + _BLOCK, states.shape[0])
-        with np.errstate(all="ignore"):  # overflows are outcomes (plain-Python kernels warn)
-            run(Ps if one else Ps[i:j], T, S, states[i:j], int(strides), out[i:j], codes[i:j])
-    return out, codes
+    prepared = [_prepare(m, s, p, settings) for m, s, p in jobs]
+    total = sum(st.shape[0] for st, *_ in prepared)
+    step = _blocks(total, threads())
+    results = []
+    calls = []
+    for states, Ps, S, run, T in prepared:
+        out = np.empty_like(states)
+        codes = np.empty(states.shape[0], dtype=np.int64)
+        results.append((out, codes))
+        one = Ps.shape[0] == 1
+        for i in range(0, states.shape[0], step):
+            j = min(i + step, states.shape[0])
+            P = Ps if one else Ps[i:j]
+            calls.append((run, (P, T, S, states[i:j], int(strides), out[i:j], codes[i:j])))
+    if calls:
+        _run_all(calls)
+    return results

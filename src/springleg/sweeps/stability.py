@@ -8,10 +8,11 @@ non-trivial multiplier inside the unit circle), ``unstable`` (fixed points, none
 ``none`` (strides run but no fixed point), ``fell`` (the run from the seed ends in a failure
 outcome and no fixed point is found).
 
-Rows of the grid are the unit of work: computed in this process, over a pool of processes, or
-by dask (a local scheduler, or a cluster through a ``distributed`` client), with a progress
-bar.  Each worker returns only its row's arrays, so a grid of 10^4 points needs the memory of
-its results, not 10^4 simulations.
+Rows of the grid are the unit of work: computed in this process (the points of a few rows
+searched together, each batched call of the compiled maps over both cores by threads), over a
+pool of processes, or by dask (a local scheduler, or a cluster through a ``distributed``
+client), with a progress bar.  Each worker returns only its row's arrays, so a grid of 10^4
+points needs the memory of its results, not 10^4 simulations.
 """
 
 from __future__ import annotations
@@ -28,7 +29,11 @@ import numpy as np
 import xarray as xr
 
 from springleg import _validate
-from springleg.analysis.fixedpoints import find_fixed_point, find_fixed_points
+from springleg.analysis.fixedpoints import (
+    find_fixed_point,
+    find_fixed_point_batch,
+    find_fixed_points_batch,
+)
 from springleg.analysis.parameters import (
     LEVEL_FIELDS,
     PARAMETERS,
@@ -37,14 +42,18 @@ from springleg.analysis.parameters import (
     level_energy,
     with_parameter,
 )
-from springleg.analysis.returnmap import ReturnMap, analysis_settings
+from springleg.analysis.returnmap import MapSet, ReturnMap, analysis_settings
+from springleg.engine.batch import set_threads, thread_limit
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
 from springleg.limits import MAX_GRID_POINTS, MAX_MESH_POINTS
 from springleg.sweeps.grid import Axis
 
 CLASSES = ("stable", "unstable", "none", "fell")
-EXECUTORS = ("serial", "processes", "dask")
+EXECUTORS = ("threads", "serial", "processes", "dask")
+# grid points searched together by the in-process executors: enough states per batched call to
+# keep both threads busy, few enough that progress is reported every few rows
+CHUNK_POINTS = 1000
 
 
 def _point_model(model, level, axes_values):
@@ -58,29 +67,78 @@ def _point_model(model, level, axes_values):
     return model, energy
 
 
-def _conservative_point(model, energy, mesh, jacobian, settings):
+def _level_box(model, energy):
+    """The box of apex heights searched on the energy level, or None where the level lies
+    at or below the touchdown height (the body cannot fly)."""
     y_td = model.touchdown_height
     top = energy / (model.mass * model.gravity)
     if not top > y_td:
-        return None, 0, CLASSES.index("fell")
-    lo = y_td + 1e-9 * max(1.0, y_td)
-    hi = top - 1e-9 * top
-    fps = find_fixed_points(
-        model, [(lo, hi)], mesh=mesh, energy=energy, jacobian=jacobian, settings=settings
-    )
-    if not fps:
-        # does the map run at all on this level?
-        rmap = ReturnMap(model, energy=energy, settings=settings)
-        xs = np.linspace(lo, hi, 8)[1:-1, None]
-        _, codes = rmap.batch(xs)
-        ran = np.any(codes == Outcome.STRIDE_LIMIT.code)
-        return None, 0, CLASSES.index("none" if ran else "fell")
-    # the most stable gait with known multipliers (a NaN radius would make min() pick by
-    # order), a gait that grazes the ground only where there is no other
+        return None
+    return y_td + 1e-9 * max(1.0, y_td), top - 1e-9 * top
+
+
+def _best(fps):
+    """The most stable gait with known multipliers (a NaN radius would make min() pick by
+    order), a gait that grazes the ground only where there is no other."""
     finite = [p for p in fps if np.isfinite(p.spectral_radius)]
     known = [p for p in finite if not p.flags] or finite or fps
-    best = min(known, key=lambda p: p.spectral_radius)
-    return best, len(fps), CLASSES.index("stable" if best.stable else "unstable")
+    return min(known, key=lambda p: p.spectral_radius)
+
+
+def _conservative_points(points, mesh, jacobian, settings):
+    """Fixed point, count and class of the conservative model at many grid points at once
+    (``points``: (model, energy) pairs): every mesh search, refinement and Jacobian of the
+    points in one batched call each."""
+    settings = settings if settings is not None else analysis_settings()
+    results: list = [(None, 0, CLASSES.index("fell"))] * len(points)
+    live, maps, boxes = [], [], []
+    for j, (m, energy) in enumerate(points):
+        box = _level_box(m, energy)
+        if box is not None:
+            live.append(j)
+            maps.append(ReturnMap(m, energy=energy, settings=settings))
+            boxes.append(box)
+    if not live:
+        return results
+    mset = MapSet(tuple(maps))
+    found = find_fixed_points_batch(mset, boxes, mesh=mesh, jacobian=jacobian)
+    empty = [k for k, fps in enumerate(found) if not fps]
+    if empty:
+        # does the map run at all on these levels?
+        xs = np.stack([np.linspace(*boxes[k], 8)[1:-1] for k in empty])
+        _, codes = mset.batch(np.repeat(empty, xs.shape[1]), xs.reshape(-1, 1))
+        ran = np.any(codes.reshape(len(empty), -1) == Outcome.STRIDE_LIMIT.code, axis=1)
+        for k, r in zip(empty, ran, strict=True):
+            results[live[k]] = (None, 0, CLASSES.index("none" if r else "fell"))
+    for k, fps in enumerate(found):
+        if fps:
+            best = _best(fps)
+            cls = CLASSES.index("stable" if best.stable else "unstable")
+            results[live[k]] = (best, len(fps), cls)
+    return results
+
+
+def _conservative_point(model, energy, mesh, jacobian, settings):
+    """:func:`_conservative_points` at one grid point."""
+    return _conservative_points([(model, energy)], mesh, jacobian, settings)[0]
+
+
+def _clock_points(models, seeds, jacobian, settings):
+    """:func:`_clock_point` at many grid points at once (batched Newton iterations)."""
+    settings = settings if settings is not None else analysis_settings()
+    mset = MapSet(tuple(ReturnMap(m, settings=settings) for m in models))
+    seeds = np.array(seeds, dtype=float).reshape(len(models), 2)
+    fps = find_fixed_point_batch(mset, seeds, jacobian=jacobian)
+    failed = [k for k, fp in enumerate(fps) if not fp.converged]
+    codes = mset.batch(failed, seeds[failed])[1] if failed else []
+    out = [None] * len(models)
+    for k, fp in enumerate(fps):
+        if fp.converged:
+            out[k] = (fp, 1, CLASSES.index("stable" if fp.stable else "unstable"))
+    for k, c in zip(failed, codes, strict=True):
+        ran = c == Outcome.STRIDE_LIMIT.code
+        out[k] = (None, 0, CLASSES.index("none" if ran else "fell"))
+    return out
 
 
 def _clock_point(model, seed, jacobian, settings):
@@ -92,14 +150,8 @@ def _clock_point(model, seed, jacobian, settings):
     return None, 0, CLASSES.index("none" if outcome is Outcome.STRIDE_LIMIT else "fell")
 
 
-def compute_row(
-    model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int, jacobian, settings=None
-):
-    """One row of the map (fixed x value): arrays over the y axis."""
-    settings = settings if settings is not None else analysis_settings()
-    n = y_axis.num
-    dim = 1 if model.type_name == "conservative" else 2
-    out = {
+def _empty_row(n, dim):
+    return {
         "apex_height": np.full(n, np.nan),
         "apex_speed": np.full(n, np.nan),
         "residual": np.full(n, np.nan),
@@ -108,31 +160,85 @@ def compute_row(
         "class": np.zeros(n, dtype=np.int8),
         "multipliers": np.full((n, dim), np.nan, dtype=complex),
     }
-    seed = np.asarray(guess, dtype=float)
-    xv = float(x_axis.values[i])
+
+
+def _record(out, j, fp, count, cls):
+    out["class"][j] = cls
+    out["fixed_points"][j] = count
+    if fp is not None:
+        out["apex_height"][j] = fp.apex_height
+        out["apex_speed"][j] = fp.apex_speed
+        out["residual"][j] = fp.residual
+        out["spectral_radius"][j] = fp.spectral_radius
+        mu = np.array(fp.multipliers, dtype=complex)
+        out["multipliers"][j, : mu.size] = mu
+
+
+def compute_rows(
+    model, guess, level, x_axis: Axis, rows, y_axis: Axis, mesh: int, jacobian, settings=None
+):
+    """Rows ``rows`` of the map (fixed x values): ``[(i, arrays over the y axis), ...]``.
+
+    The conservative model's points of all the rows are searched together (one batched call
+    of the compiled maps per step of the search); the clock-driven model's points follow
+    their row, each seeded by its neighbour's fixed point.
+    """
+    settings = settings if settings is not None else analysis_settings()
+    n = y_axis.num
+    conservative = model.type_name == "conservative"
+    dim = 1 if conservative else 2
+    outs = {int(i): _empty_row(n, dim) for i in rows}
+    if conservative:
+        points, where = [], []
+        for i in outs:
+            xv = float(x_axis.values[i])
+            for j, yv in enumerate(y_axis.values):
+                try:
+                    m, energy = _point_model(
+                        model, level, [(x_axis.name, xv), (y_axis.name, float(yv))]
+                    )
+                except SpringlegError:
+                    outs[i]["class"][j] = CLASSES.index("fell")
+                    continue
+                points.append((m, energy))
+                where.append((i, j))
+        for (i, j), res in zip(
+            where, _conservative_points(points, mesh, jacobian, settings), strict=True
+        ):
+            _record(outs[i], j, *res)
+        return list(outs.items())
+    # the clock-driven model: column by column, the points of all the rows at once, each
+    # seeded by the fixed point of its row's previous point (or the guess)
+    seeds = {i: np.asarray(guess, dtype=float) for i in outs}
     for j, yv in enumerate(y_axis.values):
-        try:
-            m, energy = _point_model(model, level, [(x_axis.name, xv), (y_axis.name, float(yv))])
-        except SpringlegError:
-            out["class"][j] = CLASSES.index("fell")
+        points, where = [], []
+        for i in outs:
+            try:
+                m, _ = _point_model(
+                    model, level, [(x_axis.name, float(x_axis.values[i])), (y_axis.name, float(yv))]
+                )
+            except SpringlegError:
+                outs[i]["class"][j] = CLASSES.index("fell")
+                continue
+            points.append(m)
+            where.append(i)
+        if not points:
             continue
-        if m.type_name == "conservative":
-            fp, count, cls = _conservative_point(m, energy, mesh, jacobian, settings)
-        else:
-            fp, count, cls = _clock_point(m, seed, jacobian, settings)
-        out["class"][j] = cls
-        out["fixed_points"][j] = count
-        if fp is not None:
-            out["apex_height"][j] = fp.apex_height
-            out["apex_speed"][j] = fp.apex_speed
-            out["residual"][j] = fp.residual
-            out["spectral_radius"][j] = fp.spectral_radius
-            mu = np.array(fp.multipliers, dtype=complex)
-            out["multipliers"][j, : mu.size] = mu
-            seed = np.array([fp.apex_height, fp.apex_speed])
-        else:
-            seed = np.asarray(guess, dtype=float)
-    return i, out
+        found = _clock_points(points, [seeds[i] for i in where], jacobian, settings)
+        for i, (fp, count, cls) in zip(where, found, strict=True):
+            _record(outs[i], j, fp, count, cls)
+            if fp is not None:
+                seeds[i] = np.array([fp.apex_height, fp.apex_speed])
+            else:
+                seeds[i] = np.asarray(guess, dtype=float)
+    return list(outs.items())
+
+
+def compute_row(
+    model, guess, level, x_axis: Axis, i: int, y_axis: Axis, mesh: int, jacobian, settings=None
+):
+    """One row of the map (fixed x value): arrays over the y axis."""
+    return compute_rows(model, guess, level, x_axis, [i], y_axis, mesh, jacobian, settings)[0]
 
 
 def _row_task(args):
@@ -145,6 +251,7 @@ def _worker_init(parent: int) -> None:
     the parent, so that even a ``kill -9`` of the parent leaves no orphan computing on."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    set_threads(1)  # the pool's processes take the cores already
     if sys.platform.startswith("linux"):
         try:
             import ctypes
@@ -192,9 +299,18 @@ def _pool(workers: int | None) -> ProcessPoolExecutor:
 def _run_rows(tasks, executor: str, workers: int | None, on_row: Callable[[int, dict], None]):
     if not tasks:  # every row done already: no pool to start
         return
-    if executor == "serial":
-        for t in tasks:
-            on_row(*_row_task(t))
+    if executor in ("threads", "serial"):
+        # in this process, rows in chunks of about CHUNK_POINTS grid points searched together;
+        # "threads" spreads each batched call over the cores, "serial" keeps to this thread
+        model, guess, level, x, _, y, mesh, jacobian, settings = tasks[0]
+        per = max(1, -(-CHUNK_POINTS // y.num))
+        rows = [t[4] for t in tasks]
+        with thread_limit(1 if executor == "serial" else workers):
+            for c in range(0, len(rows), per):
+                for i, row in compute_rows(
+                    model, guess, level, x, rows[c : c + per], y, mesh, jacobian, settings
+                ):
+                    on_row(i, row)
         return
     if executor == "dask":
         try:
@@ -244,7 +360,7 @@ def check_map(
     energy: float | None = None,
     mesh: int = 24,
     jacobian: str = "fd",
-    executor: str = "processes",
+    executor: str = "threads",
     workers: int | None = None,
     progress: Callable[[], None] | None = None,
     settings=None,
@@ -313,7 +429,7 @@ def stability_map(
     energy: float | None = None,
     mesh: int = 24,
     jacobian: str = "fd",
-    executor: str = "processes",
+    executor: str = "threads",
     workers: int | None = None,
     progress: Callable[[], None] | None = None,
     settings=None,
@@ -335,9 +451,13 @@ def stability_map(
     jacobian : {"fd", "exact"}
         Multipliers by finite differences of the compiled map (default: fast, agreeing with the
         exact saltation Jacobian to about 1e-8) or by saltation matrices.
-    executor : {"processes", "serial", "dask"}
+    executor : {"threads", "processes", "serial", "dask"}
+        ``"threads"`` (default): in this process, rows in chunks whose points are searched
+        together, each batched call of the compiled maps spread over a thread pool (the
+        kernels release the GIL); ``"serial"``: the same in this thread only;
+        ``"processes"``, ``"dask"``: one row per task over a pool of processes (or dask).
     workers : int, optional
-        Processes (default: all cores).
+        Threads or processes (default: all cores).
     progress : callable, optional
         Called once per finished row.
     settings : SolverSettings, optional
