@@ -213,7 +213,9 @@ def build_parser() -> argparse.ArgumentParser:
         default="fd",
         help="multipliers by finite differences (fast) or saltation matrices",
     )
-    m.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
+    m.add_argument(
+        "--executor", choices=("threads", "processes", "serial", "dask"), default="threads"
+    )
     m.add_argument("--workers", type=_positive_int, default=None)
 
     e = sub.add_parser("elastica", help="large deflection of a (curved) cantilever, unit length")

@@ -225,7 +225,7 @@ def _newton_batch(maps: MapSet, which, X0, tol: float, max_iter: int):
     Returns ``(X, ok, iterations, messages)``.
     """
     which = np.asarray(which, dtype=np.int64).ravel()
-    X = np.array(X0, dtype=float).reshape(which.size, -1)
+    X = np.array(X0, dtype=float).reshape(which.size, maps.dim)
     m, n = X.shape
     ok = np.zeros(m, dtype=bool)
     its = np.zeros(m, dtype=np.int64)
@@ -599,21 +599,19 @@ def find_fixed_points(
     mesh = int(mesh)
     if rmap.dim == 1:
         return _search_1d(MapSet((rmap,)), box.reshape(1, 2), mesh, tol, jacobian)[0]
-    found: list[np.ndarray] = []
     g0 = np.linspace(box[0, 0], box[0, 1], mesh)
     g1 = np.linspace(box[1, 0], box[1, 1], mesh)
     X0, X1 = np.meshgrid(g0, g1, indexing="ij")
     pts = np.column_stack([X0.ravel(), X1.ravel()])
     px, _ = rmap.batch(pts)
     F = (px - pts).reshape(mesh, mesh, 2)
-    for i in range(mesh - 1):
-        for j in range(mesh - 1):
-            c = F[i : i + 2, j : j + 2].reshape(4, 2)
-            if not np.all(np.isfinite(c)):
-                continue
-            if (c[:, 0].min() <= 0 <= c[:, 0].max()) and (c[:, 1].min() <= 0 <= c[:, 1].max()):
-                centre = np.array([0.5 * (g0[i] + g0[i + 1]), 0.5 * (g1[j] + g1[j + 1])])
-                x, ok, _, _ = _newton(rmap, centre, tol, 40)
-                if ok:
-                    found.append(x)
-    return _distinct([_result(rmap, x, True, 0, "converged", jacobian) for x in found], tol)
+    # the cells whose corners bracket zero in both coordinates (all corners defined)
+    corners = np.stack([F[:-1, :-1], F[1:, :-1], F[:-1, 1:], F[1:, 1:]])
+    cand = np.all(np.isfinite(corners), axis=(0, 3))
+    cand &= np.all((corners.min(axis=0) <= 0) & (corners.max(axis=0) >= 0), axis=-1)
+    i, j = np.nonzero(cand)
+    centres = np.column_stack([0.5 * (g0[i] + g0[i + 1]), 0.5 * (g1[j] + g1[j + 1])])
+    # Newton from every candidate at once, each with its own stop rule
+    maps = MapSet((rmap,))
+    X, ok, _, _ = _newton_batch(maps, np.zeros(len(i), dtype=np.int64), centres, tol, 40)
+    return _fixed_points(maps, np.zeros(int(ok.sum()), dtype=np.int64), X[ok], tol, jacobian)[0]

@@ -79,7 +79,7 @@ def fd_jacobians(maps, which, X, *, rel_step: float = 1e-5, floor: float = 0.1):
     ``X[i]`` itself (its residual comes with its Jacobian).
     """
     which = np.asarray(which, dtype=np.int64).ravel()
-    X = np.asarray(X, dtype=float).reshape(which.size, -1)
+    X = np.asarray(X, dtype=float).reshape(which.size, maps.dim)
     m, n = X.shape
     steps = rel_step * np.maximum(np.abs(X), floor)
     pts = np.repeat(X[:, None, :], 2 * n + 1, axis=1)

@@ -90,25 +90,35 @@ def _run_all(calls) -> None:
         # size, so that a thread hand-off is paid per bundle, not per call
         bundles = [[] for _ in range(min(len(calls), 4 * n))]
         loads = [0] * len(bundles)
-        for call in sorted(calls, key=lambda c: -c[1][3].shape[0]):
+        for call in sorted(calls, key=lambda c: -_size(c)):
             k = loads.index(min(loads))
             bundles[k].append(call)
-            loads[k] += call[1][3].shape[0]
-        futures = [pool.submit(_run_bundle, b) for b in bundles if b]
+            loads[k] += _size(call)
+        stop = threading.Event()
+        futures = [pool.submit(_run_bundle, b, stop) for b in bundles if b]
         try:
             done, _ = wait(futures, return_when=FIRST_EXCEPTION)
             for fut in done:
                 fut.result()  # a failed block raises here
         except BaseException:
+            stop.set()
             for fut in futures:
                 fut.cancel()
             wait(futures)
             raise
 
 
-def _run_bundle(calls) -> None:
+def _size(call) -> int:
+    """States of a compiled call (its fourth argument)."""
+    args = call[1]
+    return int(args[3].shape[0]) if len(args) > 3 else 1
+
+
+def _run_bundle(calls, stop: threading.Event) -> None:
     with np.errstate(all="ignore"):
         for run, args in calls:
+            if stop.is_set():  # interrupted: the remaining blocks are not run
+                return
             run(*args)
 
 

@@ -299,13 +299,19 @@ def _pool(workers: int | None) -> ProcessPoolExecutor:
 def _run_rows(tasks, executor: str, workers: int | None, on_row: Callable[[int, dict], None]):
     if not tasks:  # every row done already: no pool to start
         return
-    if executor in ("threads", "serial"):
-        # in this process, rows in chunks of about CHUNK_POINTS grid points searched together;
-        # "threads" spreads each batched call over the cores, "serial" keeps to this thread
+    if executor == "serial":
+        # row by row in this thread only
+        with thread_limit(1):
+            for t in tasks:
+                on_row(*_row_task(t))
+        return
+    if executor == "threads":
+        # in this process, rows in chunks of about CHUNK_POINTS grid points searched
+        # together, each batched call of the compiled maps spread over the cores
         model, guess, level, x, _, y, mesh, jacobian, settings = tasks[0]
         per = max(1, -(-CHUNK_POINTS // y.num))
         rows = [t[4] for t in tasks]
-        with thread_limit(1 if executor == "serial" else workers):
+        with thread_limit(workers):
             for c in range(0, len(rows), per):
                 for i, row in compute_rows(
                     model, guess, level, x, rows[c : c + per], y, mesh, jacobian, settings
@@ -454,8 +460,9 @@ def stability_map(
     executor : {"threads", "processes", "serial", "dask"}
         ``"threads"`` (default): in this process, rows in chunks whose points are searched
         together, each batched call of the compiled maps spread over a thread pool (the
-        kernels release the GIL); ``"serial"``: the same in this thread only;
-        ``"processes"``, ``"dask"``: one row per task over a pool of processes (or dask).
+        kernels release the GIL); ``"serial"``: row by row in this thread only;
+        ``"processes"``, ``"dask"``: one row per task over a pool of processes (or dask),
+        one thread each.
     workers : int, optional
         Threads or processes (default: all cores).
     progress : callable, optional

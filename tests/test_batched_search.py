@@ -1,0 +1,200 @@
+"""Batched maps and fixed-point searches: the same answers as one map at a time.
+
+The batched search refines the mesh brackets of many maps together (Chandrupatla's method)
+and steps the Newton iterations of many maps together; here each is checked against an
+independent one-map method (Brent's method on the one-point map, the one-point Newton
+search), against the definition of a fixed point (a simulated stride returns to it), and the
+batched maps against one-map calls, whatever the number of threads.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import springleg as sl
+import springleg.engine.batch as eb
+from springleg.analysis.fixedpoints import (
+    find_fixed_point,
+    find_fixed_point_batch,
+    find_fixed_points,
+    find_fixed_points_batch,
+)
+from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
+from springleg.analysis.parameters import with_parameter
+from springleg.analysis.returnmap import MapSet, ReturnMap, analysis_settings
+
+# the batched refinement stops at |P(x) - x| <= 1e-12 m, where the root lies within
+# 1e-12 / |1 - mu| of Brent's root: 1e-9 m holds for every |1 - mu| > 1e-3
+HEIGHT_TOL = 1e-9
+
+
+def _human(angle_deg=22.0, stiffness=20000.0):
+    leg = sl.LegParameters(
+        touchdown_angle=math.radians(angle_deg), stiffness=stiffness, rest_length=1.0
+    )
+    return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
+
+
+def _level_maps(points):
+    maps, boxes = [], []
+    for angle, k in points:
+        m = _human(angle, k)
+        e = m.energy(0.0, 1.0, 5.0, 0.0)
+        y_td = m.touchdown_height
+        top = e / (m.mass * m.gravity)
+        maps.append(ReturnMap(m, energy=e, settings=analysis_settings()))
+        boxes.append((y_td + 1e-9, top - 1e-9 * top))
+    return MapSet(tuple(maps)), boxes
+
+
+def _brent_roots(rmap, box, mesh):
+    """The study's mesh search, refined one root at a time by scipy's brentq."""
+    xs = np.linspace(box[0], box[1], mesh)
+    F = rmap.batch(xs[:, None])[0][:, 0] - xs
+    roots = []
+    for a, b, fa, fb in zip(xs[:-1], xs[1:], F[:-1], F[1:], strict=True):
+        if np.isfinite(fa) and np.isfinite(fb) and fa * fb < 0:
+            try:
+                roots.append(
+                    brentq(
+                        lambda h: float(rmap(np.array([h]))[0][0] - h),
+                        a,
+                        b,
+                        xtol=1e-15,
+                        rtol=1e-15,
+                    )
+                )
+            except ValueError:  # NaN inside the bracket
+                continue
+    return roots
+
+
+POINTS = [(18.0, 16000.0), (22.0, 20000.0), (26.0, 24000.0), (30.0, 35000.0), (12.0, 8000.0)]
+
+
+def test_batched_mesh_search_finds_brents_fixed_points():
+    maps, boxes = _level_maps(POINTS)
+    found = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd")
+    total = 0
+    for rmap, box, fps in zip(maps.maps, boxes, found, strict=True):
+        ref = _brent_roots(rmap, box, 24)
+        assert len(fps) == len(ref)
+        total += len(fps)
+        for p, h in zip(fps, sorted(ref), strict=True):
+            assert p.apex_height == pytest.approx(h, abs=HEIGHT_TOL)
+            assert p.residual <= 1e-10
+            # the multiplier by finite differences agrees with the exact saltation Jacobian
+            exact = saltation_jacobian(rmap, np.array([p.apex_height]))[0, 0]
+            assert p.multipliers[0].real == pytest.approx(exact, rel=1e-6, abs=1e-8)
+    assert total >= 4  # the grid has gaits to compare (stable and unstable)
+
+
+def test_batched_fixed_point_maps_to_itself_in_a_simulation():
+    maps, boxes = _level_maps(POINTS[:3])
+    for rmap, fps in zip(maps.maps, find_fixed_points_batch(maps, boxes, mesh=24), strict=True):
+        for p in fps:
+            run = sl.simulate(
+                rmap.model, sl.InitialState(height=p.apex_height, speed=p.apex_speed), 1
+            )
+            assert run.outcome is sl.Outcome.STRIDE_LIMIT
+            assert run.strides["apex_height"][0] == pytest.approx(p.apex_height, abs=1e-8)
+
+
+def test_one_map_search_is_the_batched_search():
+    maps, boxes = _level_maps(POINTS[1:2])
+    rmap = maps.maps[0]
+    one = find_fixed_points(rmap.model, [boxes[0]], mesh=24, energy=rmap.energy, jacobian="fd")
+    [many] = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd")
+    assert [p.state for p in one] == [p.state for p in many]
+
+
+def test_mapset_is_each_map_whatever_the_threads():
+    maps, _ = _level_maps(POINTS)
+    rng = np.random.default_rng(3)
+    which = rng.integers(0, len(maps), 400)
+    heights = rng.uniform(0.95, 1.2, 400)
+    with eb.thread_limit(2):
+        a, ca = maps.batch(which, heights[:, None])
+    with eb.thread_limit(1):
+        b, cb = maps.batch(which, heights[:, None])
+    np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(ca, cb)
+    for k, rmap in enumerate(maps.maps):
+        sel = which == k
+        ref, codes = rmap.batch(heights[sel, None])
+        np.testing.assert_array_equal(a[sel], ref)
+        np.testing.assert_array_equal(ca[sel], codes)
+
+
+def test_batched_newton_is_the_one_point_newton(tripod_config):
+    base = tripod_config.model
+    models = [with_parameter(base, "damping", d) for d in (4.0, 8.0, 12.0, 16.0)]
+    maps = MapSet(tuple(ReturnMap(m, settings=analysis_settings()) for m in models))
+    seeds = np.array([[0.14, 0.5], [0.13, 0.45], [0.145, 0.55], [0.14, 0.5]])
+    batched = find_fixed_point_batch(maps, seeds, jacobian="fd")
+    for m, seed, p in zip(models, seeds, batched, strict=True):
+        one = find_fixed_point(m, seed, jacobian="fd", settings=analysis_settings())
+        assert p.converged and one.converged
+        assert p.iterations == one.iterations
+        np.testing.assert_allclose(p.state, one.state, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(p.multipliers, one.multipliers, rtol=1e-9, atol=1e-12)
+        # a second method for the multipliers: the central differences of the one-point map
+        rmap = ReturnMap(m, settings=analysis_settings())
+        J = fd_jacobian(rmap, np.array(p.state))
+        ev = sorted(np.linalg.eigvals(J), key=lambda z: -abs(z))
+        assert abs(ev[0]) == pytest.approx(p.spectral_radius, rel=1e-9)
+
+
+def test_two_coordinate_mesh_search_agrees_with_newton_from_the_guess(tripod_config):
+    m = tripod_config.model
+    one = find_fixed_point(m, (0.14, 0.5), jacobian="fd")
+    assert one.converged
+    y_td = m.touchdown_height
+    fps = find_fixed_points(m, [(y_td + 1e-3, 0.3), (0.2, 1.2)], mesh=12, jacobian="fd")
+    near = [p for p in fps if abs(p.apex_height - one.apex_height) < 1e-6]
+    assert len(near) == 1
+    assert near[0].apex_speed == pytest.approx(one.apex_speed, abs=1e-9)
+    assert near[0].residual <= 1e-8
+
+
+def test_batched_search_refuses_a_bad_box():
+    maps, boxes = _level_maps(POINTS[:2])
+    boxes[1] = (0.5, 0.6)  # below the touchdown height
+    with pytest.raises(ValueError, match="at or below the touchdown height"):
+        find_fixed_points_batch(maps, boxes)
+    with pytest.raises(ValueError, match="MapSet"):
+        find_fixed_points_batch(list(maps.maps), boxes)
+
+
+def test_set_threads_refuses_nonsense():
+    with pytest.raises(ValueError, match="whole number >= 1"):
+        eb.set_threads(0)
+
+
+def test_ctrl_c_stops_a_threaded_batch_between_blocks():
+    """A SIGINT while the pool runs is raised in the waiting thread; blocks not started are
+    cancelled, so a large batch stops after its running blocks."""
+    started = []
+
+    def slow_block(*args):
+        started.append(1)
+        time.sleep(0.05)  # releases the GIL, as the compiled kernels do
+
+    calls = [(slow_block, (i,)) for i in range(400)]
+    timer = threading.Timer(0.1, os.kill, (os.getpid(), signal.SIGINT))
+    with eb.thread_limit(2):
+        timer.start()
+        try:
+            with pytest.raises(KeyboardInterrupt):
+                eb._run_all(calls)
+        finally:
+            timer.cancel()
+    assert 0 < len(started) < len(calls)
