@@ -198,3 +198,36 @@ def test_ctrl_c_stops_a_threaded_batch_between_blocks():
         finally:
             timer.cancel()
     assert 0 < len(started) < len(calls)
+
+
+def test_clock_map_is_the_one_point_search_row_by_row(tripod_config):
+    """Each cell of the batched map is what the one-point Newton search gives from the
+    fixed point of the previous cell of its row (or the guess), the map's documented seed,
+    including the cells where it fails ("none": strides run, "fell": they do not)."""
+    from springleg.sweeps import CLASSES, Axis, stability_map
+
+    base = tripod_config.model
+    x, y = Axis("damping", 0.5, 80.0, 3), Axis("sweep_rate", 1.0, 14.0, 4)
+    ds = stability_map(base, (0.14, 0.5), x, y)
+    st = analysis_settings()
+    seen = set()
+    for i, d in enumerate(x.values):
+        seed = np.array([0.14, 0.5])
+        for j, w in enumerate(y.values):
+            m = with_parameter(with_parameter(base, "damping", d), "sweep_rate", w)
+            fp = find_fixed_point(m, seed, jacobian="fd", settings=st)
+            if fp.converged:
+                cls = "stable" if fp.stable else "unstable"
+                assert float(ds["apex_height"][i, j]) == pytest.approx(fp.apex_height, abs=1e-12)
+                assert float(ds["spectral_radius"][i, j]) == pytest.approx(
+                    fp.spectral_radius, rel=1e-9
+                )
+                seed = np.array([fp.apex_height, fp.apex_speed])
+            else:
+                _, outcome = ReturnMap(m, settings=st)(seed)
+                cls = "none" if outcome is sl.Outcome.STRIDE_LIMIT else "fell"
+                assert np.isnan(float(ds["apex_height"][i, j]))
+                seed = np.array([0.14, 0.5])
+            assert CLASSES[int(ds["class"][i, j])] == cls
+            seen.add(cls)
+    assert {"stable", "fell"} <= seen

@@ -67,6 +67,22 @@ def _point_model(model, level, axes_values):
     return model, energy
 
 
+def _row_models(model, level, x_axis: Axis, i: int, y_axis: Axis):
+    """(model, energy) at each point of row ``i``, None where the parameters are impossible:
+    the row's x value is applied once, then each y value (the order of ``_point_model``)."""
+    try:
+        mx, ex = _point_model(model, level, [(x_axis.name, float(x_axis.values[i]))])
+    except SpringlegError:
+        return [None] * y_axis.num
+    out = []
+    for yv in y_axis.values:
+        try:
+            out.append(_point_model(mx, ex, [(y_axis.name, float(yv))]))
+        except SpringlegError:
+            out.append(None)
+    return out
+
+
 def _level_box(model, energy):
     """The box of apex heights searched on the energy level, or None where the level lies
     at or below the touchdown height (the body cannot fly)."""
@@ -191,16 +207,11 @@ def compute_rows(
     if conservative:
         points, where = [], []
         for i in outs:
-            xv = float(x_axis.values[i])
-            for j, yv in enumerate(y_axis.values):
-                try:
-                    m, energy = _point_model(
-                        model, level, [(x_axis.name, xv), (y_axis.name, float(yv))]
-                    )
-                except SpringlegError:
+            for j, point in enumerate(_row_models(model, level, x_axis, i, y_axis)):
+                if point is None:
                     outs[i]["class"][j] = CLASSES.index("fell")
                     continue
-                points.append((m, energy))
+                points.append(point)
                 where.append((i, j))
         for (i, j), res in zip(
             where, _conservative_points(points, mesh, jacobian, settings), strict=True
@@ -210,17 +221,14 @@ def compute_rows(
     # the clock-driven model: column by column, the points of all the rows at once, each
     # seeded by the fixed point of its row's previous point (or the guess)
     seeds = {i: np.asarray(guess, dtype=float) for i in outs}
-    for j, yv in enumerate(y_axis.values):
+    models = {i: _row_models(model, level, x_axis, i, y_axis) for i in outs}
+    for j in range(n):
         points, where = [], []
         for i in outs:
-            try:
-                m, _ = _point_model(
-                    model, level, [(x_axis.name, float(x_axis.values[i])), (y_axis.name, float(yv))]
-                )
-            except SpringlegError:
+            if models[i][j] is None:
                 outs[i]["class"][j] = CLASSES.index("fell")
                 continue
-            points.append(m)
+            points.append(models[i][j][0])
             where.append(i)
         if not points:
             continue
