@@ -230,4 +230,4 @@ def test_clock_map_is_the_one_point_search_row_by_row(tripod_config):
                 seed = np.array([0.14, 0.5])
             assert CLASSES[int(ds["class"][i, j])] == cls
             seen.add(cls)
-    assert {"stable", "fell"} <= seen
+    assert {"stable", "none", "fell"} <= seen
