@@ -231,3 +231,21 @@ def test_clock_map_is_the_one_point_search_row_by_row(tripod_config):
             assert CLASSES[int(ds["class"][i, j])] == cls
             seen.add(cls)
     assert {"stable", "none", "fell"} <= seen
+
+
+def test_no_batch_thread_runs_when_process_workers_fork():
+    """A fork of a process with threads running can deadlock the child: the process pool of
+    the stability map ends the batch threads first."""
+    from springleg.sweeps.stability import _pool
+
+    maps, _ = _level_maps(POINTS)
+    with eb.thread_limit(2):
+        maps.batch(np.zeros(200, dtype=np.int64), np.full((200, 1), 1.0))
+
+    def batch_threads():
+        return [t for t in threading.enumerate() if t.name.startswith("springleg-batch")]
+
+    assert batch_threads()
+    pool = _pool(1)
+    pool.shutdown()
+    assert not batch_threads()

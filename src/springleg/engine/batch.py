@@ -56,7 +56,24 @@ def threads() -> int:
     """Threads the batched maps use now (1 when the kernels run as plain Python)."""
     if DISABLED:
         return 1  # plain-Python kernels hold the GIL: threads would only add hand-offs
-    return _threads if _threads is not None else max(1, os.cpu_count() or 1)
+    return _threads if _threads is not None else _cores()
+
+
+def release_threads() -> None:
+    """End the pool's threads now (they start again on the next large batch): before a
+    fork, so that the child does not inherit a process with threads running."""
+    global _pool
+    with _pool_lock:
+        if _pool is not None and _pool_pid == os.getpid():
+            _pool.shutdown(wait=True)
+        _pool = None
+
+
+def _cores() -> int:
+    try:
+        return max(1, len(os.sched_getaffinity(0)))  # the cores this process may use
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
 
 
 def _executor(n: int) -> ThreadPoolExecutor:

@@ -43,7 +43,7 @@ from springleg.analysis.parameters import (
     with_parameter,
 )
 from springleg.analysis.returnmap import MapSet, ReturnMap, analysis_settings
-from springleg.engine.batch import set_threads, thread_limit
+from springleg.engine.batch import release_threads, set_threads, thread_limit
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
 from springleg.limits import MAX_GRID_POINTS, MAX_MESH_POINTS
@@ -294,6 +294,7 @@ def _stop_pool(pool: ProcessPoolExecutor) -> None:
 
 
 def _pool(workers: int | None) -> ProcessPoolExecutor:
+    release_threads()  # no thread of the batched maps running when the workers fork
     methods = multiprocessing.get_all_start_methods()
     ctx = multiprocessing.get_context("fork" if "fork" in methods else "spawn")
     return ProcessPoolExecutor(
