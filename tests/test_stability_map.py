@@ -27,8 +27,9 @@ def test_map_classes_and_executors_agree(human, tmp_path):
     )
     b = stability_map(human, (1.0, 5.0), x, y, executor="processes", workers=2, mesh=30)
     c = stability_map(human, (1.0, 5.0), x, y, executor="dask", workers=2, mesh=30)
+    d = stability_map(human, (1.0, 5.0), x, y, executor="threads", workers=2, mesh=30)
     assert len(calls) == x.num
-    for other in (b, c):
+    for other in (b, c, d):
         xr.testing.assert_identical(a, other)
     cls = a["class"].values
     names = set(np.array(CLASSES)[cls.ravel()])
