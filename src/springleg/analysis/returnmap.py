@@ -22,7 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from springleg import _validate as v
-from springleg.engine.batch import apex_map_batch, apex_map_groups
+from springleg.engine.batch import apex_map_batch, apex_map_groups, call_constants
 from springleg.engine.outcomes import Outcome
 from springleg.engine.settings import SolverSettings
 from springleg.errors import SpringlegError
@@ -229,10 +229,9 @@ class MapSet:
         group = np.empty(len(maps), dtype=np.int64)
         params = []
         for k, m in enumerate(maps):
-            leg = m.model.leg
             P = m.model.pack()
-            T = leg.kernel_table()
-            key = (m.model.FAMILY, leg.law_kind, id(T), P.size, m.model.mass, leg.nominal_stiffness)
+            run, T, S = call_constants(m.model, m.settings)
+            key = (id(run), id(T), S.tobytes(), P.size)
             group[k] = keys.setdefault(key, len(keys))
             params.append(P)
         reps: dict[int, int] = {}

@@ -147,14 +147,23 @@ def _blocks(n_states: int, n_threads: int) -> int:
     return int(min(_BLOCK, max(_THREAD_BLOCK_MIN, -(-n_states // (4 * n_threads)))))
 
 
+def call_constants(model, settings: SolverSettings):
+    """What a compiled batch call takes once for all its states: ``(run, T, S)``, the
+    compiled map of the model's family and leg law, the leg's table and the settings vector
+    (which depends on the model: its mass and leg stiffness set the default step).  Models
+    with equal constants (the same ``run`` and ``T`` objects, equal ``S``) and packed
+    parameter vectors of one size can share a call (``params=`` one row per state)."""
+    S = settings.pack(model.mass, model.leg.nominal_stiffness)
+    return APEX_MAPS[(model.FAMILY, model.leg.law_kind)], model.leg.kernel_table(), S
+
+
 def _prepare(model, states, params, settings):
     states = np.ascontiguousarray(states, dtype=float).reshape(-1, 2)
     Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
     if Ps.ndim != 2 or Ps.shape[0] not in (1, states.shape[0]):
         raise SpringlegError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
-    S = settings.pack(model.mass, model.leg.nominal_stiffness)
-    run = APEX_MAPS[(model.FAMILY, model.leg.law_kind)]
-    return states, Ps, S, run, model.leg.kernel_table()
+    run, T, S = call_constants(model, settings)
+    return states, Ps, S, run, T
 
 
 def apex_map_batch(
