@@ -28,7 +28,7 @@ _THREAD_BLOCK_MIN = 16  # smallest block handed to a thread
 _pool_lock = threading.Lock()
 _pool: ThreadPoolExecutor | None = None
 _pool_pid = -1
-_threads: int | None = None  # None: os.cpu_count()
+_threads: int | None = None  # None: one per core this process may use
 
 
 def set_threads(n: int | None) -> None:
@@ -89,8 +89,9 @@ def _executor(n: int) -> ThreadPoolExecutor:
         return _pool
 
 
-def _run_all(calls) -> None:
-    """Run the compiled calls ``(run, args)``: in this thread, or over the pool.
+def _run_all(calls, threaded: bool = True) -> None:
+    """Run the compiled calls ``(run, args)``: in this thread, or (``threaded``, and more
+    than one thread allowed) over the pool.
 
     Ctrl-C reaches this (the main) thread while it waits: the blocks not yet started are
     cancelled, the running ones (short, and not interruptible inside compiled code) finish,
@@ -98,7 +99,7 @@ def _run_all(calls) -> None:
     """
     with np.errstate(all="ignore"):  # overflows are outcomes (plain-Python kernels warn)
         n = threads()
-        if n == 1 or len(calls) == 1:
+        if n == 1 or len(calls) == 1 or not threaded:
             for run, args in calls:
                 run(*args)
             return
@@ -223,5 +224,5 @@ def apex_map_groups(
             P = Ps if one else Ps[i:j]
             calls.append((run, (P, T, S, states[i:j], int(strides), out[i:j], codes[i:j])))
     if calls:
-        _run_all(calls)
+        _run_all(calls, threaded=total >= THREAD_MIN)
     return results
