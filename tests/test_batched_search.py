@@ -249,3 +249,9 @@ def test_no_batch_thread_runs_when_process_workers_fork():
     pool = _pool(1)
     pool.shutdown()
     assert not batch_threads()
+
+
+def test_batched_search_refuses_boxes_of_the_wrong_shape():
+    maps, _ = _level_maps(POINTS[:2])
+    with pytest.raises(ValueError, match=r"one \(low, high\) pair of numbers per map"):
+        find_fixed_points_batch(maps, [(1.0, 1.1)])

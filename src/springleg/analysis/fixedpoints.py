@@ -8,6 +8,13 @@ candidates (sign changes of F), each refined to a residual <= tol.  Multipliers 
 exact (saltation) Jacobian where it applies, else from finite differences; for the
 conservative model on an energy level they are those of the reduced map (the unit multiplier
 of the energy direction is excluded).
+
+``find_fixed_points_batch`` and ``find_fixed_point_batch`` do the same for the maps of a
+:class:`~springleg.analysis.returnmap.MapSet` (the points of a grid) at once: each step of
+the search (the mesh, a refinement or Newton iteration, a line-search halving, the Jacobians)
+is one batched call of the compiled maps over every map still searching, and each map keeps
+its own stop rule.  The brackets are refined by Chandrupatla's method (vectorised in scipy)
+instead of Brent's; the one-map ``find_fixed_points`` is the batched search of one map.
 """
 
 from __future__ import annotations
@@ -533,7 +540,13 @@ def find_fixed_points_batch(
     v.choice("jacobian", jacobian, JACOBIANS)
     v.positive("tol", tol)
     mesh = v.whole("mesh", mesh, 3, MAX_MESH_POINTS, "(springleg.limits.MAX_MESH_POINTS)")
-    boxes = np.asarray(boxes, dtype=float).reshape(len(maps), 2)
+    try:
+        boxes = np.asarray(boxes, dtype=float).reshape(len(maps), 2)
+    except (TypeError, ValueError):
+        raise SpringlegError(
+            f"boxes must be one (low, high) pair of numbers per map ({len(maps)} maps), got "
+            f"{v.short(boxes)}"
+        ) from None
     y_td = maps.touchdown_heights
     bad = ~(np.all(np.isfinite(boxes), axis=1) & (boxes[:, 0] < boxes[:, 1]))
     if maps.maps[0].section == "apex":
