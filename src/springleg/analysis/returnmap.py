@@ -314,25 +314,25 @@ class MapSet:
         bad = ~np.all(np.isfinite(apex), axis=1)
         safe = np.where(bad[:, None], [[1.0, 0.0]], apex)
         group, reps = self._groups
+        stacked, pos = self._params
+        # states sorted by group: each group's states and parameters are one slice
         gw = group[which]
         order = np.argsort(gw, kind="stable")
-        cuts = np.flatnonzero(np.diff(gw[order])) + 1
-        parts = np.split(order, cuts) if order.size else []
+        gs, ws, states = gw[order], which[order], safe[order]
+        edges = np.flatnonzero(np.diff(gs)) + 1
+        starts = np.concatenate([[0], edges]) if gs.size else np.empty(0, dtype=np.int64)
+        ends = np.concatenate([edges, [gs.size]]) if gs.size else np.empty(0, dtype=np.int64)
         jobs = []
-        for idx in parts:
-            g = int(gw[idx[0]])
-            stacked, pos = self._params
-            jobs.append((self.maps[reps[g]].model, safe[idx], stacked[g][pos[which[idx]]]))
+        for a, b in zip(starts, ends, strict=True):
+            g = int(gs[a])
+            jobs.append((self.maps[reps[g]].model, states[a:b], stacked[g][pos[ws[a:b]]]))
+        first = self.maps[0]
+        done = apex_map_groups(jobs, strides=first.strides, settings=first.settings)
         out = np.empty((x.shape[0], 2))
         codes = np.empty(x.shape[0], dtype=np.int64)
-        first = self.maps[0]
-        for idx, (o, c) in zip(
-            parts,
-            apex_map_groups(jobs, strides=first.strides, settings=first.settings),
-            strict=True,
-        ):
-            out[idx] = o
-            codes[idx] = c
+        if done:
+            out[order] = np.concatenate([o for o, _ in done])
+            codes[order] = np.concatenate([c for _, c in done])
         codes = np.where(bad, Outcome.NO_TOUCHDOWN.code, codes)
         mapped = self.from_apex(which, out)
         mapped[bad] = np.nan
