@@ -230,8 +230,10 @@ class MapSet:
         params = []
         for k, m in enumerate(maps):
             P = m.model.pack()
-            run, T, S = call_constants(m.model, m.settings)
-            key = (id(run), id(T), S.tobytes(), P.size)
+            tags, T, S = call_constants(m.model, m.settings)
+            # tags are named tuples: their classes are the choice (equal codes of two
+            # families must not meet in one call)
+            key = (tuple((type(t), t) for t in tags), id(T), S.tobytes(), P.size)
             group[k] = keys.setdefault(key, len(keys))
             params.append(P)
         reps: dict[int, int] = {}

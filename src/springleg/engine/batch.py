@@ -17,7 +17,7 @@ from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 import numpy as np
 
 from springleg._kernels._jit import DISABLED
-from springleg._kernels.batch import APEX_MAPS
+from springleg.engine.kernels import apex_map, specialisation
 from springleg.engine.settings import SolverSettings
 from springleg.errors import SpringlegError
 
@@ -127,9 +127,11 @@ def _run_all(calls, threaded: bool = True) -> None:
 
 
 def _size(call) -> int:
-    """States of a compiled call (its fourth argument)."""
-    args = call[1]
-    return int(args[3].shape[0]) if len(args) > 3 else 1
+    """States of a compiled call (1 for a call other than the apex map)."""
+    run, args = call
+    if run is apex_map:
+        return int(args[6].shape[0])
+    return 1
 
 
 def _run_bundle(calls, stop: threading.Event) -> None:
@@ -149,13 +151,14 @@ def _blocks(n_states: int, n_threads: int) -> int:
 
 
 def call_constants(model, settings: SolverSettings):
-    """What a compiled batch call takes once for all its states: ``(run, T, S)``, the
-    compiled map of the model's family and leg law, the leg's table and the settings vector
-    (which depends on the model: its mass and leg stiffness set the default step).  Models
-    with equal constants (the same ``run`` and ``T`` objects, equal ``S``) and packed
-    parameter vectors of one size can share a call (``params=`` one row per state)."""
+    """What a compiled batch call takes once for all its states: ``(tags, T, S)``, the
+    (family, law, method) tags of the compiled run that serves the model, the leg's table
+    and the settings vector (which depends on the model: its mass and leg stiffness set the
+    default step).  Models with equal constants (the same tags and ``T`` object, equal
+    ``S``) and packed parameter vectors of one size can share a call (``params=`` one row
+    per state)."""
     S = settings.pack(model.mass, model.leg.nominal_stiffness)
-    return APEX_MAPS[(model.FAMILY, model.leg.law_kind)], model.leg.kernel_table(), S
+    return specialisation(model, S), model.leg.kernel_table(), S
 
 
 def _prepare(model, states, params, settings):
@@ -163,8 +166,8 @@ def _prepare(model, states, params, settings):
     Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
     if Ps.ndim != 2 or Ps.shape[0] not in (1, states.shape[0]):
         raise SpringlegError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
-    run, T, S = call_constants(model, settings)
-    return states, Ps, S, run, T
+    tags, T, S = call_constants(model, settings)
+    return states, Ps, S, tags, T
 
 
 def apex_map_batch(
@@ -214,7 +217,7 @@ def apex_map_groups(
     step = _blocks(total, threads())
     results = []
     calls = []
-    for states, Ps, S, run, T in prepared:
+    for states, Ps, S, (fam, law, method), T in prepared:
         out = np.empty_like(states)
         codes = np.empty(states.shape[0], dtype=np.int64)
         results.append((out, codes))
@@ -222,7 +225,8 @@ def apex_map_groups(
         for i in range(0, states.shape[0], step):
             j = min(i + step, states.shape[0])
             P = Ps if one else Ps[i:j]
-            calls.append((run, (P, T, S, states[i:j], int(strides), out[i:j], codes[i:j])))
+            args = (fam, law, method, P, T, S, states[i:j], int(strides), out[i:j], codes[i:j])
+            calls.append((apex_map, args))
     if calls:
         _run_all(calls, threaded=total >= THREAD_MIN)
     return results
