@@ -1,42 +1,117 @@
-"""Benchmarks, measured side by side in one run: ``make bench`` (or python benchmarks/run.py).
+"""Benchmarks of issue 11, side by side in one run: ``make bench`` (python benchmarks/run.py).
 
-1. One clock-driven C-leg stride (eq. 4 with the C-leg rest length, eq. 5, and the cosine
-   stiffness, eq. 11, C2 = 1): the compiled engine against scipy's solve_ivp (RK45,
-   rtol = atol = 1e-9) written the way a user would (benchmarks/scipy_user.py).  Strides per
-   second for each, their ratio, and each one's error against a tight reference
-   (springleg's scipy reference path, DOP853 at rtol = 1e-13).
-2. Start-up: import plus first stride in a fresh process, with a cold and with a warm numba
-   cache.
-3. A 100 x 100 stability map of the human-scale conservative SLIP (80 kg, l0 = 1 m,
-   g = 9.81) over touchdown angle x stiffness at the energy of 5 m/s at a 1 m apex: wall time
-   and fixed points per second over all cores, beside a plain scipy script (solve_ivp RK45 at
-   rtol 1e-10, mesh search and brentq, benchmarks/scipy_user.py) timed on a subset of the grid.
-5. The user's path: ``springleg simulate examples/human.toml --json --strides N`` (parse,
-   simulate, serialise every stride, print) beside ``simulate()`` alone, at 10^4 and 10^5
-   strides: the marginal strides per second of each ((N2 - N1) / (t2 - t1)) and their ratio.
+    python benchmarks/run.py [--quick] [--sections 1,4]
+
+``--quick`` runs every section with smaller counts (a sanity run; its verdicts are only
+indicative); ``--sections`` runs the listed sections only.  Every measured row prints the
+issue's target beside it and PASS or short.
+
+1. One stride of two models: the clock-driven C-leg (eq. 4 with the C-leg rest length, eq. 5,
+   and the cosine stiffness, eq. 11, C2 = 1; apex 0.15 m, 0.5 m/s) and the human-scale
+   conservative runner (``examples/human.toml``: 80 kg, l0 = 1 m, k = 20 kN/m, 22 degrees;
+   apex 1 m, 5 m/s).  For each, a scipy ``solve_ivp`` RK45 rtol = atol = 1e-9 script written
+   the way a user would (benchmarks/scipy_user.py), timed on apex states of the long run below;
+   strides per second per stride inside one long ``simulate()`` run, of ``simulate()`` of one
+   stride per call, and of the batched kernel (``apex_map_batch`` over many apex states, as a
+   map row needs, on all the cores it uses); each with its ratio to the scipy script and its
+   error against a tight reference (springleg's scipy reference path, DOP853 at
+   rtol = atol = 1e-13; a long run is judged on its first stride's apex, a batch on a few of
+   its states).  Then a tolerance sweep (atol = rtol): strides per second, steps per stance,
+   errors and, where the engine reports them, its method and per-stance stats.  The rows
+   judged against the targets include the loosest tolerance of the sweep that meets the
+   target's error bound.
+2. Start-up: import, config, first stride in a fresh process, with a cold and with a warm
+   numba cache; what the cold run prints on stderr.
+3. A 100 x 100 stability map of the human-scale conservative SLIP over touchdown angle x
+   stiffness at the energy of 5 m/s at a 1 m apex: fixed points per second over all cores,
+   beside a plain scipy script (solve_ivp RK45 at rtol 1e-10, mesh search and brentq) timed on
+   a subset of the grid.
+4. The PRBM and elastica C-legs against the cosine law, per stride and per integration step.
+5. The user's path: ``springleg simulate examples/human.toml --json --strides N`` beside
+   ``simulate()`` alone, at 10^4 and 10^5 strides: marginal strides per second of each.
 """
 
 from __future__ import annotations
 
+import argparse
+import contextlib
+import io
 import math
 import os
 import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 import springleg as sl
 from springleg.engine.batch import apex_map_batch
+from springleg.engine.outcomes import Outcome
 from springleg.engine.reference import simulate_reference
 
 sys.path.insert(0, str(Path(__file__).parent))
-from scipy_user import conservative_fixed_points, make_stride  # noqa: E402
+from scipy_user import (  # noqa: E402
+    conservative_fixed_points,
+    make_conservative_stride,
+    make_stride,
+)
 
+ROOT = Path(__file__).resolve().parents[1]
+
+# the clock-driven C-leg (Edubot's tripod gait, examples/edubot-tripod.toml, on a C-leg)
 M, G, B, W, K0, C2, RL, PHI0 = 2.69, 9.8, 10.0, 4.19, 4200.0, 1.0, 0.0675, math.radians(20)
 H0, V0 = 0.15, 0.5
+# examples/human.toml written out for the scipy script (which knows nothing of springleg);
+# the benchmark stops if its stride no longer agrees with the config's
+HUMAN = {"M": 80.0, "g": 9.81, "k": 20000.0, "l0": 1.0, "theta0": math.radians(22.0)}
+
+# issue 11, section 1 ("Speed targets")
+TARGET_RATIO, TARGET_ERROR = 2000.0, 1e-9  # per stride inside simulate(), vs the scipy script
+TARGET_BATCH, TARGET_BATCH_ERROR = 1.5e6, 1e-8  # batched strides/s on the machine's cores
+TARGET_FIXED_POINTS = 2500.0  # fixed points/s, 100 x 100 stability map
+TARGET_COLD, TARGET_WARM = 5.0, 0.3  # s, first stride in a fresh process (wall)
+TARGET_LAW = 1.5  # PRBM and elastica cost per stride over the cosine law's
+
+SCIPY_TOL = 1e-9  # the user script's rtol = atol
+REF_TOL = 1e-13  # the reference path's rtol = atol
+SWEEP = (1e-6, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)  # rtol = atol
+SPREAD = 0.05  # batched apex heights: the case's height +- 5 %
+# per-stance stats the engine may record; printed when the stride table has them
+STATS = ("accepted_steps", "rejected_steps", "event_iterations")
+
+
+@dataclass(frozen=True)
+class Spec:
+    """The counts of one run: ``FULL`` (the default) and ``QUICK`` (a sanity run)."""
+
+    name: str
+    long_strides: int  # strides of the long simulate() run
+    batch_states: int  # apex states per apex_map_batch call
+    ref_states: int  # states of a batch checked against the reference
+    scipy_states: int  # apex states of the long run the scipy script is timed on
+    min_time: float  # s, each of the three repeats of a timing
+    law_batch: int
+    map_n: int
+    map_subset: int
+    cli_strides: tuple[int, int]
+    warm_runs: int  # fresh processes with a warm cache (best is reported)
+
+
+FULL = Spec("full", 20_000, 20_000, 5, 8, 0.5, 2000, 100, 8, (10_000, 100_000), 3)
+QUICK = Spec("quick", 2_000, 4_000, 3, 3, 0.1, 500, 20, 2, (1_000, 10_000), 1)
+
+
+def verdict(ok: bool) -> str:
+    return "PASS" if ok else "short"
+
+
+def tol(x: float) -> str:
+    """A tolerance as written in the issue: 1e-9, not 1e-09."""
+    return f"{x:.0e}".replace("e-0", "e-")
 
 
 def model():
@@ -51,9 +126,10 @@ def model():
     return sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=W, leg=leg)
 
 
-def timed(fn, min_time=1.0):
-    """Best-of-3 time per call (s), each repeat running for about ``min_time``."""
-    fn()
+def timed(fn: Callable, min_time: float = 1.0) -> tuple[float, object]:
+    """Best-of-3 time per call (s), each repeat running for about ``min_time``, and the
+    value of the first call (which also warms up: compiles or loads the kernels)."""
+    value = fn()
     n = 1
     while True:
         t = time.perf_counter()
@@ -70,77 +146,364 @@ def timed(fn, min_time=1.0):
         for _ in range(reps):
             fn()
         best = min(best, (time.perf_counter() - t) / reps)
+    return best, value
+
+
+# ---------------------------------------------------------------------------- 1. strides
+
+
+@dataclass(frozen=True)
+class Case:
+    """A stride of the benchmark: the springleg model and apex, and the user's scipy stride."""
+
+    title: str
+    short: str
+    model: object
+    initial: sl.InitialState
+    user: Callable[[float, float], tuple[float, float]]
+
+
+def cases() -> tuple[Case, ...]:
+    human = sl.load_config(str(ROOT / "examples" / "human.toml"))
+    return (
+        Case(
+            f"clock-driven C-leg (c-leg rest length, cosine stiffness C2 = 1), "
+            f"apex {H0} m, {V0} m/s",
+            "C-leg",
+            model(),
+            sl.InitialState(height=H0, speed=V0),
+            make_stride(M, G, B, W, K0, C2, RL, PHI0, rtol=SCIPY_TOL, atol=SCIPY_TOL),
+        ),
+        Case(
+            f"human-scale conservative runner (examples/human.toml), "
+            f"apex {human.initial.height:g} m, {human.initial.speed:g} m/s",
+            "human",
+            human.model,
+            human.initial,
+            make_conservative_stride(**HUMAN, rtol=SCIPY_TOL, atol=SCIPY_TOL),
+        ),
+    )
+
+
+def reference_apex(model, height: float, speed: float) -> np.ndarray:
+    """Apex (height, speed) after one stride of springleg's scipy reference path."""
+    ref = simulate_reference(
+        model, sl.InitialState(height=height, speed=speed), 1, rtol=REF_TOL, atol=REF_TOL
+    )
+    if ref.outcome is not Outcome.STRIDE_LIMIT:
+        raise SystemExit(f"the reference stride from ({height}, {speed}) ended {ref.outcome}")
+    return np.array([ref.strides[0]["apex_height"], ref.strides[0]["apex_speed"]])
+
+
+def apex_error(got, exact: np.ndarray) -> float:
+    """Max |difference| of apex height (m) and apex speed (m/s)."""
+    return float(np.max(np.abs(np.asarray(got, dtype=float) - exact)))
+
+
+def settings_for(rtol: float | None) -> sl.SolverSettings:
+    return sl.SolverSettings() if rtol is None else sl.SolverSettings(rtol=rtol, atol=rtol)
+
+
+def settings_label(rtol: float | None) -> str:
+    if rtol is None:
+        d = sl.SolverSettings()
+        return f"default ({tol(d.rtol)}, {tol(d.atol)})"
+    return f"rtol = atol = {tol(rtol)}"
+
+
+def engine_method(settings, result) -> str:
+    """The method the engine ran, if the settings or the result say (issue 11: "auto" picks
+    by tolerance); "-" for an engine with one method."""
+    for obj, name in (
+        (settings, "resolved_method"),
+        (result, "method"),
+        (getattr(result, "settings", None), "resolved_method"),
+        (settings, "method"),
+    ):
+        value = getattr(obj, name, None)
+        if isinstance(value, str) and value != "auto":
+            return value
+    return "-"
+
+
+@dataclass(frozen=True)
+class Measure:
+    """One settings of one case: the long run and the batch."""
+
+    rtol: float | None
+    method: str
+    long_time: float  # s per stride inside the long simulate() run
+    long_done: int
+    long_outcome: str
+    long_error: float
+    steps: float  # mean steps per stance over the long run
+    stats: dict
+    batch_time: float  # s per stride in apex_map_batch
+    batch_error: float
+    batch_failed: int
+
+
+def measure(case: Case, rtol: float | None, spec: Spec, states, idx, refs, exact) -> Measure:
+    st = settings_for(rtol)
+    m, ini, n = case.model, case.initial, spec.long_strides
+    t_long, res = timed(lambda: sl.simulate(m, ini, n, settings=st), spec.min_time)
+    s = res.strides
+    t_batch, (out, codes) = timed(lambda: apex_map_batch(m, states, settings=st), spec.min_time)
+    batch_error = max(apex_error(out[i], ref) for i, ref in zip(idx, refs, strict=True))
+    return Measure(
+        rtol=rtol,
+        method=engine_method(st, res),
+        long_time=t_long / max(1, res.n_strides),
+        long_done=res.n_strides,
+        long_outcome=res.outcome.label,
+        long_error=apex_error([s["apex_height"][0], s["apex_speed"][0]], exact),
+        steps=float(np.mean(s["steps"])),
+        stats={k: float(np.mean(s[k])) for k in STATS if k in s.names},
+        batch_time=t_batch / states.shape[0],
+        batch_error=batch_error,
+        batch_failed=int(np.count_nonzero(codes != Outcome.STRIDE_LIMIT.code)),
+    )
+
+
+def loosest_meeting(errors: dict[float, float], bound: float) -> float | None:
+    """The loosest tolerance whose error, and that of every tighter one, is within ``bound``
+    (so that a loose tolerance whose error is small by chance is not picked)."""
+    best = None
+    for rtol in sorted(errors):
+        if not errors[rtol] <= bound:
+            break
+        best = rtol
     return best
 
 
-def stride_benchmark():
-    m = model()
-    ini = sl.InitialState(height=H0, speed=V0)
-    ref = simulate_reference(m, ini, 1, rtol=1e-13, atol=1e-13).strides[0]
-    exact = np.array([ref["apex_height"], ref["apex_speed"]])
+def stride_case(case: Case, spec: Spec) -> dict:
+    m, ini = case.model, case.initial
+    h0, v0 = ini.height, ini.speed
+    exact = reference_apex(m, h0, v0)
+    n = spec.batch_states
+    h = h0 * (1.0 + SPREAD * np.linspace(-1.0, 1.0, n))
+    states = np.column_stack([h, np.full(n, v0)])
+    idx = np.linspace(0, n - 1, spec.ref_states).round().astype(int)
+    refs = [reference_apex(m, *states[i]) for i in idx]
 
-    def err(state):
-        return float(np.max(np.abs(np.asarray(state) - exact)))
+    runs = {r: measure(case, r, spec, states, idx, refs, exact) for r in (*SWEEP, None)}
 
-    user = make_stride(M, G, B, W, K0, C2, RL, PHI0)
-    t_user = timed(lambda: user(H0, V0), min_time=2.0)
-    e_user = err(user(H0, V0))
+    # the scipy script, timed on apex states of the long run (a run's strides can cost the
+    # user's solve_ivp more or less than its first one: the C-leg settles on a higher apex)
+    res = sl.simulate(m, ini, spec.long_strides)
+    s = res.strides
+    picks = np.linspace(0, res.n_strides - 2, spec.scipy_states - 1).round().astype(int)
+    sample = [(h0, v0)] + [(s["apex_height"][i], s["apex_speed"][i]) for i in picks]
+    t_user = timed(lambda: [case.user(a, b) for a, b in sample], 2 * spec.min_time)[0]
+    t_user /= len(sample)
+    e_user = apex_error(case.user(h0, v0), exact)
+    if e_user > 1e-6:
+        raise SystemExit(
+            f"the scipy script's {case.short} stride is {e_user:.1e} from springleg's: "
+            "do benchmarks/run.py's constants still match the example?"
+        )
 
-    rows = [("scipy solve_ivp RK45 1e-9 (user script)", t_user, e_user)]
-    batch = 2000
-    states = np.tile([H0, V0], (batch, 1))
-    for label, st in [
-        ("springleg, rtol = atol = 1e-9", sl.SolverSettings(rtol=1e-9, atol=1e-9)),
-        (
-            f"springleg, default (rtol {sl.SolverSettings().rtol:g}, "
-            f"atol {sl.SolverSettings().atol:g})",
-            sl.SolverSettings(),
-        ),
-    ]:
-        t_call = timed(lambda st=st: sl.simulate(m, ini, 1, settings=st))
-        s = sl.simulate(m, ini, 1, settings=st).strides
-        e = err([s["apex_height"][0], s["apex_speed"][0]])
-        t_batch = timed(lambda st=st: apex_map_batch(m, states, settings=st)) / batch
-        rows.append((label + ", simulate() per call", t_call, e))
-        rows.append((label + ", batched kernel", t_batch, e))
-    print("\n1. one clock-driven C-leg stride (c-leg rest length, cosine stiffness C2 = 1)")
-    print(f"   {'method':58s} {'strides/s':>12s} {'ratio':>8s} {'error':>10s}")
-    for label, t, e in rows:
-        print(f"   {label:58s} {1 / t:12.1f} {t_user / t:8.1f} {e:10.2e}")
-    return rows
+    calls = {}
+    for r in (SCIPY_TOL, None):
+        st = settings_for(r)
+        t, one = timed(lambda st=st: sl.simulate(m, ini, 1, settings=st), spec.min_time)
+        calls[r] = (
+            t,
+            apex_error([one.strides["apex_height"][0], one.strides["apex_speed"][0]], exact),
+        )
 
+    pick_long = loosest_meeting({r: runs[r].long_error for r in SWEEP}, TARGET_ERROR)
+    pick_batch = loosest_meeting({r: runs[r].batch_error for r in SWEEP}, TARGET_BATCH_ERROR)
 
-def startup_benchmark():
-    code = (
-        "import time; t = time.perf_counter(); import springleg as sl; "
-        "c = sl.load_config('examples/edubot-tripod.toml'); "
-        "sl.simulate(c.model, c.initial, 1); print(time.perf_counter() - t)"
+    print(f"\n   {case.title}")
+    head = f"   {'path':31s} {'settings':27s} {'strides/s':>11s} {'ratio':>8s} {'error':>9s}"
+    print(f"{head}  target")
+    line = "   {:31s} {:27s} {:11.0f} {:8.1f} {:9.1e}  {}"
+    print(
+        line.format(
+            "scipy user script, RK45",
+            settings_label(SCIPY_TOL),
+            1 / t_user,
+            1.0,
+            e_user,
+            f"(timed on {len(sample)} apex states of the long run)",
+        )
     )
-    root = Path(__file__).resolve().parents[1]
+
+    def mark(r, pick):
+        return settings_label(r) + (" *" if r is not None and r == pick else "")
+
+    def rows(*keys):
+        # None is the default settings; a pick of None (no tolerance met the bound) is left out
+        picked = [k for k in keys if k != "none"]
+        return list(dict.fromkeys(picked))
+
+    for r in rows(SCIPY_TOL, "none" if pick_long is None else pick_long, None):
+        mm = runs[r]
+        ratio = t_user / mm.long_time
+        ok = ratio >= TARGET_RATIO and mm.long_error <= TARGET_ERROR
+        print(
+            line.format(
+                f"simulate(), {mm.long_done} strides",
+                mark(r, pick_long),
+                1 / mm.long_time,
+                ratio,
+                mm.long_error,
+                f">= {TARGET_RATIO:.0f}x, <= {tol(TARGET_ERROR)}: {verdict(ok)}",
+            )
+        )
+    for r, (t, e) in calls.items():
+        print(
+            line.format(
+                "simulate(), 1 stride per call",
+                settings_label(r),
+                1 / t,
+                t_user / t,
+                e,
+                "(no target)",
+            )
+        )
+    for r in rows("none" if pick_batch is None else pick_batch, SCIPY_TOL, None):
+        mm = runs[r]
+        ok = 1 / mm.batch_time >= TARGET_BATCH and mm.batch_error <= TARGET_BATCH_ERROR
+        failed = f" ({mm.batch_failed} states did not complete)" if mm.batch_failed else ""
+        print(
+            line.format(
+                f"apex_map_batch, {n} states",
+                mark(r, pick_batch),
+                1 / mm.batch_time,
+                t_user / mm.batch_time,
+                mm.batch_error,
+                f">= {TARGET_BATCH / 1e6:g} M/s, <= {tol(TARGET_BATCH_ERROR)}: "
+                f"{verdict(ok)}{failed}",
+            )
+        )
+    if pick_long is None or pick_batch is None:
+        print("   (no tolerance of the sweep meets an error bound: its row is left out)")
+    print(
+        "   * the loosest tolerance of the sweep whose error, and every tighter one's, meets "
+        "the target's bound"
+    )
+    for r in (*SWEEP, None):
+        if runs[r].long_outcome != Outcome.STRIDE_LIMIT.label:
+            print(
+                f"   note: the long run at {settings_label(r)} ended {runs[r].long_outcome} "
+                f"after {runs[r].long_done} strides"
+            )
+
+    stats = [k for k in STATS if any(k in runs[r].stats for r in runs)]
+    print(
+        f"\n   tolerance sweep, {case.short}: simulate() per stride inside "
+        f"{spec.long_strides} strides, apex_map_batch over {n} states"
+    )
+    print(
+        f"   {'settings':27s} {'method':>8s} {'simulate/s':>11s} {'batch/s':>11s} "
+        f"{'steps':>7s} "
+        + "".join(f"{k:>17s}" for k in stats)
+        + f" {'err simulate':>13s} {'err batch':>10s}"
+    )
+    for r in (*SWEEP, None):
+        mm = runs[r]
+        print(
+            f"   {settings_label(r):27s} {mm.method:>8s} {1 / mm.long_time:11.0f} "
+            f"{1 / mm.batch_time:11.0f} {mm.steps:7.1f} "
+            + "".join(f"{mm.stats.get(k, math.nan):17.2f}" for k in stats)
+            + f" {mm.long_error:13.1e} {mm.batch_error:10.1e}"
+        )
+    return {
+        "scipy": (t_user, e_user),
+        "runs": runs,
+        "calls": calls,
+        "pick_long": pick_long,
+        "pick_batch": pick_batch,
+    }
+
+
+def stride_benchmark(spec: Spec):
+    print(
+        "\n1. one stride: springleg against a scipy solve_ivp RK45 rtol = atol = 1e-9 user "
+        "script (benchmarks/scipy_user.py)"
+    )
+    print(
+        f"   error: max |apex height (m), apex speed (m/s)| against springleg's scipy "
+        f"reference (DOP853, rtol = atol = {REF_TOL:g}); a long run on its first stride, a "
+        f"batch on {spec.ref_states} of its states"
+    )
+    print(
+        f"   batch: apex heights h0 +- {SPREAD:.0%} at the case's speed; os.cpu_count() = "
+        f"{os.cpu_count()}, {len(os.sched_getaffinity(0))} usable by this process; "
+        "ratio: the scipy script's time per stride over springleg's"
+    )
+    return {case.short: stride_case(case, spec) for case in cases()}
+
+
+# ---------------------------------------------------------------------------- 2. start-up
+
+_STARTUP = (
+    "import time; t0 = time.perf_counter(); import springleg as sl; t1 = time.perf_counter(); "
+    "c = sl.load_config('examples/edubot-tripod.toml'); sl.simulate(c.model, c.initial, 1); "
+    "print(t1 - t0, time.perf_counter() - t1)"
+)
+
+
+def startup_benchmark(spec: Spec):
     out = []
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for label in ("cold cache", "warm cache"):
+        for label in ("cold cache",) + ("warm cache",) * spec.warm_runs:
             t = time.perf_counter()
             res = subprocess.run(
-                [sys.executable, "-c", code],
-                cwd=root,
+                [sys.executable, "-c", _STARTUP],
+                cwd=ROOT,
                 env=env,
                 capture_output=True,
                 text=True,
                 check=True,
             )
             wall = time.perf_counter() - t
-            out.append((label, wall, float(res.stdout.strip())))
-    print("\n2. start-up: import springleg, load a config, simulate one stride (fresh process)")
-    for label, wall, inner in out:
-        print(f"   {label:12s} {wall:7.2f} s wall ({inner:.2f} s after interpreter start)")
+            t_import, t_stride = (float(x) for x in res.stdout.split())
+            out.append((label, wall, t_import, t_stride, res.stderr))
+    cold, warm = out[0], min(out[1:], key=lambda row: row[1])
+    print(
+        "\n2. start-up: a fresh process imports springleg, loads examples/edubot-tripod.toml, "
+        "simulates one stride"
+    )
+    print(
+        f"   {'':12s} {'wall':>8s} {'import':>8s} {'config + stride':>16s} "
+        f"{'rest (start, exit)':>19s}  target"
+    )
+    for (label, wall, t_import, t_stride, _), target in ((cold, TARGET_COLD), (warm, TARGET_WARM)):
+        rest = wall - t_import - t_stride
+        print(
+            f"   {label:12s} {wall:7.2f}s {t_import:7.2f}s {t_stride:15.2f}s {rest:18.2f}s  "
+            f"wall <= {target:g} s: {verdict(wall <= target)}"
+        )
+    if spec.warm_runs > 1:
+        print(
+            f"   (warm: best of {spec.warm_runs} runs, walls "
+            + ", ".join(f"{row[1]:.2f}" for row in out[1:])
+            + " s)"
+        )
+    for label, text in (("cold", cold[4]), ("warm", "".join(row[4] for row in out[1:]))):
+        lines = text.strip().splitlines()
+        print(
+            f"   stderr of the {label} run{'s' if label == 'warm' else ''}: "
+            + ("(nothing)" if not lines else f"{len(lines)} line(s)")
+        )
+        for text_line in lines[:8]:
+            print(f"     | {text_line[:110]}")
+        if len(lines) > 8:
+            print(f"     | ... ({len(lines) - 8} more)")
     return out
 
 
-def map_benchmark(n=100, subset=8):
+# ---------------------------------------------------------------------------- 3. map
+
+
+def map_benchmark(spec: Spec):
     from springleg.sweeps import Axis, stability_map
 
+    n, subset = spec.map_n, spec.map_subset
     leg = sl.LegParameters(touchdown_angle=math.radians(22.0), stiffness=20000.0, rest_length=1.0)
     model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
     x = Axis("touchdown_angle_deg", 10.0, 40.0, n)
@@ -163,14 +526,19 @@ def map_benchmark(n=100, subset=8):
             err = max(err, abs(best[0] - float(ds["apex_height"].values[i, i])))
     t_scipy = (time.perf_counter() - t) / subset
     per_point = wall / (n * n)
+    rate = found / wall
     print(
         f"\n3. stability map {n} x {n}, conservative SLIP at 5 m/s / 1 m apex "
-        f"({os.cpu_count()} processes)"
+        f"(executor 'processes', {os.cpu_count()} cores)"
     )
     print(
         f"   springleg: {wall:7.1f} s wall, {n * n / wall:8.1f} grid points/s, "
-        f"{found / wall:8.1f} fixed points/s ({found} fixed points)"
+        f"{rate:8.1f} fixed points/s ({found} fixed points)  "
+        f"target >= {TARGET_FIXED_POINTS:,.0f} fixed points/s: "
+        f"{verdict(rate >= TARGET_FIXED_POINTS)}"
     )
+    if n != 100:
+        print("   (a smaller grid than the target's 100 x 100: the start of the pool weighs more)")
     print(
         f"   scipy script on {subset} points: {t_scipy * 1e3:8.1f} ms per point "
         f"({scipy_found} fixed points), est. {t_scipy * n * n:7.0f} s for the grid on one core"
@@ -179,11 +547,15 @@ def map_benchmark(n=100, subset=8):
         f"   ratio per grid point: {t_scipy / per_point:7.1f} (springleg over all cores), "
         f"max apex-height difference on the subset {err:.1e} m"
     )
-    return wall
+    return wall, rate
 
 
-def law_benchmark(batch=2000):
+# ---------------------------------------------------------------------------- 4. laws
+
+
+def law_benchmark(spec: Spec):
     """Cost of a stance with the PRBM and elastica C-legs against the cosine law."""
+    batch = spec.law_batch
     common = {"touchdown_angle": PHI0, "radius": RL}
     cosine = sl.LegParameters(
         **common,
@@ -216,32 +588,40 @@ def law_benchmark(batch=2000):
     for name, leg, rate, h0, v0 in cases:
         m = sl.ClockDrivenSLIP(mass=M, gravity=G, damping=B, sweep_rate=rate, leg=leg)
         states = np.tile([h0, v0], (batch, 1))
-        times[name] = timed(lambda m=m, states=states: apex_map_batch(m, states)) / batch
+        t, _ = timed(lambda m=m, states=states: apex_map_batch(m, states), spec.min_time)
+        times[name] = t / batch
         steps[name] = float(
             sl.simulate(m, sl.InitialState(height=h0, speed=v0), 1).strides["steps"][0]
         )
-    print("\n4. one stride, C-leg-toe rest length, batched kernel, default tolerance")
+    print(
+        f"\n4. one stride, C-leg-toe rest length, batched kernel ({batch} states), "
+        "default tolerance"
+    )
     for name, t in times.items():
         print(
             f"   {name:7s} stiffness law: {1 / t:10.1f} strides/s, {steps[name]:.0f} steps "
             f"in the stance, {t / steps[name] * 1e9:.0f} ns per step"
         )
+    ratios = {}
     for law in ("prbm", "elastica"):
+        ratios[law] = times[law] / times["cosine"]
         per_step = (times[law] / steps[law]) / (times["cosine"] / steps["cosine"])
         print(
-            f"   {law} / cosine cost: {times[law] / times['cosine']:.2f} per stride, "
-            f"{per_step:.2f} per integration step"
+            f"   {law} / cosine cost: {ratios[law]:.2f} per stride, "
+            f"{per_step:.2f} per integration step  "
+            f"target <= {TARGET_LAW:g} per stride: {verdict(ratios[law] <= TARGET_LAW)}"
         )
-    return times
+    return times, ratios
 
 
-def cli_benchmark(n1=10_000, n2=100_000):
-    import contextlib
-    import io
+# ---------------------------------------------------------------------------- 5. CLI
 
+
+def cli_benchmark(spec: Spec):
     from springleg.cli import main
 
-    example = str(Path(__file__).parents[1] / "examples" / "human.toml")
+    n1, n2 = spec.cli_strides
+    example = str(ROOT / "examples" / "human.toml")
     cfg = sl.load_config(example)
     sl.simulate(cfg.model, cfg.initial, 10)
     api, cli = {}, {}
@@ -259,7 +639,9 @@ def cli_benchmark(n1=10_000, n2=100_000):
             assert code == 0
     rate_api = (n2 - n1) / (api[n2] - api[n1])
     rate_cli = (n2 - n1) / (cli[n2] - cli[n1])
-    print(f"\n5. the user's path, examples/human.toml, {n1} and {n2} strides")
+    print(
+        f"\n5. the user's path, examples/human.toml, {n1} and {n2} strides (no target in issue 11)"
+    )
     print(f"   {'path':44s} {f't({n1})':>10s} {f't({n2})':>10s} {'marginal/s':>12s}")
     print(f"   {'simulate()':44s} {api[n1]:9.2f}s {api[n2]:9.2f}s {rate_api:12.0f}")
     print(
@@ -270,13 +652,68 @@ def cli_benchmark(n1=10_000, n2=100_000):
     return rate_api, rate_cli
 
 
-if __name__ == "__main__":
-    print(
-        f"springleg {sl.__version__} benchmarks, python {sys.version.split()[0]}, "
-        f"{os.cpu_count()} cores"
+# ---------------------------------------------------------------------------- main
+
+SECTIONS = {
+    1: stride_benchmark,
+    2: startup_benchmark,
+    3: map_benchmark,
+    4: law_benchmark,
+    5: cli_benchmark,
+}
+# the map's process pool runs last, after the timings that a loaded machine would disturb
+ORDER = (1, 2, 4, 5, 3)
+
+
+def parse_sections(text: str) -> tuple[int, ...]:
+    try:
+        chosen = {int(part) for part in text.split(",") if part.strip()}
+    except ValueError:
+        chosen = set()
+    if not chosen or not chosen <= set(SECTIONS):
+        raise argparse.ArgumentTypeError(
+            f"sections must be a comma-separated list of 1 to 5, got {text!r}"
+        )
+    return tuple(s for s in ORDER if s in chosen)
+
+
+def _commit() -> str:
+    try:
+        res = subprocess.run(
+            ["git", "-C", str(ROOT), "describe", "--always", "--dirty"],
+            capture_output=True,
+            text=True,
+            check=True,
+        )
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown commit"
+    return res.stdout.strip()
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description="springleg's benchmarks (issue 11 targets)")
+    parser.add_argument("--quick", action="store_true", help="smaller counts: a sanity run")
+    parser.add_argument(
+        "--sections",
+        type=parse_sections,
+        default=ORDER,
+        help="comma-separated sections to run, e.g. 1,4 (default: all)",
     )
-    stride_benchmark()
-    startup_benchmark()
-    law_benchmark()
-    cli_benchmark()
-    map_benchmark()
+    args = parser.parse_args(argv)
+    spec = QUICK if args.quick else FULL
+    import numba
+
+    t0 = time.perf_counter()
+    print(
+        f"springleg {sl.__version__} ({_commit()}) benchmarks, {spec.name} run, "
+        f"python {sys.version.split()[0]}, numba {numba.__version__}, "
+        f"{os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f}"
+    )
+    for section in args.sections:
+        SECTIONS[section](spec)
+    print(f"\n{time.perf_counter() - t0:.0f} s in all, load average now {os.getloadavg()[0]:.2f}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

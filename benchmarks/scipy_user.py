@@ -1,8 +1,15 @@
-"""A clock-driven C-leg stride written the way a user would, with scipy's solve_ivp.
+"""Strides written the way a user would, with scipy's solve_ivp: the baseline of the benchmark.
 
-This is the baseline the benchmark compares the compiled engine against: eq. (4) with the
-C-leg rest length (eq. 5) and the cosine stiffness (eq. 11), events for touchdown, liftoff and
-apex, RK45 with rtol = atol = 1e-9.  It knows nothing of springleg.
+Two strides, apex to apex, each with events for touchdown, liftoff and apex and RK45 at
+rtol = atol = 1e-9; neither knows anything of springleg:
+
+- ``make_stride``: the clock-driven C-leg, eq. (4) with the C-leg rest length (eq. 5) and the
+  cosine stiffness (eq. 11);
+- ``make_conservative_stride``: the conservative SLIP of eqs. (1)-(2) (a point mass on a
+  linear spring leg with a free pivot at the foot), as in ``examples/human.toml``.
+
+``conservative_fixed_points`` is the user's version of a fixed-point search on the
+conservative apex map (mesh search and brentq), the baseline of the stability map.
 """
 
 from __future__ import annotations
@@ -76,27 +83,9 @@ def make_stride(M, g, b, w, k0, c2, rl, phi0, rtol=1e-9, atol=1e-9, method="RK45
     return stride
 
 
-if __name__ == "__main__":
-    import time
-
-    stride = make_stride(2.69, 9.8, 10.0, 4.19, 4200.0, 1.0, 0.0675, math.radians(20))
-    t = time.perf_counter()
-    for _ in range(20):
-        out = stride(0.15, 0.5)
-    print(out, (time.perf_counter() - t) / 20 * 1e3, "ms per stride")
-    _ = np
-
-
-def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, atol=1e-12):
-    """Fixed points of the conservative SLIP apex map at ``energy``, the way a user would:
-    solve_ivp for every phase, a mesh of apex heights, brentq, and a finite-difference
-    multiplier.  Returns [(apex height, multiplier), ...]."""
-    from scipy.optimize import brentq
-
-    y_td = l0 * math.cos(theta0)
-    opts = {"rtol": rtol, "atol": atol, "method": "RK45"}
-
-    flight, touchdown, apex = flight_phase(g, y_td)
+def conservative_stance(M, g, k, l0):
+    """Eq. (2) in the foot frame, state (x - x_foot, y, vx, vy), with the liftoff event (leg
+    back at its rest length) and the ground event (a fall)."""
 
     def stance(t, s):
         dx, y = s[0], s[1]
@@ -113,6 +102,42 @@ def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, 
         return s[1]
 
     ground.terminal, ground.direction = True, -1
+    return stance, liftoff, ground
+
+
+def make_conservative_stride(M, g, k, l0, theta0, rtol=1e-9, atol=1e-9, method="RK45"):
+    """The conservative SLIP's stride: apex (height, speed) -> next apex (height, speed)."""
+    y_td = l0 * math.cos(theta0)
+    flight, touchdown, apex = flight_phase(g, y_td)
+    stance, liftoff, ground = conservative_stance(M, g, k, l0)
+    opts = {"rtol": rtol, "atol": atol, "method": method}
+
+    def stride(height, speed):
+        s1 = solve_ivp(flight, (0, 10), [0, height, speed, 0], events=touchdown, **opts)
+        x, y, vx, vy = s1.y_events[0][0]
+        s2 = solve_ivp(
+            stance, (0, 10), [-l0 * math.sin(theta0), y, vx, vy], events=[liftoff, ground], **opts
+        )
+        if s2.t_events[0].size == 0:
+            raise RuntimeError(f"the runner fell from apex ({height}, {speed})")
+        dx, y, vx, vy = s2.y_events[0][0]
+        s3 = solve_ivp(flight, (0, 10), [0, y, vx, vy], events=apex, **opts)
+        return float(s3.y_events[0][0][1]), float(s3.y_events[0][0][2])
+
+    return stride
+
+
+def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, atol=1e-12):
+    """Fixed points of the conservative SLIP apex map at ``energy``, the way a user would:
+    solve_ivp for every phase, a mesh of apex heights, brentq, and a finite-difference
+    multiplier.  Returns [(apex height, multiplier), ...]."""
+    from scipy.optimize import brentq
+
+    y_td = l0 * math.cos(theta0)
+    opts = {"rtol": rtol, "atol": atol, "method": "RK45"}
+
+    flight, touchdown, apex = flight_phase(g, y_td)
+    stance, liftoff, ground = conservative_stance(M, g, k, l0)
 
     def apex_map(h):
         v2 = 2 * (energy / M - g * h)
@@ -142,3 +167,24 @@ def conservative_fixed_points(M, g, k, l0, theta0, energy, mesh=24, rtol=1e-10, 
             slope = (apex_map(root + d) - apex_map(root - d)) / (2 * d)
             out.append((root, slope))
     return out
+
+
+if __name__ == "__main__":
+    import time
+
+    for name, stride, apex in (
+        (
+            "clock-driven C-leg",
+            make_stride(2.69, 9.8, 10.0, 4.19, 4200.0, 1.0, 0.0675, math.radians(20)),
+            (0.15, 0.5),
+        ),
+        (
+            "human-scale conservative runner",
+            make_conservative_stride(80.0, 9.81, 20000.0, 1.0, math.radians(22)),
+            (1.0, 5.0),
+        ),
+    ):
+        t = time.perf_counter()
+        for _ in range(20):
+            out = stride(*apex)
+        print(f"{name}: {out}, {(time.perf_counter() - t) / 20 * 1e3:.2f} ms per stride")

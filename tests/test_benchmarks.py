@@ -1,0 +1,51 @@
+"""The benchmark's baseline and its choice of the row judged against a target."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+
+import numpy as np
+
+import springleg as sl
+from conftest import ROOT
+from springleg.engine.reference import simulate_reference
+
+
+def _load(name):
+    spec = importlib.util.spec_from_file_location(
+        f"springleg_benchmarks_{name}", ROOT / "benchmarks" / f"{name}.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_conservative_user_stride_is_the_examples_stride():
+    """The scipy script the speed ratio divides by runs the same stride as springleg: it
+    agrees with the independent reference path and keeps the apex energy."""
+    run = _load("run")
+    h, v = 1.0, 5.0
+    stride = _load("scipy_user").make_conservative_stride(**run.HUMAN)
+    height, speed = stride(h, v)
+    cfg = sl.load_config(ROOT / "examples" / "human.toml")
+    assert (cfg.initial.height, cfg.initial.speed) == (h, v)
+    ref = simulate_reference(cfg.model, cfg.initial, 1, rtol=1e-13, atol=1e-13).strides[0]
+    # RK45 at rtol = atol = 1e-9 over about 0.5 s of motion: a few 1e-9 m and m/s
+    assert abs(height - ref["apex_height"]) < 1e-7
+    assert abs(speed - ref["apex_speed"]) < 1e-7
+    g = run.HUMAN["g"]
+    energy = g * h + 0.5 * v * v
+    assert math.isclose(g * height + 0.5 * speed * speed, energy, rel_tol=1e-8)
+
+
+def test_loosest_tolerance_stops_at_the_first_miss():
+    """A loose tolerance whose error is small by chance is not the one judged."""
+    pick = _load("run").loosest_meeting
+    errors = {1e-12: 1e-13, 1e-11: 1e-12, 1e-10: 2e-9, 1e-9: 5e-10, 1e-8: 1e-8}
+    assert pick(errors, 1e-9) == 1e-11
+    assert pick(errors, 1e-8) == 1e-8
+    assert pick(errors, 1e-14) is None
+    assert pick({1e-9: np.nan, 1e-10: 1e-11}, 1e-9) == 1e-10
