@@ -463,6 +463,12 @@ def startup_benchmark(spec: Spec):
             wall = time.perf_counter() - t
             t_import, t_stride = (float(x) for x in res.stdout.split())
             out.append((label, wall, t_import, t_stride, res.stderr))
+        # the floor under any numba-compiled engine: start, import numba (and numpy), exit
+        floor = math.inf
+        for _ in range(spec.warm_runs):
+            t = time.perf_counter()
+            subprocess.run([sys.executable, "-c", "import numba"], env=env, check=True)
+            floor = min(floor, time.perf_counter() - t)
     cold, warm = out[0], min(out[1:], key=lambda row: row[1])
     print(
         "\n2. start-up: a fresh process imports springleg, loads examples/edubot-tripod.toml, "
@@ -478,6 +484,7 @@ def startup_benchmark(spec: Spec):
             f"   {label:12s} {wall:7.2f}s {t_import:7.2f}s {t_stride:15.2f}s {rest:18.2f}s  "
             f"wall <= {target:g} s: {verdict(wall <= target)}"
         )
+    print(f"   {'floor':12s} {floor:7.2f}s  (a fresh process that imports numba and exits)")
     if spec.warm_runs > 1:
         print(
             f"   (warm: best of {spec.warm_runs} runs, walls "
