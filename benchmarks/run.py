@@ -80,8 +80,9 @@ SCIPY_TOL = 1e-9  # the user script's rtol = atol
 REF_TOL = 1e-13  # the reference path's rtol = atol
 SWEEP = (1e-6, 1e-8, 1e-9, 1e-10, 1e-11, 1e-12)  # rtol = atol
 SPREAD = 0.05  # batched apex heights: the case's height +- 5 %
-# per-stance stats the engine may record; printed when the stride table has them
-STATS = ("accepted_steps", "rejected_steps", "event_iterations")
+# per-stance stats the engine may record (issue 11: accepted and rejected steps, event
+# iterations): columns whose names hold one of these are printed when the table has them
+STATS = ("accepted", "rejected", "event_iter")
 
 
 @dataclass(frozen=True)
@@ -258,11 +259,16 @@ def measure(case: Case, rtol: float | None, spec: Spec, states, idx, refs, exact
         long_outcome=res.outcome.label,
         long_error=apex_error([s["apex_height"][0], s["apex_speed"][0]], exact),
         steps=float(np.mean(s["steps"])),
-        stats={k: float(np.mean(s[k])) for k in STATS if k in s.names},
+        stats={k: float(np.mean(s[k])) for k in stat_columns(s)},
         batch_time=t_batch / states.shape[0],
         batch_error=batch_error,
         batch_failed=int(np.count_nonzero(codes != Outcome.STRIDE_LIMIT.code)),
     )
+
+
+def stat_columns(table) -> list[str]:
+    """The stride table's per-stance stats columns (none for an engine that records none)."""
+    return [k for k in table.names if k != "steps" and any(w in k for w in STATS)]
 
 
 def loosest_meeting(errors: dict[float, float], bound: float) -> float | None:
@@ -391,7 +397,7 @@ def stride_case(case: Case, spec: Spec) -> dict:
                 f"after {runs[r].long_done} strides"
             )
 
-    stats = [k for k in STATS if any(k in runs[r].stats for r in runs)]
+    stats = list(dict.fromkeys(k for r in runs for k in runs[r].stats))
     print(
         f"\n   tolerance sweep, {case.short}: simulate() per stride inside "
         f"{spec.long_strides} strides, apex_map_batch over {n} states"
@@ -399,7 +405,7 @@ def stride_case(case: Case, spec: Spec) -> dict:
     print(
         f"   {'settings':27s} {'method':>8s} {'simulate/s':>11s} {'batch/s':>11s} "
         f"{'steps':>7s} "
-        + "".join(f"{k:>17s}" for k in stats)
+        + "".join(f" {k:>16s}" for k in stats)
         + f" {'err simulate':>13s} {'err batch':>10s}"
     )
     for r in (*SWEEP, None):
@@ -407,7 +413,7 @@ def stride_case(case: Case, spec: Spec) -> dict:
         print(
             f"   {settings_label(r):27s} {mm.method:>8s} {1 / mm.long_time:11.0f} "
             f"{1 / mm.batch_time:11.0f} {mm.steps:7.1f} "
-            + "".join(f"{mm.stats.get(k, math.nan):17.2f}" for k in stats)
+            + "".join(f" {mm.stats.get(k, math.nan):16.2f}" for k in stats)
             + f" {mm.long_error:13.1e} {mm.batch_error:10.1e}"
         )
     return {
