@@ -339,12 +339,12 @@ def stride_case(case: Case, spec: Spec) -> dict:
     def mark(r, pick):
         return settings_label(r) + (" *" if r is not None and r == pick else "")
 
-    def rows(*keys):
-        # None is the default settings; a pick of None (no tolerance met the bound) is left out
-        picked = [k for k in keys if k != "none"]
-        return list(dict.fromkeys(picked))
+    def rows(pick, *others):
+        # the judged tolerance (if one met the bound) beside the others; None is the default
+        keys = ([] if pick is None else [pick]) + list(others)
+        return sorted(dict.fromkeys(keys), key=lambda r: math.inf if r is None else -r)
 
-    for r in rows(SCIPY_TOL, "none" if pick_long is None else pick_long, None):
+    for r in rows(pick_long, SCIPY_TOL, None):
         mm = runs[r]
         ratio = t_user / mm.long_time
         ok = ratio >= TARGET_RATIO and mm.long_error <= TARGET_ERROR
@@ -369,7 +369,7 @@ def stride_case(case: Case, spec: Spec) -> dict:
                 "(no target)",
             )
         )
-    for r in rows("none" if pick_batch is None else pick_batch, SCIPY_TOL, None):
+    for r in rows(pick_batch, SCIPY_TOL, None):
         mm = runs[r]
         ok = 1 / mm.batch_time >= TARGET_BATCH and mm.batch_error <= TARGET_BATCH_ERROR
         failed = f" ({mm.batch_failed} states did not complete)" if mm.batch_failed else ""
@@ -400,7 +400,8 @@ def stride_case(case: Case, spec: Spec) -> dict:
     stats = list(dict.fromkeys(k for r in runs for k in runs[r].stats))
     print(
         f"\n   tolerance sweep, {case.short}: simulate() per stride inside "
-        f"{spec.long_strides} strides, apex_map_batch over {n} states"
+        f"{spec.long_strides} strides, apex_map_batch over {n} states; steps: mean accepted "
+        "steps per stance in the long run"
     )
     print(
         f"   {'settings':27s} {'method':>8s} {'simulate/s':>11s} {'batch/s':>11s} "
