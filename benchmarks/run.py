@@ -10,7 +10,8 @@ issue's target beside it and PASS or short.
    and the cosine stiffness, eq. 11, C2 = 1; apex 0.15 m, 0.5 m/s) and the human-scale
    conservative runner (``examples/human.toml``: 80 kg, l0 = 1 m, k = 20 kN/m, 22 degrees;
    apex 1 m, 5 m/s).  For each, a scipy ``solve_ivp`` RK45 rtol = atol = 1e-9 script written
-   the way a user would (benchmarks/scipy_user.py), timed on apex states of the long run below;
+   the way a user would (benchmarks/scipy_user.py), timed on apex states of the long run below
+   (before and after springleg's timings, the faster kept);
    strides per second per stride inside one long ``simulate()`` run, of ``simulate()`` of one
    stride per call, and of the batched kernel (``apex_map_batch`` over many apex states, as a
    map row needs, on all the cores it uses); each with its ratio to the scipy script and its
@@ -292,16 +293,21 @@ def stride_case(case: Case, spec: Spec) -> dict:
     idx = np.linspace(0, n - 1, spec.ref_states).round().astype(int)
     refs = [reference_apex(m, *states[i]) for i in idx]
 
-    runs = {r: measure(case, r, spec, states, idx, refs, exact) for r in (*SWEEP, None)}
-
     # the scipy script, timed on apex states of the long run (a run's strides can cost the
-    # user's solve_ivp more or less than its first one: the C-leg settles on a higher apex)
+    # user's solve_ivp more or less than its first one: the C-leg settles on a higher apex),
+    # before and after springleg's timings, and the faster kept: a load spike on the shared
+    # machine during one of them must not inflate the ratios
     res = sl.simulate(m, ini, spec.long_strides)
     s = res.strides
     picks = np.linspace(0, res.n_strides - 2, spec.scipy_states - 1).round().astype(int)
     sample = [(h0, v0)] + [(s["apex_height"][i], s["apex_speed"][i]) for i in picks]
-    t_user = timed(lambda: [case.user(a, b) for a, b in sample], 2 * spec.min_time)[0]
-    t_user /= len(sample)
+
+    def time_user():
+        t, _ = timed(lambda: [case.user(a, b) for a, b in sample], spec.min_time)
+        return t / len(sample)
+
+    t_user = time_user()
+    runs = {r: measure(case, r, spec, states, idx, refs, exact) for r in (*SWEEP, None)}
     e_user = apex_error(case.user(h0, v0), exact)
     if e_user > 1e-6:
         raise SystemExit(
@@ -318,6 +324,8 @@ def stride_case(case: Case, spec: Spec) -> dict:
             apex_error([one.strides["apex_height"][0], one.strides["apex_speed"][0]], exact),
         )
 
+    t_user = min(t_user, time_user())
+
     pick_long = loosest_meeting({r: runs[r].long_error for r in SWEEP}, TARGET_ERROR)
     pick_batch = loosest_meeting({r: runs[r].batch_error for r in SWEEP}, TARGET_BATCH_ERROR)
 
@@ -332,7 +340,7 @@ def stride_case(case: Case, spec: Spec) -> dict:
             1 / t_user,
             1.0,
             e_user,
-            f"(timed on {len(sample)} apex states of the long run)",
+            f"(on {len(sample)} apex states of the long run, best of two times)",
         )
     )
 
