@@ -213,7 +213,9 @@ def build_parser() -> argparse.ArgumentParser:
         default="fd",
         help="multipliers by finite differences (fast) or saltation matrices",
     )
-    m.add_argument("--executor", choices=("processes", "serial", "dask"), default="processes")
+    m.add_argument(
+        "--executor", choices=("threads", "processes", "serial", "dask"), default="threads"
+    )
     m.add_argument("--workers", type=_positive_int, default=None)
 
     e = sub.add_parser("elastica", help="large deflection of a (curved) cantilever, unit length")
@@ -975,6 +977,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"springleg: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
+        from springleg.engine.kernels import abandon_compiles
+
+        abandon_compiles()  # an interrupted run does not wait at exit for a compile
         # only the commands that record chunks resume; the others redo their work
         resumable = getattr(args, "out", None) is not None and args.command in RESUMABLE
         print(
