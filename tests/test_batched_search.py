@@ -21,6 +21,7 @@ from scipy.optimize import brentq
 
 import springleg as sl
 import springleg.engine.batch as eb
+from conftest import straight_leg
 from springleg.analysis.fixedpoints import (
     find_fixed_point,
     find_fixed_point_batch,
@@ -37,9 +38,7 @@ HEIGHT_TOL = 1e-9
 
 
 def _human(angle_deg=22.0, stiffness=20000.0):
-    leg = sl.LegParameters(
-        touchdown_angle=math.radians(angle_deg), stiffness=stiffness, rest_length=1.0
-    )
+    leg = straight_leg(math.radians(angle_deg), stiffness, 1.0)
     return sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
 
 
