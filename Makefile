@@ -38,10 +38,10 @@ bench: $(VENV)/.installed
 clean:
 	rm -rf $(VENV) $(OUT)
 
-# numba caches compiled kernels by the file that holds each kernel; after editing a kernel
-# module, clear the cache so that callers in other files recompile
+# the compiled kernels are cached per digest of the kernel sources (docs/engine.md); this
+# removes every such cache of this machine
 clean-cache:
-	find src -name '*.nbi' -delete -o -name '*.nbc' -delete
+	$(PY) -c "import shutil, springleg._kernels._jit as j; shutil.rmtree(j.cache_folder().parent, ignore_errors=True)"
 
 # after upgrading dependencies in .venv and passing `make test`: record the versions
 constraints: $(VENV)/.installed

@@ -85,6 +85,7 @@ SCHEMA: dict[str, dict[str, str]] = {
     "solver": {
         "rtol": NUMBER,
         "atol": NUMBER,
+        "method": STRING,
         "max_step": NUMBER,
         "fixed_step": NUMBER,
         "event_tol": NUMBER,
