@@ -3,10 +3,12 @@
 ``SPRINGLEG_DISABLE_JIT=1`` runs every kernel as plain Python (coverage, debugging); compiled
 code is cached on disk (``cache=True``) so that a second process does not recompile.
 
-The cache lives in a folder named by a digest of every kernel source (``cache_folder``):
-numba checks a cached function against its own file only, so a kernel whose callee changed
-(an edit, an upgrade) would otherwise load stale code.  The folder is under
-``$NUMBA_CACHE_DIR`` if set, else under ``$XDG_CACHE_HOME`` (``~/.cache``).
+The cache lives in a folder named by a digest of every kernel source (``cache_folder``),
+with that digest as its freshness stamp (``_KernelLocator``): numba on its own checks a cached
+function against its own file's modification time only, so a kernel whose callee changed (an
+edit, an upgrade) would load stale code, and a fresh clone of unchanged sources would
+recompile.  The folder is under ``$NUMBA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME``
+(``~/.cache``).
 
 Static dispatch.  A model family, a leg-force kind and an integration method are each named
 by a *tag*: an instance of a small named tuple whose class is the choice (``tags.py``).  A
@@ -54,17 +56,51 @@ def cache_folder() -> Path:
     return Path(base) / f"kernels-{source_digest()}"
 
 
+_ROOT = Path(__file__).resolve().parent
+
 if not DISABLED:
     import numba
-    from numba.core import config as _config
+    import numba.core.caching as _caching
     from numba.extending import overload
 
     if numba.config.DISABLE_JIT:
         DISABLED = True
-    _CACHE = str(cache_folder())
+    _CACHE = cache_folder()
+    _DIGEST = _CACHE.name
     # numba's inliner checks its own IR pedantically and warns about variables it renamed
     # while inlining (an internal check, not an error in the compiled code)
     warnings.filterwarnings("ignore", category=numba.core.errors.NumbaIRAssumptionWarning)
+
+    class _KernelLocator(_caching._CacheLocator):
+        """Where numba caches a kernel of this package, and how it knows the cache is fresh:
+        in ``cache_folder()`` (named by the digest of every kernel source), stamped with that
+        digest instead of the file's modification time, so a fresh clone or checkout of the
+        same sources finds the cache, and an edit anywhere in the kernels misses it."""
+
+        def __init__(self, py_func, py_file) -> None:
+            rel = Path(py_file).resolve().relative_to(_ROOT).with_suffix("")
+            self._path = str(_CACHE / ".".join(rel.parts))
+            self._line = py_func.__code__.co_firstlineno
+
+        def get_cache_path(self):
+            return self._path
+
+        def get_source_stamp(self):
+            return _DIGEST
+
+        def get_disambiguator(self):
+            return str(self._line)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            try:
+                Path(py_file).resolve().relative_to(_ROOT)
+            except (ValueError, OSError):
+                return None  # not a kernel of this package: numba's own locators
+            return cls(py_func, py_file)
+
+    if _KernelLocator not in _caching.CompileResultCacheImpl._locator_classes:
+        _caching.CompileResultCacheImpl._locator_classes.insert(0, _KernelLocator)
 
 if DISABLED:
 
@@ -83,14 +119,7 @@ else:
         if func is None:
             return lambda f: njit(f, inline=inline)
         opts = dict(OPTIONS, inline="always") if inline else OPTIONS
-        # numba fixes a function's cache folder when it is decorated: point it at ours for
-        # that moment only, so other libraries' caches stay where they are
-        saved = _config.CACHE_DIR
-        _config.CACHE_DIR = _CACHE
-        try:
-            return numba.njit(**opts)(func)
-        finally:
-            _config.CACHE_DIR = saved
+        return numba.njit(**opts)(func)
 
 
 def dispatch(name: str, arity: int, impls: dict, *, inline: bool = False):

@@ -17,7 +17,7 @@ FIRST_STEP = 0.01  # the first stance step of a run: this fraction of sqrt(M/k)
 MIN_STEP = 1e-15  # a rejected step below this times max(1 s, tau): the solver has failed
 
 
-@njit
+@njit(inline=True)
 def after_accepted(c, h, err):
     """The next step after an accepted one."""
     if err == 0.0:
@@ -25,7 +25,7 @@ def after_accepted(c, h, err):
     return h * min(c.max_factor, max(c.min_factor, c.safety * err**-c.exponent))
 
 
-@njit
+@njit(inline=True)
 def after_rejected(c, h, err):
     """The retry after a rejected step."""
     return h * max(c.min_factor, c.safety * err**-c.exponent)

@@ -56,7 +56,7 @@ MAX_FACTOR = 10.0
 EXPONENT = 1.0 / 8.0  # 1 / (order of the error estimate + 1)
 
 
-@njit
+@njit(inline=True)
 def controller():
     """The step controller of the method."""
     return Controller(SAFETY, MIN_FACTOR, MAX_FACTOR, EXPONENT)
@@ -74,7 +74,7 @@ def _stage(family, law, P, T, phi_td, t, y, h, K, s, nd, tmp):
     families.flow(family, law, P, T, phi_td, t + C[s] * h, tmp, K[s])
 
 
-@njit
+@njit(inline=True)
 def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     """One DOP853 step of size h from (t, y) with f0 = f(t, y).
 
@@ -109,7 +109,7 @@ def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
         e3[i] = a3
 
 
-@njit
+@njit(inline=True)
 def error(y, ynew, yerr, n_err, rtol, atol, h):
     """The DOP853 error norm: |h| e5^2 / sqrt(n (e5^2 + 0.01 e3^2)), each e the RMS-free sum
     of squares of its estimate scaled by the tolerance (Hairer et al., sec. II.10)."""

@@ -39,13 +39,13 @@ E6 = 22.0 / 525.0
 E7 = -1.0 / 40.0
 
 
-@njit
+@njit(inline=True)
 def controller():
     """The step controller of the method."""
     return Controller(SAFETY, MIN_FACTOR, MAX_FACTOR, EXPONENT)
 
 
-@njit
+@njit(inline=True)
 def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
     """One Dormand-Prince step of size h from (t, y) with f0 = f(t, y).
 
@@ -85,7 +85,7 @@ def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
         e[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fnew[i])
 
 
-@njit
+@njit(inline=True)
 def error(y, ynew, yerr, n_err, rtol, atol, h):
     """RMS of the error estimate over the first ``n_err`` components, scaled by tolerance."""
     acc = 0.0

@@ -24,7 +24,7 @@ def _hermite(s, g0, d0, g1, d1, h):
     )
 
 
-@njit
+@njit(inline=True)
 def crossing_fraction(g0, d0, g1, d1, h):
     """Where in a step a guard first reaches zero from below, or -1 if it does not.
 
@@ -82,7 +82,7 @@ def hermite_root(g0, d0, g1, d1, h, s_end):
     return 0.5 * (lo + hi)
 
 
-@njit
+@njit(inline=True)
 def hermite_max(g0, d0, g1, d1, h):
     """The largest value of the cubic Hermite interpolant of (value, rate) at the ends of a
     step of size h: the ends, or an interior maximum (where the rate changes sign)."""

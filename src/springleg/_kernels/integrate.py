@@ -50,7 +50,7 @@ _G0, _D0, _G1, _D1, _GT, _DT = 0, 1, 2, 3, 4, 5
 N_GUARD_ROWS = 6
 
 
-@njit
+@njit(inline=True)
 def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps):
     """The step to try from t: (size, whether it stops short of a jump of the flow at the
     kink, whether it reaches the stance time limit)."""
@@ -73,7 +73,7 @@ def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps):
     return hh, to_kink, last
 
 
-@njit
+@njit(inline=True)
 def try_step(method, family, law, P, T, S, phi_td, t, W, hh, n_err, ctl):
     """One step of size hh from W[Y] into W[YN]: (accepted, the step to go on with, failed).
     The stance runs on its own clock (t from touchdown), so the smallest step is measured
@@ -99,7 +99,7 @@ def try_step(method, family, law, P, T, S, phi_td, t, W, hh, n_err, ctl):
     return True, control.after_accepted(ctl, hh, err), False
 
 
-@njit
+@njit(inline=True)
 def first_event(method, family, law, P, T, S, phi_td, t, W, G, hh):
     """The earliest guard crossing inside the accepted step of size hh: (guard index or -1,
     its sub-step, locator iterations)."""
@@ -131,7 +131,7 @@ def first_event(method, family, law, P, T, S, phi_td, t, W, G, hh):
     return which, best, iters
 
 
-@njit
+@njit(inline=True)
 def stance_end(family, law, P, which):
     """(outcome, END_* code) of a fired guard; (-1, -1) for none."""
     if which == G_LIFTOFF:

@@ -29,8 +29,12 @@ _ARITY = {
 }
 
 
+_INLINE = ("step", "error", "controller")  # every step
+
+
 def _generic(name):
-    return dispatch(name, _ARITY[name], {tag: getattr(mod, name) for tag, mod in METHODS.items()})
+    impls = {tag: getattr(mod, name) for tag, mod in METHODS.items()}
+    return dispatch(name, _ARITY[name], impls, inline=name in _INLINE)
 
 
 controller = _generic("controller")

@@ -44,7 +44,7 @@ _ARITY = {
 }
 
 
-_INLINE = ("flow",)  # evaluated many times a step
+_INLINE = ("flow", "guards", "compression", "n_dynamic", "next_break")  # every step
 
 
 def _generic(name):

@@ -65,7 +65,7 @@ N_DYNAMIC = 2
 __all__ = ["liftoff_end"]  # shared with the conservative family
 
 
-@njit
+@njit(inline=True)
 def n_dynamic(law):
     """Leading state components the flow reads (the rest are quadratures)."""
     return N_DYNAMIC
@@ -148,14 +148,14 @@ def flow(law, P, T, phi_td, t, y, out):
         out[W_SLIDE] = contact
 
 
-@njit
+@njit(inline=True)
 def polar(law, P, T, phi_td, t, y):
     """(r, r', phi, phi')."""
     phi, w, _, _ = sweep(law, P, phi_td, t)
     return y[R], y[RDOT], phi, w
 
 
-@njit
+@njit(inline=True)
 def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     """Liftoff (r - l0(phi), or minus the axial leg force), ground (clearance - height), sweep
     (phi - limit), and their time derivatives along the flow; each fires on - to +."""
@@ -215,7 +215,7 @@ def to_ground(law, P, T, phi_td, t, y, foot0):
     return foot + r * s, r * c, vf + rd * s + r * w * c, rd * c - r * w * s, foot
 
 
-@njit
+@njit(inline=True)
 def compression(law, P, T, phi_td, t, y):
     """(l0 - r, its rate, True): the leg's compression, never out of range."""
     phi, phid, _, _ = sweep(law, P, phi_td, t)
@@ -235,7 +235,7 @@ def kink_time(law, P, phi_td):
     return -1.0
 
 
-@njit
+@njit(inline=True)
 def next_break(law, P, phi_td, t, t_kink):
     """The first time after t at which no step may straddle: the kink, or a knot of the law
     (``laws.knot_after``) before it, which phi(t) known in advance puts at a known time."""

@@ -41,7 +41,7 @@ DX, Y, U, VY, W_SPRING, W_SLIDE = 0, 1, 2, 3, 4, 5
 N_DYNAMIC = 4
 
 
-@njit
+@njit(inline=True)
 def n_dynamic(law):
     """Leading state components the flow reads (the rest are quadratures)."""
     return N_DYNAMIC
@@ -67,7 +67,7 @@ def flow(law, P, T, phi_td, t, y, out):
     out[W_SLIDE] = P[P_ROLL_SPEED] * f * s
 
 
-@njit
+@njit(inline=True)
 def polar(law, P, T, phi_td, t, y):
     """(r, r', theta, theta') of the hip about the foot."""
     dx = y[DX]
@@ -78,7 +78,7 @@ def polar(law, P, T, phi_td, t, y):
     return r, rd, math.atan2(dx, yy), (y[U] * yy - dx * y[VY]) / r2
 
 
-@njit
+@njit(inline=True)
 def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     """Liftoff (r - l0(theta), or minus the leg force), ground (clearance - y), sweep
     (theta - limit), and their time derivatives along the flow; each fires on - to +."""
@@ -122,7 +122,7 @@ def to_ground(law, P, T, phi_td, t, y, foot0):
     return foot + y[DX], y[Y], vs + y[U], y[VY], foot
 
 
-@njit
+@njit(inline=True)
 def compression(law, P, T, phi_td, t, y):
     """(l0 - r, its rate, True): the leg's compression, never out of range."""
     r, rd, phi, phid = polar(law, P, T, phi_td, t, y)
@@ -136,7 +136,7 @@ def kink_time(law, P, phi_td):
     return -1.0
 
 
-@njit
+@njit(inline=True)
 def next_break(law, P, phi_td, t, t_kink):
     """No break times: the leg angle's course is not known in advance."""
     return t_kink

@@ -48,7 +48,7 @@ X, Y, VX, VY, W_MOTOR, W_DAMPER = 0, 1, 2, 3, 4, 5
 N_DYNAMIC = 4
 
 
-@njit
+@njit(inline=True)
 def n_dynamic(law):
     """Leading state components the flow reads (the rest are quadratures)."""
     return N_DYNAMIC
@@ -81,7 +81,7 @@ def flow(law, P, T, phi_td, t, y, out):
     out[5] = b * ddr * ddr
 
 
-@njit
+@njit(inline=True)
 def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     """Liftoff (normal force falls to zero), ground, sweep limit, and their rates."""
     b = P[P_DAMPING]
@@ -162,7 +162,7 @@ def to_ground(law, P, T, phi_td, t, y, foot0):
     return foot0 + y[X], y[Y], y[VX], y[VY], foot0 + xc
 
 
-@njit
+@njit(inline=True)
 def compression(law, P, T, phi_td, t, y):
     """(chord-wise compression in m, 0 for its rate (the record takes step points), inside
     the table): outside, the leg is overloaded."""
@@ -180,7 +180,7 @@ def kink_time(law, P, phi_td):
     return -1.0
 
 
-@njit
+@njit(inline=True)
 def next_break(law, P, phi_td, t, t_kink):
     """No breaks but the kink."""
     return t_kink
