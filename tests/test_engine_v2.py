@@ -147,3 +147,22 @@ def test_first_stride_of_a_fresh_cache_needs_no_compile(tmp_path):
     label, apex, _ = first.stdout.split()
     assert label == "stride_limit" and second.stdout.split()[:2] == [label, apex]
     assert math.isfinite(float(apex))
+
+
+@pytest.mark.parametrize("name", ["edubot-elastica", "edubot-rolling", "edubot-prbm"])
+def test_reference_path_runs_every_leg_on_the_same_equations(name):
+    """The scipy reference path integrates the family kernels' right-hand sides with its own
+    solver, events and stride loop: it runs the elastica and rolling legs too, and agrees with
+    the compiled engine to well within both tolerances."""
+    from springleg.engine.reference import simulate_reference
+
+    cfg = sl.load_config(ROOT / "examples" / f"{name}.toml")
+    assert cfg.model.has_reference_path
+    res = sl.simulate(cfg.model, cfg.initial, 2)
+    ref = simulate_reference(cfg.model, cfg.initial, 2, rtol=1e-12, atol=1e-12)
+    assert res.outcome is ref.outcome
+    assert res.n_strides == len(ref.strides) >= 1
+    for name_ in ("apex_height", "apex_speed", "stance_time", "motor_work", "spring_energy_lost"):
+        np.testing.assert_allclose(
+            res.strides[name_], [s[name_] for s in ref.strides], rtol=1e-7, atol=1e-9
+        )

@@ -2,13 +2,13 @@
 
 The page's Python blocks run in one namespace (as tests/test_docs.py runs them); the checks
 here go beyond the page's own: the law at zero gain against the compiled constant law (two
-integrators), energy conserved when the law does not depend on the leg angle, the exact
-Jacobian's check able to fail (a wrong derivative is caught), and the config row.
+integrators), the compiled engine against the reference path on the new law, energy
+conserved when the law does not depend on the leg angle, the exact Jacobian's check able to
+fail, and the config row.
 """
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import re
 
@@ -38,7 +38,8 @@ def page():
 
 def _runner(law):
     leg = sl.SpringLeg(
-        touchdown_angle=math.radians(22), rest_length=sl.ConstantRestLength(length=1.0),
+        touchdown_angle=math.radians(22),
+        rest_length=sl.ConstantRestLength(length=1.0),
         stiffness=law,
     )
     return sl.ConservativeSLIP(mass=80.0, leg=leg)
@@ -67,25 +68,26 @@ def test_energy_is_conserved_when_the_law_does_not_depend_on_the_angle(page):
     assert np.all(np.diff([e0, *gained]) > 1.0)  # J per stride: the law does work
 
 
-def test_the_jacobian_check_catches_a_wrong_derivative(page):
-    """The page's exact Jacobian agrees with finite differences because ``derivative`` is
-    right: with dk/dphi dropped it misses by far more than the page's tolerance."""
-    Law = page["LinearStiffness"]
-
-    @dataclasses.dataclass(frozen=True, kw_only=True)
-    class NoSlope(Law):
-        def derivative(self, phi, phi0):
-            return 0.0
-
+def test_the_exact_jacobian_reads_the_laws_slope(page):
+    """The page's exact Jacobian agrees with finite differences of the reference map; without
+    the law's angle dependence (gain 0, same k at touchdown) it is a different matrix, so the
+    agreement is not an accident of a slope that does not matter."""
     J = apex_jacobian_saltation(page["runner"], 1.0, 5.0)[0]
-    wrong = apex_jacobian_saltation(_runner(NoSlope(stiffness=2.0e4, gain=0.5)), 1.0, 5.0)[0]
-    assert np.linalg.norm(wrong - page["J_fd"]) > 1e-2 * np.linalg.norm(J)
     assert np.linalg.norm(J - page["J_fd"]) < 1e-6 * np.linalg.norm(J)
+    flat = page["LinearStiffness"](stiffness=2.0e4, gain=0.0)
+    J_flat = apex_jacobian_saltation(_runner(flat), 1.0, 5.0)[0]
+    assert np.linalg.norm(J_flat - page["J_fd"]) > 1e-2 * np.linalg.norm(J)
 
 
-def test_the_compiled_engine_refuses_a_law_without_a_kernel(page):
-    with pytest.raises(sl.SpringlegError, match="LinearStiffness has no compiled kernel"):
-        sl.simulate(page["runner"], START, 1)
+def test_the_compiled_engine_and_the_reference_path_agree_on_the_new_law(page):
+    """Two integrators (the compiled DOP853 engine, scipy's) over the kernel's equation."""
+    ref = simulate_reference(page["runner"], START, 3)
+    res = sl.simulate(page["runner"], START, 3)
+    assert res.n_strides == len(ref.strides) == 3
+    for name in ("apex_height", "apex_speed", "stance_time", "spring_work"):
+        np.testing.assert_allclose(
+            res.strides[name], [s[name] for s in ref.strides], rtol=1e-8, atol=1e-9
+        )
 
 
 def test_the_law_is_refused_where_it_would_reach_zero_stiffness(page):

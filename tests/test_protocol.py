@@ -79,9 +79,7 @@ PARAMETER_OBJECTS = [
     PARAMETER_OBJECTS,
     ids=[type(p[0]).__name__ + "." + p[1] for p in PARAMETER_OBJECTS],
 )
-def test_every_parameter_object_is_frozen_and_replaced_with_validation(
-    obj, name, good, bad, match
-):
+def test_every_parameter_object_is_frozen_and_replaced_with_validation(obj, name, good, bad, match):
     assert dataclasses.replace(obj) == obj
     new = dataclasses.replace(obj, **{name: good})
     assert getattr(new, name) == good and getattr(obj, name) != good
@@ -158,7 +156,8 @@ def test_capabilities_agree_with_what_the_models_do():
         rolling.var_state(0.0, np.zeros(len(ClockStance)), None)
     elastica = sl.ClockDrivenSLIP(mass=2.69, sweep_rate=9.0, leg=_elastica())
     assert elastica.stance_layout is ElasticaStance and elastica.leg.contact_stance
-    assert not elastica.has_reference_path and not elastica.has_saltation_jacobian
+    # its phases are the kernels: the reference path runs it; no exact Jacobian
+    assert elastica.has_reference_path and not elastica.has_saltation_jacobian
     with pytest.raises(sl.SpringlegError, match="compiled engine only"):
         elastica.leg.force(0.13, 0.0)
 
@@ -229,8 +228,15 @@ def test_a_leg_without_a_config_name_is_refused_by_the_writer():
     ("keys", "cls"),
     [
         ({"stiffness": 1e3, "rest_length": 1.0}, sl.SpringLeg),
-        ({"stiffness_law": "prbm", "rest_length_law": "c-leg-toe", "deflection_point": 0.07,
-          **PRBM}, sl.PRBMLeg),
+        (
+            {
+                "stiffness_law": "prbm",
+                "rest_length_law": "c-leg-toe",
+                "deflection_point": 0.07,
+                **PRBM,
+            },
+            sl.PRBMLeg,
+        ),
     ],
 )
 def test_config_names_map_to_classes_and_back(keys, cls):
@@ -280,33 +286,30 @@ REST_LAWS = (
     phi=st.floats(-0.7, 0.7),
     squeeze=st.floats(0.0, 0.5),
 )
-def test_leg_classes_and_kernels_compute_the_same_law(rest, cosine, k, decay, angle, phi, squeeze):
-    """The plain-Python laws of the reference path and the compiled spring kind (read from the
-    packed vector) are two codes of eq. (6), (5), (11): they agree, and the analytic slopes
-    (what the exact Jacobian reads) agree with central differences of the force."""
-    from springleg._kernels import laws as kernel_laws
-    from springleg._kernels import tags
-
-    stiff = sl.CosineStiffness(stiffness=k, decay=decay) if cosine else sl.ConstantStiffness(
-        stiffness=k
+def test_leg_laws_slopes_are_the_derivatives_of_their_force(
+    rest, cosine, k, decay, angle, phi, squeeze
+):
+    """The leg's law is the kernel's (one source); its analytic slopes, which the exact
+    Jacobian reads, agree with central differences of its force, and its touchdown height is
+    l0(-phi0) cos(phi0)."""
+    stiff = (
+        sl.CosineStiffness(stiffness=k, decay=decay)
+        if cosine
+        else sl.ConstantStiffness(stiffness=k)
     )
     leg = sl.SpringLeg(touchdown_angle=angle, rest_length=REST_LAWS[rest](), stiffness=stiff)
     if leg.has_toe and abs(phi) < 1e-6:
         phi = 1e-3  # off the toe's kink, where the slope along phi is one-sided
     r = leg.rest_length_at(phi) * (1.0 - squeeze)
-    P = np.zeros(leg.packed_size)
-    leg.pack_into(P)
-    kind = tags.law(leg.law_kind)
-    f_k, dfdr_k, dfdphi_k = kernel_laws.force_slopes(kind, P, r, phi)
     dfdr, dfdphi = leg.force_slopes(r, phi)
     scale = k * 2.0 * R_L
-    assert abs(leg.force(r, phi) - f_k) <= 1e-12 * scale
-    assert abs(dfdr - dfdr_k) <= 1e-12 * k and abs(dfdphi - dfdphi_k) <= 1e-12 * scale
-    assert abs(leg.energy(r, phi) - kernel_laws.energy(kind, P, r, phi)) <= 1e-12 * scale * R_L
     h = 1e-6
     fd_phi = (leg.force(r, phi + h) - leg.force(r, phi - h)) / (2 * h)
     fd_r = (leg.force(r + h * R_L, phi) - leg.force(r - h * R_L, phi)) / (2 * h * R_L)
     assert abs(fd_phi - dfdphi) <= 1e-6 * scale and abs(fd_r - dfdr) <= 1e-6 * k
+    assert leg.energy(r, phi) == pytest.approx(
+        0.5 * leg.stiffness_at(phi) * (r - leg.rest_length_at(phi)) ** 2, rel=1e-12, abs=1e-300
+    )
     assert leg.touchdown_height == pytest.approx(
-        kernel_laws.touchdown_height(kind, P, angle), rel=1e-14
+        leg.rest_length_at(-angle) * math.cos(angle), rel=1e-14
     )

@@ -59,6 +59,7 @@ STIFF_CONSTANT = 0
 STIFF_COSINE = 1
 STIFF_PRBM = 2
 STIFF_ELASTICA = 3
+STIFF_LINEAR = 4  # k0 (1 + s (phi + phi0)): docs/extending.md's worked example
 FOOT_SLIDE = 0  # the foot end slides at P_ROLL_SPEED, the chord turns at the sweep rate
 FOOT_ROLL = 1  # rigid half circle rolling: the leg turns at the sweep rate, its chord at half
 LIFTOFF_REST_LENGTH = 0

@@ -1,9 +1,10 @@
 """Reference simulator: the hybrid-model protocol integrated with scipy's ``solve_ivp``.
 
-Independent of the compiled path in everything but the model's equations as written in
-``springleg.models`` (plain numpy): the integrator, the event location (scipy's), the flight
+Independent of the compiled path in everything but the equations: the model's phases are
+the compiled engine's own kernels (``springleg._kernels.families``, through the model's
+protocol methods), while the integrator, the event location (scipy's), the flight
 (integrated, not closed form) and the stride logic are separate code.  It is slow; it exists
-to test the compiled engine against.
+to test the compiled engine's solver against, for every model family and leg law.
 """
 
 from __future__ import annotations
@@ -172,15 +173,9 @@ def simulate_reference(
             liftoff_vy=lo[3],
             liftoff_leg_angle=phi,
             liftoff_energy=model.energy(*lo),
-            spring_energy_lost=model.spring_energy(r, phi),
-            liftoff_event={"liftoff": model.rules.liftoff, "sweep": "sweep-limit"}[name],
+            liftoff_event={"liftoff": model.liftoff_rule, "sweep": "sweep-limit"}[name],
         )
-        rec.update(
-            {
-                f"{k}_work" if k != "damper" else "damper_loss": v
-                for k, v in model.stance_work(z_lo).items()
-            }
-        )
+        rec.update(model.stance_records(t_lo, z_lo, ctx))
         if not lo[3] > 0.0:
             return ReferenceResult(Outcome.NO_FLIGHT, tuple(records))
         if lo[2] < 0.0:

@@ -95,6 +95,7 @@ class SolverSettings:
         if self.max_step is None:
             v.derived("the natural period 2 pi sqrt(M/k)", natural, "mass and the leg stiffness")
         method = METHODS[self.resolved_method]
+        assert method is not None  # resolved_method is never "auto"
         S[L.S_METHOD] = method
         per_period = STEPS_PER_PERIOD[method]
         S[L.S_MAX_STEP] = self.max_step if self.max_step is not None else natural / per_period

@@ -68,7 +68,9 @@ def simulate(
     Examples
     --------
     >>> import math, springleg as sl
-    >>> leg = sl.LegParameters(touchdown_angle=math.radians(22), stiffness=2e4, rest_length=1)
+    >>> leg = sl.SpringLeg(touchdown_angle=math.radians(22),
+    ...     rest_length=sl.ConstantRestLength(length=1.0),
+    ...     stiffness=sl.ConstantStiffness(stiffness=2e4))
     >>> model = sl.ConservativeSLIP(mass=80.0, gravity=9.81, leg=leg)
     >>> res = sl.simulate(model, sl.InitialState(height=1.0, speed=5.0), strides=3)
     >>> res.outcome.label, res.n_strides

@@ -36,6 +36,7 @@ from springleg.legs.laws import (
     RestLengthLaw,
     SpringLeg,
     StiffnessLaw,
+    StiffnessLawBase,
 )
 
 __all__ = [
@@ -46,6 +47,7 @@ __all__ = [
     "ConstantStiffness",
     "ContactSolution",
     "CosineStiffness",
+    "StiffnessLawBase",
     "ElasticaLeg",
     "ElasticaSolution",
     "LegLaw",

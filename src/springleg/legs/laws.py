@@ -36,8 +36,11 @@ from typing import TYPE_CHECKING, ClassVar, Protocol, runtime_checkable
 import numpy as np
 
 from springleg import _validate as v
+from springleg._kernels import laws as _k
 from springleg._kernels import layout as L
+from springleg._kernels import tags as _tags
 from springleg._kernels.laws import prbm as _prbm
+from springleg._kernels.laws import spring as _spring
 from springleg.errors import SpringlegError
 
 __all__ = [
@@ -103,8 +106,6 @@ def _phi_spline(
     return (x0, step, n, m), rows.ravel()
 
 
-
-
 def _check_touchdown_angle(a: float) -> None:
     a = v.finite("touchdown_angle", a)
     if not 0.0 <= a < math.pi / 2:
@@ -115,8 +116,7 @@ def _check_touchdown_angle(a: float) -> None:
                 "touchdown_angle_deg in a config or an axis)"
             )
         raise SpringlegError(
-            f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} "
-            f"degrees{hint}"
+            f"touchdown_angle must lie in [0, 90) degrees, got {math.degrees(a):.6g} degrees{hint}"
         )
 
 
@@ -271,6 +271,48 @@ class LegLaw(Protocol):
     def check_sweep_limit(self, limit: float) -> None: ...
 
 
+# ====================================================================== the kernels' laws
+def _rest_length_kernel(
+    code: int, radius: float | None, length: float | None, phi: float
+) -> tuple[float, float]:
+    """(l0, dl0/dphi) of the rest-length law ``code`` from the compiled kernel's equation."""
+    P = np.zeros(L.N_P)
+    P[L.P_REST_LAW] = code
+    P[L.P_RADIUS] = radius if radius is not None else 0.0
+    P[L.P_REST_LENGTH] = length if length is not None else 0.0
+    value, slope = _spring.rest_length(P, float(phi))
+    return float(value), float(slope)
+
+
+class StiffnessLawBase:
+    """``value`` and ``derivative`` of a stiffness law from the kernel's equation
+    (``_kernels/laws/spring.py``, ``stiffness``): a law packs its coefficients
+    (``pack_into``) and names its branch (``kernel_code``), and the kernel holds the law."""
+
+    kernel_code: ClassVar[int | None]
+
+    def pack_into(self, P: np.ndarray) -> None:
+        raise NotImplementedError
+
+    def _kernel(self, phi: float, phi0: float) -> tuple[float, float]:
+        if self.kernel_code is None:
+            raise _no_kernel(self)
+        P = np.zeros(L.N_P)
+        self.pack_into(P)
+        P[L.P_STIFF_LAW] = self.kernel_code
+        P[L.P_TD_ANGLE] = phi0
+        value, slope = _spring.stiffness(P, float(phi))
+        return float(value), float(slope)
+
+    def value(self, phi: float, phi0: float) -> float:
+        """k (N/m) at the leg angle ``phi`` of a leg touching down at ``-phi0``."""
+        return self._kernel(phi, phi0)[0]
+
+    def derivative(self, phi: float, phi0: float) -> float:
+        """dk/dphi (N/m per rad)."""
+        return self._kernel(phi, phi0)[1]
+
+
 # ====================================================================== rest-length laws
 @dataclass(frozen=True, kw_only=True)
 class ConstantRestLength:
@@ -286,10 +328,12 @@ class ConstantRestLength:
         v.positive("rest_length", self.length, "m")
 
     def value(self, phi: float) -> float:
-        return self.length
+        """l0 (m) at the leg angle ``phi``, from the kernel's equation."""
+        return _rest_length_kernel(L.REST_CONSTANT, None, self.length, phi)[0]
 
     def derivative(self, phi: float) -> float:
-        return 0.0
+        """dl0/dphi (m/rad)."""
+        return _rest_length_kernel(L.REST_CONSTANT, None, self.length, phi)[1]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -306,10 +350,12 @@ class CLegRestLength:
         v.positive("radius", self.radius, "m")
 
     def value(self, phi: float) -> float:
-        return 2.0 * self.radius * math.cos(phi)  # eq. (5)
+        """l0 (m) at the leg angle ``phi``, from the kernel's equation."""
+        return _rest_length_kernel(L.REST_CLEG, self.radius, None, phi)[0]
 
     def derivative(self, phi: float) -> float:
-        return -2.0 * self.radius * math.sin(phi)
+        """dl0/dphi (m/rad)."""
+        return _rest_length_kernel(L.REST_CLEG, self.radius, None, phi)[1]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -326,15 +372,17 @@ class CLegToeRestLength:
         v.positive("radius", self.radius, "m")
 
     def value(self, phi: float) -> float:
-        return 2.0 * self.radius * math.cos(min(phi, 0.0))  # eq. (5), then the toe
+        """l0 (m) at the leg angle ``phi``, from the kernel's equation."""
+        return _rest_length_kernel(L.REST_CLEG_TOE, self.radius, None, phi)[0]
 
     def derivative(self, phi: float) -> float:
-        return -2.0 * self.radius * math.sin(min(phi, 0.0))
+        """dl0/dphi (m/rad)."""
+        return _rest_length_kernel(L.REST_CLEG_TOE, self.radius, None, phi)[1]
 
 
 # ====================================================================== stiffness laws
 @dataclass(frozen=True, kw_only=True)
-class ConstantStiffness:
+class ConstantStiffness(StiffnessLawBase):
     """A constant stiffness ``stiffness`` = k (N/m)."""
 
     stiffness: float
@@ -343,12 +391,6 @@ class ConstantStiffness:
 
     def __post_init__(self) -> None:
         v.positive("stiffness", self.stiffness, "N/m")
-
-    def value(self, phi: float, phi0: float) -> float:
-        return self.stiffness
-
-    def derivative(self, phi: float, phi0: float) -> float:
-        return 0.0
 
     def pack_into(self, P: np.ndarray) -> None:
         P[L.P_STIFFNESS] = self.stiffness
@@ -359,7 +401,7 @@ class ConstantStiffness:
 
 
 @dataclass(frozen=True, kw_only=True)
-class CosineStiffness:
+class CosineStiffness(StiffnessLawBase):
     """Eq. (11): k = k0 cos(C2 (phi + phi0)), k0 = ``stiffness`` (N/m) at touchdown and
     C2 = ``decay`` (>= 0; the study gives no value)."""
 
@@ -374,13 +416,6 @@ class CosineStiffness:
     @property
     def depends_on_angle(self) -> bool:
         return self.decay != 0.0
-
-    def value(self, phi: float, phi0: float) -> float:
-        return self.stiffness * math.cos(self.decay * (phi + phi0))  # eq. (11)
-
-    def derivative(self, phi: float, phi0: float) -> float:
-        c2 = self.decay
-        return -self.stiffness * c2 * math.sin(c2 * (phi + phi0))
 
     def pack_into(self, P: np.ndarray) -> None:
         P[L.P_STIFFNESS] = self.stiffness
@@ -431,6 +466,13 @@ class _Leg:
 
     def pack_into(self, P: np.ndarray) -> None:
         raise NotImplementedError
+
+    @functools.cached_property
+    def _kernel_P(self) -> np.ndarray:
+        """The leg's fields as the kernels read them (its laws are the kernels')."""
+        P = np.zeros(self.packed_size)
+        self.pack_into(P)
+        return P
 
     def rest_length_at(self, phi: float) -> float:
         raise NotImplementedError
@@ -561,29 +603,28 @@ class SpringLeg(_Leg):
 
     def rest_length_at(self, phi: float) -> float:
         """Rest length (m) at leg angle ``phi`` (rad)."""
-        return self.rest_length.value(float(phi))
+        return float(_k.rest_length(_tags.SPRING, self._kernel_P, float(phi))[0])
 
     def rest_length_slope(self, phi: float) -> float:
-        return self.rest_length.derivative(float(phi))
+        return float(_k.rest_length(_tags.SPRING, self._kernel_P, float(phi))[1])
 
     def stiffness_at(self, phi: float) -> float:
         """Radial stiffness (N/m) at leg angle ``phi`` (rad)."""
-        return self.stiffness.value(float(phi), self.touchdown_angle)
+        return float(_spring.stiffness(self._kernel_P, float(phi))[0])
 
     def force(self, r: float, phi: float) -> float:
-        """Force along the virtual spring (N, pushing when positive), eq. (6)."""
-        return self.stiffness_at(phi) * (self.rest_length_at(phi) - r)
+        """Force along the virtual spring (N, pushing when positive), eq. (6), from the
+        compiled engine's kernel (``_kernels/laws/spring.py``)."""
+        return float(_k.force(_tags.SPRING, self._kernel_P, float(r), float(phi)))
 
     def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
-        """(dF/dr, dF/dphi) of eq. (6), analytic."""
-        phi0 = self.touchdown_angle
-        l0, dl0 = self.rest_length.value(phi), self.rest_length.derivative(phi)
-        k, dk = self.stiffness.value(phi, phi0), self.stiffness.derivative(phi, phi0)
-        return -k, dk * (l0 - r) + k * dl0
+        """(dF/dr, dF/dphi) of eq. (6), analytic (the kernel's)."""
+        _, dfdr, dfdphi = _k.force_slopes(_tags.SPRING, self._kernel_P, float(r), float(phi))
+        return float(dfdr), float(dfdphi)
 
     def energy(self, r: float, phi: float) -> float:
         """Energy stored in the spring (J): k (l0 - r)^2 / 2."""
-        return 0.5 * self.stiffness_at(phi) * (self.rest_length_at(phi) - r) ** 2
+        return float(_k.energy(_tags.SPRING, self._kernel_P, float(r), float(phi)))
 
     def check_sweep_limit(self, limit: float) -> None:
         self.stiffness.check_sweep_limit(self.touchdown_angle, limit)
@@ -780,23 +821,17 @@ class PRBMLeg(_BeamLeg):
 
         return float(effective_stiffness(*self._beam, float(phi)))
 
+    # the engine's law (the kernel's interpolant of the PRBM geometry, eqs. 6-20);
+    # springleg.legs.cleg holds the geometry itself, from which the tables are built
     def force(self, r: float, phi: float) -> float:
-        from springleg.legs import cleg
-
-        return float(cleg.radial_force(*self._beam, r, phi))
+        return float(_k.force(_tags.PRBM, self._kernel_P, float(r), float(phi)))
 
     def force_slopes(self, r: float, phi: float) -> tuple[float, float]:
-        from springleg.legs import cleg
-
-        _, dfdr, dfdphi = cleg.radial_force_slopes(
-            self.radius, self.bending_stiffness, self.deflection_point, r, phi
-        )
+        _, dfdr, dfdphi = _k.force_slopes(_tags.PRBM, self._kernel_P, float(r), float(phi))
         return float(dfdr), float(dfdphi)
 
     def energy(self, r: float, phi: float) -> float:
-        from springleg.legs import cleg
-
-        return float(cleg.torsion_energy(*self._beam, r, phi))
+        return float(_k.energy(_tags.PRBM, self._kernel_P, float(r), float(phi)))
 
 
 @dataclass(frozen=True, kw_only=True)

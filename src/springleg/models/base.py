@@ -24,15 +24,18 @@ protocol (``springleg.engine.reference``).
 
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from enum import IntEnum
-from typing import ClassVar, Protocol, runtime_checkable
+from typing import Any, ClassVar, Protocol, runtime_checkable
 
 import numpy as np
 
 from springleg import _validate as v
+from springleg._kernels import families, tags
 from springleg._kernels import layout as L
 from springleg._kernels.state import Flight
 from springleg.errors import SpringlegError
@@ -44,6 +47,7 @@ FLIGHT_LAYOUT = tuple(m.name.lower() for m in Flight)
 
 LIFTOFF_RULES = {"rest-length": L.LIFTOFF_REST_LENGTH, "zero-force": L.LIFTOFF_ZERO_FORCE}
 AT_SWEEP_LIMIT = {"liftoff": L.AT_LIMIT_LIFTOFF, "fail": L.AT_LIMIT_FAIL}
+LIFTOFF_NAMES = {L.END_REST_LENGTH: "rest-length", L.END_ZERO_FORCE: "zero-force"}
 LOW_APEX = {"fail": L.LOW_APEX_FAIL, "touchdown-at-apex": L.LOW_APEX_AT_APEX}
 
 
@@ -197,6 +201,8 @@ class HybridModel(Protocol):
 
     def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]: ...
 
+    def stance_records(self, t: float, z: np.ndarray, ctx: StanceContext) -> dict[str, float]: ...
+
     def stance_segment(
         self, t: float, z: np.ndarray, ctx: StanceContext
     ) -> tuple[np.ndarray, StanceContext]: ...
@@ -220,9 +226,7 @@ class Linearisable(HybridModel, Protocol):
 
     def var_touchdown(self, q: np.ndarray, angle: float) -> np.ndarray: ...
 
-    def var_liftoff(
-        self, w: np.ndarray, ctx: StanceContext
-    ) -> tuple[np.ndarray, np.ndarray]: ...
+    def var_liftoff(self, w: np.ndarray, ctx: StanceContext) -> tuple[np.ndarray, np.ndarray]: ...
 
     def var_guard_gradient(self, name: str, w: np.ndarray, ctx: StanceContext) -> np.ndarray: ...
 
@@ -256,8 +260,16 @@ class ModelBase:
 
     @property
     def has_reference_path(self) -> bool:
-        """The scipy reference path (``engine.reference``) can run this model."""
-        return self.leg.has_reference
+        """The scipy reference path (``engine.reference``) can run this model: every model
+        can, its phases being the compiled engine's kernels."""
+        return True
+
+    @property
+    def liftoff_rule(self) -> str:
+        """How a liftoff guard ends stance here: "rest-length" or "zero-force" (the elastica
+        leg's contact always ends where its normal force falls to zero)."""
+        fam, law, P, _ = self._kernel
+        return LIFTOFF_NAMES[families.liftoff_end(fam, law, P)]
 
     @property
     def has_saltation_jacobian(self) -> bool:
@@ -319,15 +331,94 @@ class ModelBase:
     def _pack_family(self, P: np.ndarray) -> None:
         pass
 
+    # -------- the phases, from the compiled engine's own kernels (one source per equation:
+    # ``springleg._kernels.families``); the reference path integrates them with scipy
+    @functools.cached_property
+    def _kernel(self) -> tuple:
+        """(family tag, law tag, P, T): what the family's kernels read."""
+        P = self.pack()
+        fam, law = tags.ENTRIES[(self.FAMILY, self.leg.law_kind)]
+        return fam, law, P, self.leg.kernel_table()
+
+    def _call(self, name: str, ctx: StanceContext, t: float, *rest: object) -> Any:
+        fam, law, P, T = self._kernel
+        tau = float(t) - ctx.t_touchdown
+        return getattr(families, name)(fam, law, P, T, ctx.phi_touchdown, tau, *rest)
+
+    def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        """The family's stance vector field and work quadratures (t since the run began)."""
+        out = np.empty(L.N_STANCE)
+        self._call("flow", ctx, t, np.ascontiguousarray(z, dtype=float), out)
+        return out
+
+    def _guard_values(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        z = np.ascontiguousarray(z, dtype=float)
+        f = self.stance_flow(t, z, ctx)
+        g, dg = np.empty(L.N_GUARDS), np.empty(L.N_GUARDS)
+        self._call("guards", ctx, t, z, f, g, dg)
+        return g
+
+    def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
+        """Liftoff, ground and sweep, each firing as it rises through zero."""
+
+        def guard(i: int) -> Callable[[float, np.ndarray], float]:
+            return lambda t, z: float(self._guard_values(t, z, ctx)[i])
+
+        names = {L.G_LIFTOFF: "liftoff", L.G_GROUND: "ground", L.G_SWEEP: "sweep"}
+        return tuple(Guard(names[i], guard(i)) for i in range(L.N_GUARDS))
+
+    def touchdown(
+        self, t: float, flight: np.ndarray, angle: float
+    ) -> tuple[np.ndarray, StanceContext]:
+        """The reset flight -> stance with the leg touching down ``angle`` ahead of the hip."""
+        fam, law, P, T = self._kernel
+        x, y, vx, vy = (float(q) for q in flight)
+        z = np.zeros(L.N_STANCE)
+        phi_td, foot, _, _ = families.touchdown(fam, law, P, T, float(angle), x, y, vx, vy, z)
+        return z, StanceContext(t_touchdown=float(t), foot_x=foot, phi_touchdown=phi_td)
+
+    def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
+        """The reset stance -> flight: the body's state in the ground frame."""
+        x, y, vx, vy, _ = self._call(
+            "to_ground", ctx, t, np.ascontiguousarray(z, dtype=float), ctx.foot_x
+        )
+        q = np.zeros(len(Flight))
+        q[Flight.X], q[Flight.Y], q[Flight.VX], q[Flight.VY] = x, y, vx, vy
+        return q
+
+    def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
+        """(r, r', phi) of the virtual leg."""
+        r, rd, phi, _ = self._call("polar", ctx, t, np.ascontiguousarray(z, dtype=float))
+        return r, rd, phi
+
     def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
-        """Times in stance where the flow has a kink (integrators stop there); none here."""
-        return ()
+        """Times in stance where the flow has a kink (the leg law at its toe): an integrator
+        stops there and goes on from ``stance_segment``."""
+        fam, law, P, _ = self._kernel
+        t_kink = families.kink_time(fam, law, P, ctx.phi_touchdown)
+        return (ctx.t_touchdown + t_kink,) if t_kink > 0.0 and not ctx.on_toe else ()
 
     def stance_segment(
         self, t: float, z: np.ndarray, ctx: StanceContext
     ) -> tuple[np.ndarray, StanceContext]:
-        """State and context to go on with past the break at ``t``; unchanged here."""
-        return z, ctx
+        """State and context to go on with past the kink at ``t`` (a rolling leg's jump)."""
+        fam, law, P, _ = self._kernel
+        z = np.array(z, dtype=float)
+        if families.jumps_at_kink(fam, law, P):
+            self._call("at_kink", ctx, t, z)
+        return z, dataclasses.replace(ctx, on_toe=True)
+
+    def stance_records(self, t: float, z: np.ndarray, ctx: StanceContext) -> dict[str, float]:
+        """The stance's work (J) and the energy left in the leg at liftoff, by name."""
+        row = np.full(L.N_REC, np.nan)
+        self._call("records", ctx, t, np.ascontiguousarray(z, dtype=float), row)
+        return {
+            "motor_work": float(row[L.R_W_MOTOR]),
+            "damper_loss": float(row[L.R_W_DAMPER]),
+            "spring_work": float(row[L.R_W_SPRING]),
+            "slide_work": float(row[L.R_W_SLIDE]),
+            "spring_energy_lost": float(row[L.R_U_LO]),
+        }
 
     def energy(self, x: float, y: float, vx: float, vy: float) -> float:
         """Body mechanical energy (J), potential energy measured from the ground; inf where

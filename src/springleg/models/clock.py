@@ -31,7 +31,6 @@ SLIDE_WORK)``; with the elastica leg, the compiled engine's :class:`ElasticaStan
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass, field
 from enum import IntEnum
@@ -41,13 +40,12 @@ import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
-from springleg._kernels.state import ClockStance, ElasticaStance, Flight
+from springleg._kernels.state import ClockStance, ElasticaStance
 from springleg.errors import SpringlegError
 from springleg.legs import LegLaw
 from springleg.models.base import (
     APEX_SECTION,
     GaitRules,
-    Guard,
     Linearisable,
     ModelBase,
     PoincareSection,
@@ -120,8 +118,8 @@ class ClockDrivenSLIP(ModelBase):
     def _no_reference(self) -> None:
         if not self.leg.has_reference:
             raise SpringlegError(
-                "the elastica leg runs in the compiled engine only (no reference path or exact "
-                "Jacobian): use simulate(), and finite-difference Jacobians"
+                "the elastica leg has no exact (saltation) Jacobian: use finite-difference "
+                "Jacobians"
             )
 
     def _default_sweep_limit(self) -> float:
@@ -141,123 +139,17 @@ class ClockDrivenSLIP(ModelBase):
         return self.leg.has_toe
 
     def _sweep(self, t: float, ctx: StanceContext) -> tuple[float, float, float, float]:
-        """(phi, phi', foot speed, foot travel since touchdown) at time t.
+        """(phi, phi', foot speed, foot travel since touchdown) at time t, from the family's
+        kernel (``springleg._kernels.families.clock.sweep``)."""
+        from springleg._kernels.families import clock as kernel
 
-        Sliding foot: the chord turns at C1, the foot slides at roll_speed.  Rolling foot:
-        the leg turns at C1 about its rolling contact; the chord (the inscribed angle) at
-        C1 / 2, the contact advancing r_l C1; on the toe the chord turns with the leg."""
-        w, tau = self.sweep_rate, t - ctx.t_touchdown
-        if not self._rolls():
-            vs = self.leg.roll_speed
-            return ctx.phi_touchdown + w * tau, w, vs, vs * tau
-        vc = self._radius * w
-        if ctx.on_toe:
-            t_toe = -2.0 * ctx.phi_touchdown / w  # psi = 2 phi_td + C1 tau reaches 0
-            return w * (tau - t_toe), w, 0.0, vc * t_toe
-        return ctx.phi_touchdown + 0.5 * w * tau, 0.5 * w, vc, vc * tau
-
-    @property
-    def _radius(self) -> float:
-        r = self.leg.radius
-        assert r is not None  # a rolling leg is a C-leg (the leg refuses it otherwise)
-        return r
+        _, law, P, _ = self._kernel
+        return kernel.sweep(law, P, ctx.phi_touchdown, float(t) - ctx.t_touchdown)
 
     def _phi(self, t: float, ctx: StanceContext) -> float:
         return self._sweep(t, ctx)[0]
 
-    def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        """Eq. (4) and the work quadratures (motor, damper, spring, slide)."""
-        self._no_reference()
-        m, g, b = self.mass, self.gravity, self.damping
-        r, rd = z[Z.R], z[Z.RDOT]
-        phi, w, v_foot, _ = self._sweep(t, ctx)
-        spring = self._spring_force(r, phi)  # eq. (6)
-        # damper, eq. (3): along the leg, or against the velocity relative to the foot
-        v_rel = np.array([rd, r * w]) if self.damping_mode == "velocity" else np.array([rd, 0.0])
-        damper = -b * v_rel
-        rdd = -g * math.cos(phi) + (spring + damper[0]) / m  # eq. (4)
-        if self.centripetal:
-            rdd += r * w * w
-        motor = m * (2.0 * rd * w - g * math.sin(phi)) - damper[1]
-        radial, tangential = spring + damper[0], motor + damper[1]
-        fx = radial * math.sin(phi) + tangential * math.cos(phi)
-        motor_power, slide_power = motor * r * w, v_foot * fx
-        if self._rolls():  # the motor moves the contact: the ground does no work
-            motor_power, slide_power = motor_power + slide_power, 0.0
-        out = np.zeros(len(Z))
-        out[Z.R], out[Z.RDOT] = rd, rdd
-        out[Z.MOTOR_WORK], out[Z.DAMPER_LOSS] = motor_power, -float(damper @ v_rel)
-        out[Z.SPRING_WORK], out[Z.SLIDE_WORK] = spring * rd, slide_power
-        return out
-
-    def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
-        return z[Z.R], z[Z.RDOT], self._phi(t, ctx)
-
-    def stance_breaks(self, ctx: StanceContext) -> tuple[float, ...]:
-        """The C-leg-toe law has a kink at phi = 0 (the leg reaches its toe); a rolling leg
-        gets there when its rotation 2 phi_td + C1 tau does."""
-        if self._has_toe() and self.sweep_rate > 0 and ctx.phi_touchdown < 0 and not ctx.on_toe:
-            scale = 2.0 if self._rolls() else 1.0
-            return (ctx.t_touchdown - scale * ctx.phi_touchdown / self.sweep_rate,)
-        return ()
-
-    def stance_segment(
-        self, t: float, z: np.ndarray, ctx: StanceContext
-    ) -> tuple[np.ndarray, StanceContext]:
-        """A rolling leg reaching its toe: the chord's rate doubles, and the motor, which
-        holds the leg's angle, takes the body's velocity along e_phi (horizontal here) from
-        r_l C1 + r C1 / 2 to r C1; that energy is motor work."""
-        if not (self._rolls() and self._has_toe()) or ctx.on_toe:
-            return z, ctx
-        w, r = self.sweep_rate, z[Z.R]
-        v_roll, v_toe = self._radius * w + 0.5 * r * w, r * w
-        z = z.copy()
-        z[Z.MOTOR_WORK] += 0.5 * self.mass * (v_toe**2 - v_roll**2)
-        return z, dataclasses.replace(ctx, on_toe=True)
-
-    def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
-        def liftoff(t: float, z: np.ndarray) -> float:
-            phi = self._phi(t, ctx)
-            if self.rules.liftoff == "zero-force":
-                spring = self._spring_force(z[Z.R], phi)
-                return -(spring - self.damping * z[Z.RDOT])
-            return z[Z.R] - self._rest_length(phi)
-
-        def ground(t: float, z: np.ndarray) -> float:
-            return self.rules.ground_clearance - z[Z.R] * math.cos(self._phi(t, ctx))
-
-        def sweep(t: float, z: np.ndarray) -> float:
-            return self._phi(t, ctx) - self.sweep_limit
-
-        return (Guard("liftoff", liftoff), Guard("ground", ground), Guard("sweep", sweep))
-
-    def touchdown(
-        self, t: float, flight: np.ndarray, angle: float
-    ) -> tuple[np.ndarray, StanceContext]:
-        self._no_reference()
-        x, y, vx, vy = flight
-        length = self._rest_length(-angle)
-        foot = x + length * math.sin(angle)
-        phi = -angle
-        ctx = StanceContext(t_touchdown=t, foot_x=foot, phi_touchdown=phi)
-        if self._rolls() and self._has_toe() and phi >= 0.0:
-            ctx = dataclasses.replace(ctx, on_toe=True)
-        # radial rate of the body relative to the foot is kept; the motor sets phi'
-        v_foot = self._sweep(t, ctx)[2]
-        rd = (vx - v_foot) * math.sin(phi) + vy * math.cos(phi)
-        z = np.zeros(len(Z))
-        z[Z.R], z[Z.RDOT] = length, rd
-        return z, ctx
-
-    def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        phi, w, vs, travel = self._sweep(t, ctx)
-        s, c = math.sin(phi), math.cos(phi)
-        r, rd = z[Z.R], z[Z.RDOT]
-        foot = ctx.foot_x + travel
-        q = np.zeros(len(Flight))
-        q[Flight.X], q[Flight.Y] = foot + r * s, r * c
-        q[Flight.VX], q[Flight.VY] = vs + rd * s + r * w * c, rd * c - r * w * s
-        return q
+    # the phases (flow, guards, resets, polar, the toe) are the family's kernels: ModelBase
 
     def stance_work(self, z: np.ndarray) -> dict[str, float]:
         return {

@@ -27,13 +27,12 @@ from typing import TYPE_CHECKING, ClassVar
 import numpy as np
 
 from springleg._kernels import layout as L
-from springleg._kernels.state import ConservativeStance, Flight
+from springleg._kernels.state import ConservativeStance
 from springleg.errors import SpringlegError
 from springleg.legs import LegLaw
 from springleg.models.base import (
     ENERGY_LEVEL_SECTION,
     GaitRules,
-    Guard,
     Linearisable,
     ModelBase,
     PoincareSection,
@@ -106,58 +105,7 @@ class ConservativeSLIP(ModelBase):
         return self.leg.conservative
 
     # ------------------------------------------------------------------ protocol
-    def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        """Eq. (2) with the spring and slide work as quadratures."""
-        dx, y, u, vy = z[Z.DX], z[Z.Y], z[Z.U], z[Z.VY]
-        r = math.hypot(dx, y)
-        theta = math.atan2(dx, y)
-        force = self._spring_force(r, theta)  # eq. (6)
-        ax = force / self.mass * math.sin(theta)  # eq. (2)
-        ay = -self.gravity + force / self.mass * math.cos(theta)  # eq. (2)
-        rdot = (dx * u + y * vy) / r
-        return np.array(
-            [u, vy, ax, ay, force * rdot, self.leg.roll_speed * force * math.sin(theta)]
-        )
-
-    def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]:
-        """(r, r', theta) of a stance state."""
-        dx, y = z[Z.DX], z[Z.Y]
-        r = math.hypot(dx, y)
-        return r, (dx * z[Z.U] + y * z[Z.VY]) / r, math.atan2(dx, y)
-
-    def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
-        def liftoff(t: float, z: np.ndarray) -> float:
-            r, rd, theta = self.polar(t, z, ctx)
-            if self.rules.liftoff == "zero-force":
-                return -self._spring_force(r, theta)
-            return r - self._rest_length(theta)
-
-        def ground(t: float, z: np.ndarray) -> float:
-            return self.rules.ground_clearance - z[Z.Y]
-
-        def sweep(t: float, z: np.ndarray) -> float:
-            return math.atan2(z[Z.DX], z[Z.Y]) - self.sweep_limit
-
-        return (Guard("liftoff", liftoff), Guard("ground", ground), Guard("sweep", sweep))
-
-    def touchdown(
-        self, t: float, flight: np.ndarray, angle: float
-    ) -> tuple[np.ndarray, StanceContext]:
-        x, y, vx, vy = flight
-        length = self._rest_length(-angle)
-        foot = x + length * math.sin(angle)
-        z = np.zeros(len(Z))
-        z[Z.DX], z[Z.Y], z[Z.U], z[Z.VY] = x - foot, y, vx - self.leg.roll_speed, vy
-        return z, StanceContext(t_touchdown=t, foot_x=foot, phi_touchdown=-angle)
-
-    def liftoff(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        vs = self.leg.roll_speed
-        foot = ctx.foot_x + vs * (t - ctx.t_touchdown)
-        q = np.zeros(len(Flight))
-        q[Flight.X], q[Flight.Y] = foot + z[Z.DX], z[Z.Y]
-        q[Flight.VX], q[Flight.VY] = z[Z.U] + vs, z[Z.VY]
-        return q
-
+    # the phases (flow, guards, resets, polar) are the family's kernels: ModelBase
     def stance_work(self, z: np.ndarray) -> dict[str, float]:
         spring, slide = float(z[Z.SPRING_WORK]), float(z[Z.SLIDE_WORK])
         return {"motor": 0.0, "damper": 0.0, "spring": spring, "slide": slide}

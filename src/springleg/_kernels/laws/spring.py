@@ -32,6 +32,7 @@ from springleg._kernels.layout import (
     REST_CLEG,
     REST_CLEG_TOE,
     STIFF_COSINE,
+    STIFF_LINEAR,
 )
 
 
@@ -60,13 +61,16 @@ def rest_length(P, phi):
 
 @njit(inline=True)
 def stiffness(P, phi):
-    """Radial stiffness k(phi) and dk/dphi: constant k, or eq. (11) k = k0 cos(C2 (phi + phi0)),
-    k0 at touchdown (phi = -phi0) and falling through stance."""
+    """Radial stiffness k(phi) and dk/dphi: constant k; eq. (11) k = k0 cos(C2 (phi + phi0)),
+    k0 at touchdown (phi = -phi0) and falling through stance; or k0 (1 + s (phi + phi0))."""
     k0 = P[P_STIFFNESS]
-    if int(P[P_STIFF_LAW]) == STIFF_COSINE:
+    law = int(P[P_STIFF_LAW])
+    if law == STIFF_COSINE:
         c2 = P[P_DECAY]
         arg = c2 * (phi + P[P_TD_ANGLE])
         return k0 * math.cos(arg), -k0 * c2 * math.sin(arg)  # eq. (11)
+    if law == STIFF_LINEAR:  # stiffening by the share P_DECAY per radian of sweep
+        return k0 * (1.0 + P[P_DECAY] * (phi + P[P_TD_ANGLE])), k0 * P[P_DECAY]
     return k0, 0.0
 
 
