@@ -19,6 +19,9 @@ settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
 # the engine's notes while it compiles (stderr) would change what the command-line tests read
 # on stderr depending on which test first needs a kernel; test_engine_v2 checks the notes
 os.environ["SPRINGLEG_COMPILE_NOTE"] = "0"
+# every call runs compiled, so that which code computed a result never depends on timing (the
+# plain stand-in is tested on its own, in test_engine_v2)
+os.environ["SPRINGLEG_PLAIN_STANDIN"] = "0"
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

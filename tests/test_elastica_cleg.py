@@ -213,8 +213,8 @@ def test_bad_elastica_legs():
     with pytest.raises(ValueError, match="youngs_modulus"):
         ElasticaLeg(**{**base, "youngs_modulus": -1.0})
     model = ClockDrivenSLIP(mass=2.69, leg=leg, sweep_rate=9.0)
-    with pytest.raises(ValueError, match="compiled engine only"):
-        model.stance_flow(0.0, np.zeros(6), None)
+    with pytest.raises(ValueError, match="no exact \\(saltation\\) Jacobian"):
+        model.var_state(0.0, np.zeros(6), None)
 
 
 def test_cli_rejects_a_bad_elastica_config(tmp_path):

@@ -79,6 +79,7 @@ def test_per_stance_statistics(human):
             assert np.all(s[name] == np.round(s[name])) and np.all(s[name] >= 0)
 
 
+@pytest.mark.skipif(_jit.DISABLED, reason="the kernels run uncompiled: nothing to compare")
 @pytest.mark.parametrize("name", CONFIGS)
 def test_plain_stand_in_agrees_with_the_compiled_kernel_to_the_last_bit(name):
     """While a kernel compiles, small calls run on the same source as plain Python: both give
@@ -134,6 +135,7 @@ def test_first_stride_of_a_fresh_cache_needs_no_compile(tmp_path):
     kernel compiles in the background, with a note on stderr; the next process loads the
     compiled kernel from the cache, silently, and gives the same stride."""
     env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path), SPRINGLEG_COMPILE_NOTE="1")
+    env["SPRINGLEG_PLAIN_STANDIN"] = "1"
     env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
     runs = []
     for _ in range(2):

@@ -158,7 +158,7 @@ def test_capabilities_agree_with_what_the_models_do():
     assert elastica.stance_layout is ElasticaStance and elastica.leg.contact_stance
     # its phases are the kernels: the reference path runs it; no exact Jacobian
     assert elastica.has_reference_path and not elastica.has_saltation_jacobian
-    with pytest.raises(sl.SpringlegError, match="compiled engine only"):
+    with pytest.raises(sl.SpringlegError, match="no radial force law"):
         elastica.leg.force(0.13, 0.0)
 
 
@@ -290,8 +290,8 @@ def test_leg_laws_slopes_are_the_derivatives_of_their_force(
     rest, cosine, k, decay, angle, phi, squeeze
 ):
     """The leg's law is the kernel's (one source); its analytic slopes, which the exact
-    Jacobian reads, agree with central differences of its force, and its touchdown height is
-    l0(-phi0) cos(phi0)."""
+    Jacobian reads, agree with central differences of its force, its energy is
+    k (l0 - r)^2 / 2, and its touchdown height has its closed form."""
     stiff = (
         sl.CosineStiffness(stiffness=k, decay=decay)
         if cosine
@@ -310,6 +310,6 @@ def test_leg_laws_slopes_are_the_derivatives_of_their_force(
     assert leg.energy(r, phi) == pytest.approx(
         0.5 * leg.stiffness_at(phi) * (r - leg.rest_length_at(phi)) ** 2, rel=1e-12, abs=1e-300
     )
-    assert leg.touchdown_height == pytest.approx(
-        leg.rest_length_at(-angle) * math.cos(angle), rel=1e-14
-    )
+    # closed forms: l0 cos(phi0) straight, 2 r_l cos(phi0)^2 for the C-legs (eq. 5)
+    closed = 2.0 * R_L * math.cos(angle) ** (1 if rest == 0 else 2)
+    assert leg.touchdown_height == pytest.approx(closed, rel=1e-14)

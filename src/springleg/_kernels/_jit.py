@@ -97,7 +97,12 @@ if not DISABLED:
                 Path(py_file).resolve().relative_to(_ROOT)
             except (ValueError, OSError):
                 return None  # not a kernel of this package: numba's own locators
-            return cls(py_func, py_file)
+            locator = cls(py_func, py_file)
+            try:
+                locator.ensure_cache_path()
+            except OSError:
+                return None  # an unusable folder (read-only home, a file in the way): numba's
+            return locator
 
     if _KernelLocator not in _caching.CompileResultCacheImpl._locator_classes:
         _caching.CompileResultCacheImpl._locator_classes.insert(0, _KernelLocator)

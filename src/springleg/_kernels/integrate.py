@@ -45,6 +45,8 @@ from springleg._kernels.layout import (
 )
 from springleg._kernels.records import dense_row
 
+TINY = 1e-300  # a guard at zero that is falling counts as just below it
+
 # rows of the guard work array G
 _G0, _D0, _G1, _D1, _GT, _DT = 0, 1, 2, 3, 4, 5
 N_GUARD_ROWS = 6
@@ -70,6 +72,7 @@ def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps):
     if t + hh >= t_max:
         hh = t_max - t
         last = True
+        to_kink = False  # the limit comes first: no jump
     return hh, to_kink, last
 
 
@@ -179,6 +182,10 @@ def integrate_stance(
     families.guards(family, law, P, T, phi_td, t, y, f, g0, d0)
     if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
         return OUT_STRIDE_LIMIT, END_NOT_LOADED, t, h, maxcomp, nd
+    if g0[G_LIFTOFF] >= 0.0:
+        # the liftoff guard starts at zero (rest length) and falls: armed from the start, so
+        # that a stance ending inside its first step is found (a guard must start below zero)
+        g0[G_LIFTOFF] = -TINY
     c0, dc0, _ = families.compression(family, law, P, T, phi_td, t, y)
     while True:
         attempts += 1

@@ -16,6 +16,7 @@ from concurrent.futures import FIRST_EXCEPTION, ThreadPoolExecutor, wait
 
 import numpy as np
 
+from springleg._kernels import layout as L
 from springleg._kernels._jit import DISABLED
 from springleg.engine.kernels import apex_map, specialisation
 from springleg.engine.settings import SolverSettings
@@ -166,6 +167,21 @@ def _prepare(model, states, params, settings):
     Ps = model.pack()[None, :] if params is None else np.ascontiguousarray(params, dtype=float)
     if Ps.ndim != 2 or Ps.shape[0] not in (1, states.shape[0]):
         raise SpringlegError(f"params has {Ps.shape[0]} rows for {states.shape[0]} states")
+    if params is not None:
+        # rows of another family or leg law would run under this model's kernel: refuse them
+        want = model.pack()
+        if Ps.shape[1] != want.shape[0]:
+            raise SpringlegError(
+                f"params rows have {Ps.shape[1]} entries, the model packs {want.shape[0]}: "
+                "give rows of model.pack() of models of the same family and leg law"
+            )
+        for slot, what in ((L.P_FAMILY, "model family"), (L.P_REST_LAW, "rest-length law"),
+                           (L.P_STIFF_LAW, "stiffness law")):  # fmt: skip
+            if not np.all(Ps[:, slot] == want[slot]):
+                raise SpringlegError(
+                    f"params rows hold another {what} than the model: give rows of "
+                    "model.pack() of models of the same family and leg law"
+                )
     tags, T, S = call_constants(model, settings)
     return states, Ps, S, tags, T
 

@@ -9,8 +9,10 @@
   so the first stride of a fresh process needs no compile; a larger call waits for it.
 
 The compile runs in a background thread, with a line on stderr when it starts and ends
-(``SPRINGLEG_COMPILE_NOTE=0`` silences them); a process that ends first waits for it at exit
-(so that the next run starts at once; Ctrl-C skips the wait).  Plain and compiled runs
+(``SPRINGLEG_COMPILE_NOTE=0`` silences them; ``SPRINGLEG_PLAIN_STANDIN=0`` makes every
+call wait for the compiled kernel instead of running on the plain copy); a process that
+ends first waits for it at exit (so that the next run starts at once; Ctrl-C skips the
+wait).  Plain and compiled runs
 execute the same source and agree to the last bit on this machine
 (``tests/test_engine_v2.py``).
 """
@@ -43,6 +45,12 @@ def specialisation(model, S):
     """The (family, law, method) tags of the compiled run that serves ``model`` with the
     settings vector ``S``."""
     return tags.entry(model.FAMILY, model.leg.law_kind, int(S[L.S_METHOD]))
+
+
+def _standin() -> bool:
+    """Whether small calls may run on the plain copy while a kernel compiles
+    (``SPRINGLEG_PLAIN_STANDIN=0``: every call waits for the compiled kernel)."""
+    return os.environ.get("SPRINGLEG_PLAIN_STANDIN", "1").strip() != "0"
 
 
 def _note(text: str) -> None:
@@ -99,7 +107,7 @@ class _Entry:
                 )
                 self.threads[key] = thread
                 thread.start()
-        if not thread.is_alive() or self.size(args) > INTERPRET_STRIDES:
+        if not thread.is_alive() or self.size(args) > INTERPRET_STRIDES or not _standin():
             thread.join()
             return self.compiled(*args)
         plain = getattr(_plain.load()[self.module], self.compiled.__name__)

@@ -15,7 +15,9 @@ Public API (by module; the beam solvers and fits are imported on use):
 - ``laws``: ``LegLaw``, ``RestLengthLaw``, ``StiffnessLaw`` (protocols); the legs
   ``SpringLeg``, ``PRBMLeg``, ``ElasticaLeg``; the rest-length laws ``ConstantRestLength``,
   ``CLegRestLength``, ``CLegToeRestLength``; the stiffness laws ``ConstantStiffness``,
-  ``CosineStiffness``; ``FOOT_MOTIONS``.
+  ``CosineStiffness``, and ``StiffnessLawBase``, which a new stiffness law derives from (its
+  ``value`` and ``derivative`` from the kernel's equation, docs/extending.md);
+  ``FOOT_MOTIONS``.
 - ``elastica``: ``ElasticaSolution``, ``solve_elastica``, ``cantilever_closed_form``.
 - ``prbm``: ``PRBMFit``, ``fit_prbm``: Howell's pseudo-rigid-body fit.
 - ``cleg``: ``prbm_parameters``, ``effective_stiffness``: the PRBM C-leg law (eqs. 6-20).

@@ -464,6 +464,11 @@ class _Leg:
         """k at touchdown (N/m), the engine's stiffness scale."""
         raise NotImplementedError
 
+    @property
+    def law_kind(self) -> int:
+        """Which compiled leg-force kernel serves this leg (``layout.LAW_*``)."""
+        raise NotImplementedError
+
     def pack_into(self, P: np.ndarray) -> None:
         raise NotImplementedError
 
@@ -489,8 +494,9 @@ class _Leg:
 
     @property
     def touchdown_height(self) -> float:
-        """Hip height (m) at touchdown: l0(-phi0) cos(phi0)."""
-        return self.rest_length_at(-self.touchdown_angle) * math.cos(self.touchdown_angle)
+        """Hip height (m) at touchdown: l0(-phi0) cos(phi0) (the kernel's)."""
+        law = _tags.law(self.law_kind)
+        return float(_k.touchdown_height(law, self._kernel_P, self.touchdown_angle))
 
     def check_sweep_limit(self, limit: float) -> None:
         """Refuse a stance swept from -phi0 to ``limit`` (rad) that the law cannot cover."""
@@ -700,10 +706,10 @@ class _BeamLeg(_Leg):
 
     def rest_length_at(self, phi: float) -> float:
         """Rest length (m) at leg angle ``phi`` (rad): eq. (5) while rolling, then 2 r_l."""
-        return 2.0 * self.radius * math.cos(min(float(phi), 0.0))
+        return float(_spring.cleg_toe(self._kernel_P, float(phi))[0])
 
     def rest_length_slope(self, phi: float) -> float:
-        return -2.0 * self.radius * math.sin(min(float(phi), 0.0))
+        return float(_spring.cleg_toe(self._kernel_P, float(phi))[1])
 
     def _pack_beam(self, P: np.ndarray) -> None:
         self._pack_common(P)
@@ -840,8 +846,10 @@ class ElasticaLeg(_BeamLeg):
     compliant along and across the chord (``springleg.legs.elastica_cleg``), from
     ``youngs_modulus`` and the section; rest length c-leg-toe.  It always rolls
     (``foot_motion`` "roll", ``roll_speed`` 0), needs the clock-driven model, and ends stance
-    by its own guard (the ground's normal force falls to zero); it runs in the compiled
-    engine only (``has_reference`` False)."""
+    by its own guard (the ground's normal force falls to zero).  Its force is two-dimensional
+    (the contact's table), so it has no radial force law: the reference path runs it through
+    its family's kernels, and no exact Jacobian exists (``has_reference`` False: no
+    saltation Jacobian)."""
 
     foot_motion: str = "roll"
     contact_stance: ClassVar[bool] = True
@@ -900,8 +908,8 @@ class ElasticaLeg(_BeamLeg):
 
     def _no_reference(self) -> SpringlegError:
         return SpringlegError(
-            "the elastica leg runs in the compiled engine only (no reference path or exact "
-            "Jacobian): use simulate(), and finite-difference Jacobians"
+            "the elastica leg has no radial force law (its contact force is two-dimensional) "
+            "and no exact Jacobian: use finite-difference Jacobians"
         )
 
     def force(self, r: float, phi: float) -> float:

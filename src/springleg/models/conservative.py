@@ -101,8 +101,10 @@ class ConservativeSLIP(ModelBase):
     @property
     def conserves_energy(self) -> bool:
         """A free pivot conserves energy when the leg force depends on its length alone
-        (constant laws, no foot slide); a law of the leg angle does work (reported)."""
-        return self.leg.conservative
+        (constant laws, no foot slide); a law of the leg angle does work (reported), and a
+        sweep limit that lifts a loaded leg loses the energy left in its spring."""
+        lifted = self.rules.sweep_limit is not None and self.rules.at_sweep_limit == "liftoff"
+        return self.leg.conservative and not lifted
 
     # ------------------------------------------------------------------ protocol
     # the phases (flow, guards, resets, polar) are the family's kernels: ModelBase
@@ -118,9 +120,7 @@ class ConservativeSLIP(ModelBase):
     def var_flow(self, w: np.ndarray, ctx: StanceContext) -> np.ndarray:
         return self.stance_flow(0.0, np.concatenate([w, [0.0, 0.0]]), ctx)[:4]
 
-    def _geometry(
-        self, w: np.ndarray
-    ) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
+    def _geometry(self, w: np.ndarray) -> tuple[float, float, float, float, np.ndarray, np.ndarray]:
         dx, y = w[0], w[1]
         r = math.hypot(dx, y)
         s, c = dx / r, y / r

@@ -57,9 +57,15 @@ from springleg._kernels.layout import (
     R_W_SLIDE,
     R_W_SPRING,
 )
+from springleg._kernels.state import ClockStance
 
-# stance state
-R, RDOT, W_MOTOR, W_DAMPER, W_SPRING, W_SLIDE = 0, 1, 2, 3, 4, 5
+# stance state: the layout the model indexes too (``_kernels/state.py``)
+R = int(ClockStance.R)
+RDOT = int(ClockStance.RDOT)
+W_MOTOR = int(ClockStance.MOTOR_WORK)
+W_DAMPER = int(ClockStance.DAMPER_LOSS)
+W_SPRING = int(ClockStance.SPRING_WORK)
+W_SLIDE = int(ClockStance.SLIDE_WORK)
 N_DYNAMIC = 2
 
 __all__ = ["liftoff_end"]  # shared with the conservative family

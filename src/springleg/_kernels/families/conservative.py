@@ -35,9 +35,15 @@ from springleg._kernels.layout import (
     R_W_SLIDE,
     R_W_SPRING,
 )
+from springleg._kernels.state import ConservativeStance
 
-# stance state
-DX, Y, U, VY, W_SPRING, W_SLIDE = 0, 1, 2, 3, 4, 5
+# stance state: the layout the model indexes too (``_kernels/state.py``)
+DX = int(ConservativeStance.DX)
+Y = int(ConservativeStance.Y)
+U = int(ConservativeStance.U)
+VY = int(ConservativeStance.VY)
+W_SPRING = int(ConservativeStance.SPRING_WORK)
+W_SLIDE = int(ConservativeStance.SLIDE_WORK)
 N_DYNAMIC = 4
 
 

@@ -42,9 +42,15 @@ from springleg._kernels.layout import (
     R_W_SLIDE,
     R_W_SPRING,
 )
+from springleg._kernels.state import ElasticaStance
 
-# stance state
-X, Y, VX, VY, W_MOTOR, W_DAMPER = 0, 1, 2, 3, 4, 5
+# stance state: the layout the model indexes too (``_kernels/state.py``)
+X = int(ElasticaStance.X)
+Y = int(ElasticaStance.Y)
+VX = int(ElasticaStance.VX)
+VY = int(ElasticaStance.VY)
+W_MOTOR = int(ElasticaStance.MOTOR_WORK)
+W_DAMPER = int(ElasticaStance.DAMPER_LOSS)
 N_DYNAMIC = 4
 
 
@@ -69,16 +75,16 @@ def flow(law, P, T, phi_td, t, y, out):
     ft = fscale * vft
     vrx = rl * hx1 * w  # velocity of the hip on the unloaded leg
     vry = rl * hy1 * w
-    ddr = (y[2] - vrx) * sa + (y[3] - vry) * ca  # chord-wise deflection rate
+    ddr = (y[VX] - vrx) * sa + (y[VY] - vry) * ca  # chord-wise deflection rate
     fd = -b * ddr
     fx = (fr + fd) * sa + ft * ca
     fy = (fr + fd) * ca - ft * sa
-    out[0] = y[2]
-    out[1] = y[3]
-    out[2] = fx / m
-    out[3] = fy / m - g
-    out[4] = ei / rl * vm0 * w - b * ddr * (vrx * sa + vry * ca)
-    out[5] = b * ddr * ddr
+    out[X] = y[VX]
+    out[Y] = y[VY]
+    out[VX] = fx / m
+    out[VY] = fy / m - g
+    out[W_MOTOR] = ei / rl * vm0 * w - b * ddr * (vrx * sa + vry * ca)
+    out[W_DAMPER] = b * ddr * ddr
 
 
 @njit(inline=True)
@@ -89,8 +95,8 @@ def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     ei = P[P_BENDING]
     psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
     # rates of the table coordinates; e_r' = a' e_t, e_t' = -a' e_r
-    dex = y[2] / rl - hx1 * w
-    dey = y[3] / rl - hy1 * w
+    dex = y[VX] / rl - hx1 * w
+    dey = y[VY] / rl - hy1 * w
     ddr_ = dex * sa + dey * ca + da * dt
     ddt_ = dex * ca - dey * sa - da * dr
     vfr, fr_a, fr_b, fr_c, vft, ft_a, ft_b, ft_c = leg_forces_slopes(P, T, psi, dr, dt)
@@ -102,12 +108,12 @@ def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     # damper: fd = -b q with q = (V - v_rigid) . e_r
     vrx = rl * hx1 * w
     vry = rl * hy1 * w
-    q = (y[2] - vrx) * sa + (y[3] - vry) * ca
-    ax = f[2]
-    ay = f[3]
+    q = (y[VX] - vrx) * sa + (y[VY] - vry) * ca
+    ax = f[VX]
+    ay = f[VY]
     arx = rl * hx2 * w * w
     ary = rl * hy2 * w * w
-    dq = (ax - arx) * sa + (ay - ary) * ca + da * ((y[2] - vrx) * ca - (y[3] - vry) * sa)
+    dq = (ax - arx) * sa + (ay - ary) * ca + da * ((y[VX] - vrx) * ca - (y[VY] - vry) * sa)
     fa = fr - b * q
     dfa = dfr - b * dq
     # normal force F_y = fa cos(a) - ft sin(a)
@@ -115,7 +121,7 @@ def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     dfy = dfa * ca - fa * sa * da - dft * sa - ft * ca * da
     gv[G_LIFTOFF] = -fy
     dgv[G_LIFTOFF] = -dfy
-    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - y[1]
+    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - y[Y]
     dgv[G_GROUND] = -y[VY]
     gv[G_SWEEP] = a - P[P_SWEEP_LIMIT]
     dgv[G_SWEEP] = da
@@ -128,12 +134,12 @@ def polar(law, P, T, phi_td, t, y):
     xc, _, _, _ = contact_and_energy(P, T, phi_td, t, y)
     psi, w, _, _, _, _, _, _, _, _, _, _ = kinematics(P, phi_td, t)
     vc = P[P_RADIUS] * w if psi < 0.0 else 0.0
-    dx = y[0] - xc
-    yy = y[1]
+    dx = y[X] - xc
+    yy = y[Y]
     r2 = dx * dx + yy * yy
     r = math.sqrt(r2)
-    u = y[2] - vc
-    return r, (dx * u + yy * y[3]) / r, math.atan2(dx, yy), (u * yy - dx * y[3]) / r2
+    u = y[VX] - vc
+    return r, (dx * u + yy * y[VY]) / r, math.atan2(dx, yy), (u * yy - dx * y[VY]) / r2
 
 
 @njit

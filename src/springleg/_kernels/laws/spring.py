@@ -12,8 +12,9 @@
 Every law returns its value and its derivative along the leg angle, so that guards can be
 differentiated along the flow and the energy bookkeeping stays exact.  The rest-length and
 stiffness laws are read from ``P`` at run time (one compiled kind serves the constant, c-leg,
-c-leg-toe, constant-stiffness and cosine legs); the engine steps around the c-leg-toe law's
-kink at the toe (``has_toe``).
+c-leg-toe, constant-stiffness and cosine legs).  Where the leg angle's course is known in
+advance (the clock-driven family) the engine steps around the c-leg-toe law's kink at the toe
+(``has_toe``); the conservative family's free leg angle leaves it to the error control.
 """
 
 from __future__ import annotations
