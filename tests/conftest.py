@@ -2,6 +2,7 @@ from __future__ import annotations
 
 import math
 import os
+import signal
 from pathlib import Path
 
 import pytest
@@ -15,6 +16,11 @@ from springleg.io.config import leg_from_keys
 settings.register_profile("default", derandomize=True, deadline=None)
 settings.register_profile("explore", derandomize=False, deadline=None)
 settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+
+# a suite started with SIGINT ignored (a background job of a non-interactive shell) could not
+# test Ctrl-C: give it Python's own handler back (its subprocesses then get the default)
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 # the engine's notes while it compiles (stderr) would change what the command-line tests read
 # on stderr depending on which test first needs a kernel; test_engine_v2 checks the notes
