@@ -207,8 +207,6 @@ class HybridModel(Protocol):
         self, t: float, z: np.ndarray, ctx: StanceContext
     ) -> tuple[np.ndarray, StanceContext]: ...
 
-    def stance_work(self, z: np.ndarray) -> dict[str, float]: ...
-
     def polar(self, t: float, z: np.ndarray, ctx: StanceContext) -> tuple[float, float, float]: ...
 
 
@@ -426,8 +424,7 @@ class ModelBase:
         with np.errstate(over="ignore"):
             return 0.5 * self.mass * (vx * vx + vy * vy) + self.mass * self.gravity * y
 
-    # -------- the leg's laws in plain Python, for the reference path (independent of the
-    # kernels); the leg owns them
+    # -------- the leg's laws, for the exact Jacobian (the leg evaluates them with the kernels)
     def _rest_length(self, phi: float) -> float:
         return self.leg.rest_length_at(phi)
 
@@ -441,7 +438,3 @@ class ModelBase:
     def _spring_force_slopes(self, r: float, phi: float) -> tuple[float, float]:
         """(dF/dr, dF/dphi), analytic (eq. 6, or the PRBM geometry differentiated)."""
         return self.leg.force_slopes(r, phi)
-
-    def spring_energy(self, r: float, phi: float) -> float:
-        """Energy stored in the leg spring (J) at length r and angle phi."""
-        return self.leg.energy(r, phi)

@@ -40,6 +40,7 @@ import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
+from springleg._kernels.families import clock as clock_kernel
 from springleg._kernels.state import ClockStance, ElasticaStance
 from springleg.errors import SpringlegError
 from springleg.legs import LegLaw
@@ -141,23 +142,13 @@ class ClockDrivenSLIP(ModelBase):
     def _sweep(self, t: float, ctx: StanceContext) -> tuple[float, float, float, float]:
         """(phi, phi', foot speed, foot travel since touchdown) at time t, from the family's
         kernel (``springleg._kernels.families.clock.sweep``)."""
-        from springleg._kernels.families import clock as kernel
-
         _, law, P, _ = self._kernel
-        return kernel.sweep(law, P, ctx.phi_touchdown, float(t) - ctx.t_touchdown)
+        return clock_kernel.sweep(law, P, ctx.phi_touchdown, float(t) - ctx.t_touchdown)
 
     def _phi(self, t: float, ctx: StanceContext) -> float:
         return self._sweep(t, ctx)[0]
 
     # the phases (flow, guards, resets, polar, the toe) are the family's kernels: ModelBase
-
-    def stance_work(self, z: np.ndarray) -> dict[str, float]:
-        return {
-            "motor": float(z[Z.MOTOR_WORK]),
-            "damper": float(z[Z.DAMPER_LOSS]),
-            "spring": float(z[Z.SPRING_WORK]),
-            "slide": float(z[Z.SLIDE_WORK]),
-        }
 
     # ------------------------------------------------------------------ linearisation
     # dynamic stance state w = (r, r', tau), tau the time since touchdown (phi = phi_td + C1 tau);

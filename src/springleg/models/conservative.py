@@ -108,10 +108,6 @@ class ConservativeSLIP(ModelBase):
 
     # ------------------------------------------------------------------ protocol
     # the phases (flow, guards, resets, polar) are the family's kernels: ModelBase
-    def stance_work(self, z: np.ndarray) -> dict[str, float]:
-        spring, slide = float(z[Z.SPRING_WORK]), float(z[Z.SLIDE_WORK])
-        return {"motor": 0.0, "damper": 0.0, "spring": spring, "slide": slide}
-
     # ------------------------------------------------------------------ linearisation
     # dynamic stance state w = (dx, y, u, vy); flight state q = (y, vx, vy) (x drops out)
     def var_state(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
