@@ -87,7 +87,7 @@ DECAY = 1.0
 START = (0.14, 0.5)
 # layout of the checkpointed objects (gaits, metrics, optima): raise it when one changes, so
 # that a resumed run never unpickles chunks of another layout
-CHECKPOINT_FORMAT = 4
+CHECKPOINT_FORMAT = 5
 LEG_LABELS = {
     "1-linear": "linear",
     "2-growing-length": "growing rest length",
@@ -550,8 +550,9 @@ def run(
                     seed,
                     ("stability",),
                     bounds,
-                    **common,
-                    search="local" if quick else "global",
+                    **{**common, "maxiter": 30 if quick else 40},
+                    search="global",
+                    restarts=0 if quick else 2,
                     generations=15,
                 )
             )
