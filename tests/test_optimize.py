@@ -9,6 +9,7 @@ from springleg.analysis.optimize import (
     AGREE_TOL,
     PENALTY,
     UNSETTLED_FLAG,
+    Optimum,
     optimise_gaits,
     search_box,
 )
@@ -170,3 +171,17 @@ def test_leg1_stability_optimum_agrees_from_the_quick_and_full_grids_or_says_uns
     for o in (quick, full):
         corner = [c for c in o.candidates if c.at_bound.get("sweep_rate") == "low"]
         assert all(c.value > o.metrics.spectral_radius + 0.1 for c in corner)
+
+
+@pytest.mark.parametrize(
+    ("at_bound", "settled", "flags"),
+    [
+        ({}, True, []),
+        ({"x": "low"}, True, ["optimum_at_bound"]),
+        ({}, False, ["optimum_unsettled"]),
+        ({"y": "high"}, False, ["optimum_at_bound", "optimum_unsettled"]),
+    ],
+)
+def test_an_optimum_names_its_flags_for_the_report(at_bound, settled, flags):
+    o = Optimum("stability", {"x": 0.0, "y": 3.0}, None, None, None, 1, at_bound, settled)
+    assert o.flags == flags

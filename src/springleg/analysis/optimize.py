@@ -46,6 +46,7 @@ moves) is flagged ``optimum_at_bound`` rather than read as the leg's.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from collections.abc import Callable, Sequence
@@ -123,12 +124,11 @@ class BoxSearch:
     Attributes
     ----------
     best : Candidate
-        The reported optimum: among the ends within ``objective_tol`` of the lowest, the
-        first differential evolution run's if it is one of them (it does not depend on the
-        grid), else the lowest.
+        The reported optimum: the end of lowest value.
     settled : bool
-        At least two ends lie within ``objective_tol`` of the best, and all of them within
-        ``control_tol`` of it in every control.
+        At least two independent starts end within ``objective_tol`` of the best, and all
+        ends there (the restart at the best too) lie within ``control_tol`` of it in every
+        control.
     alternatives : tuple of Candidate
         When not settled, the other distinct ends (one per optimum, the best of each),
         lowest value first; empty when settled.
@@ -332,10 +332,10 @@ def search_box(
             raise SpringlegError(
                 f"control_tol names {', '.join(sorted(unknown))}, not a control of the box"
             )
-        for n, v in control_tol.items():
-            if not (math.isfinite(v) and v > 0):
-                raise SpringlegError(f"control_tol of {n} must be positive, got {v}")
-        tol.update({n: float(v) for n, v in control_tol.items()})
+        for n, t in control_tol.items():
+            if not (math.isfinite(t) and t > 0):
+                raise SpringlegError(f"control_tol of {n} must be positive, got {t}")
+        tol.update({n: float(t) for n, t in control_tol.items()})
     stop = {n: float(STOP_TOL * w) for n, w in zip(names, width, strict=True)}
 
     def to_u(z):
@@ -552,7 +552,7 @@ def optimise_gaits(
     out: dict[str, Optimum | None] = {}
     for objective in objectives:
         found = search_box(
-            lambda u, objective=objective: ev.score(objective, u),
+            functools.partial(ev.score, objective),
             bounds,
             # a global search adds a grid of one point more per control, whose points fall
             # between the first's: a narrow basin one grid misses the other may hold
