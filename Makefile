@@ -4,13 +4,13 @@ VENV := .venv
 PY := $(VENV)/bin/python
 OUT ?= out
 
-.PHONY: demo test test-generic lint bench clean clean-cache constraints
+.PHONY: demo test test-generic lint docs bench clean clean-cache constraints
 
 # constraints.txt holds the versions the suite was last run with: a newcomer gets those
 $(VENV)/.installed: pyproject.toml constraints.txt
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
-	$(PY) -m pip install --quiet -c constraints.txt -e ".[test]"
+	$(PY) -m pip install --quiet -c constraints.txt -e ".[test,docs]"
 	touch $@
 
 demo: $(VENV)/.installed
@@ -20,10 +20,11 @@ demo: $(VENV)/.installed
 	@echo "outputs in $(OUT)/: reproduce/report.md (the study redone), edubot-literal (its gait as given), edubot-tripod (a gait that runs)"
 
 # the whole suite, then the fast suite compiled for a generic x86-64 CPU: other instructions
-# give other last bits, which no test may depend on
+# give other last bits, which no test may depend on; then the documentation, built strictly
 test: $(VENV)/.installed lint
 	$(PY) -m pytest -q
 	$(MAKE) --no-print-directory test-generic
+	$(MAKE) --no-print-directory docs
 
 test-generic: $(VENV)/.installed
 	NUMBA_CPU_NAME=generic $(PY) -m pytest -q -m "not slow" -p no:cacheprovider
@@ -33,11 +34,18 @@ lint: $(VENV)/.installed
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mypy
 
+# the site into site/, with --strict (mkdocs.yml): a broken link, a docstring mkdocstrings
+# cannot read, a tutorial cell that raises or a gallery command that fails stops the build.
+# The tutorials and the gallery's commands run as it builds; MPLBACKEND is cleared so that
+# the tutorials' kernels draw their figures inline
+docs: $(VENV)/.installed
+	env -u MPLBACKEND $(VENV)/bin/mkdocs build --strict --quiet
+
 bench: $(VENV)/.installed
 	$(PY) benchmarks/run.py
 
 clean:
-	rm -rf $(VENV) $(OUT)
+	rm -rf $(VENV) $(OUT) site
 
 # the compiled kernels are cached per digest of the kernel sources (docs/engine.md); this
 # removes every such cache of this machine

@@ -1,0 +1,159 @@
+"""The gallery page, made at build time by running the commands it shows.
+
+Every command of ``COMMANDS`` runs (as ``python -m springleg``, from the repository root) into
+``out/docs/``, and the page ``gallery.md`` shows every figure those commands wrote, under the
+command that wrote it.  The figures are found by listing the output folders, not from a list:
+a figure the tool no longer makes cannot appear, and a new figure without a caption in
+``CAPTIONS`` fails the build (as does a caption whose figure was not made), so the page stays
+complete in both directions.  The settings are small (a 20-stride run, a 7 x 6 map, the quick
+study) to keep the build short.
+"""
+
+from __future__ import annotations
+
+import os
+import shlex
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+from mkdocs.exceptions import PluginError
+from mkdocs.structure.files import File
+
+ROOT = Path(__file__).resolve().parents[2]
+OUT = Path("out/docs")  # relative to ROOT, as the page shows it
+MARKER = "<!-- gallery -->"
+FIGURES = (".png", ".gif", ".mp4")
+
+# (folder under out/docs, command with {out} for that folder, what it shows)
+COMMANDS = [
+    (
+        "simulate",
+        "springleg simulate examples/edubot-tripod.toml --strides 20 --out {out}",
+        "A run of strides from a config's initial state (the Edubot tripod gait).",
+    ),
+    (
+        "continue",
+        "springleg continue examples/human.toml --param level_speed --from 5 --to 3 --out {out}",
+        "A branch of periodic gaits followed along a parameter.",
+    ),
+    (
+        "stability-map",
+        "springleg stability-map examples/edubot-conservative.toml "
+        "--x touchdown_angle_deg=20:50:7 --y level_speed=0.1:3:6 --out {out}",
+        "The class of the periodic gait at every point of a parameter grid.",
+    ),
+    (
+        "leg-stiffness",
+        "springleg leg-stiffness examples/edubot-prbm.toml --out {out}",
+        "The pseudo-rigid-body C-leg's radial stiffness (the study's Fig. 8) against the elastica.",
+    ),
+    (
+        "reproduce",
+        "springleg reproduce --quick --out {out}",
+        "The study redone (the quick grids); tutorial 5 reads this run's report.",
+    ),
+]
+
+# ANIMATION: the place for `springleg animate` (section 2 of issue 13), filled in at merge:
+# add its entry to COMMANDS (e.g. ("animate", "springleg animate examples/edubot-tripod.toml
+# --out {out}/gait.gif", "...")) and captions for the files it writes, then delete this note
+# and the placeholder text below.
+ANIMATION_PLACEHOLDER = (
+    "## springleg animate\n\n"
+    "!!! note \"To come\"\n"
+    "    The animation of a gait (`springleg animate`) is added here when it is merged.\n"
+)
+
+# every figure the commands write, by folder/name: what a reader sees in it
+CAPTIONS = {
+    "simulate/figure4.png": "the study's Figure 4: horizontal and vertical position against time",
+    "simulate/apex.png": "apex height and speed stride by stride, settling onto the gait",
+    "continue/branch.png": "the branch: apex height and multipliers along the parameter, "
+    "with its fold",
+    "stability-map/map.png": "stable, unstable, no gait and fell across the grid",
+    "leg-stiffness/leg-stiffness.png": "stiffness against slider position and through stance, "
+    "PRBM and elastica",
+    "reproduce/figure4.png": "Figure 4 for leg 1 at the study's gait read as a tripod",
+    "reproduce/figure4-literal.png": "Figure 4 for the study's gait exactly as printed "
+    "(it does not run)",
+    "reproduce/figure10.png": "the study's Figure 10: the legs compared at their periodic gaits",
+    "reproduce/trends.png": "the study's trends checked across damping and C2",
+    "reproduce/readings_map.png": "which readings of the study give stable gaits",
+    "reproduce/readings_map_foot.png": "the same, for the readings of the foot's slide",
+}
+
+_made: dict[str, list[str]] = {}
+
+
+def _run_all() -> None:
+    root_out = ROOT / OUT
+    shutil.rmtree(root_out, ignore_errors=True)
+    env = dict(os.environ)
+    src = str(ROOT / "src")
+    env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH")) if p)
+    env.setdefault("MPLBACKEND", "Agg")
+    _made.clear()
+    for folder, command, _ in COMMANDS:
+        words = shlex.split(command.format(out=OUT / folder))
+        start = time.perf_counter()
+        proc = subprocess.run(
+            [sys.executable, "-m", "springleg", *words[1:]],
+            cwd=ROOT,
+            env=env,
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+        if proc.returncode != 0:
+            raise PluginError(
+                f"gallery: {shlex.join(words)} exited {proc.returncode}: {proc.stderr.strip()}"
+            )
+        made = sorted(
+            p.relative_to(root_out).as_posix()
+            for p in (root_out / folder).rglob("*")
+            if p.suffix in FIGURES
+        )
+        _made[folder] = made
+        print(f"gallery: {folder} in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    every = [f for names in _made.values() for f in names]
+    missing = sorted(set(every) - set(CAPTIONS))
+    stale = sorted(set(CAPTIONS) - set(every))
+    if missing:
+        raise PluginError(f"gallery: figures without a caption in CAPTIONS: {missing}")
+    if stale:
+        raise PluginError(f"gallery: captions of figures no command made: {stale}")
+
+
+def on_pre_build(config) -> None:
+    _run_all()
+
+
+def on_files(files, config):
+    for names in _made.values():
+        for name in names:
+            files.append(
+                File.generated(config, f"gallery/{name}", abs_src_path=str(ROOT / OUT / name))
+            )
+    return files
+
+
+def on_page_markdown(markdown: str, page, config, files) -> str:
+    if page.file.src_uri != "gallery.md":
+        return markdown
+    if MARKER not in markdown:
+        raise PluginError(f"gallery.md lost its marker {MARKER}")
+    parts = []
+    for folder, command, what in COMMANDS:
+        shown = command.format(out=(OUT / folder).as_posix())
+        parts.append(f"## springleg {command.split()[1]}\n\n{what}\n\n```sh\n{shown}\n```\n")
+        for name in _made[folder]:
+            caption = CAPTIONS[name]
+            if name.endswith(".mp4"):
+                parts.append(f'<video controls src="gallery/{name}"></video>\n\n*{name}*: {caption}\n')
+            else:
+                parts.append(f"![{caption}](gallery/{name})\n\n*{name}*: {caption}\n")
+    parts.append(ANIMATION_PLACEHOLDER)
+    return markdown.replace(MARKER, "\n".join(parts))
