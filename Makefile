@@ -30,7 +30,7 @@ test-generic: $(VENV)/.installed
 	NUMBA_CPU_NAME=generic $(PY) -m pytest -q -m "not slow" -p no:cacheprovider
 
 lint: $(VENV)/.installed
-	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/ruff check src tests benchmarks docs
 	$(VENV)/bin/lint-imports
 	$(VENV)/bin/mypy
 

@@ -11,8 +11,13 @@ reproduce with ``--quick``, the coarse run the README documents beside it (the f
 minutes, more than the suite's budget).  The stability map of docs/periodic-gaits.md is also
 checked against the numbers the document states.
 
-Every dotted name ``springleg.x.y`` quoted in the documents resolves, and every name in each
-subpackage's ``__all__`` imports.
+Every dotted name ``springleg.x.y`` quoted in the documents and the tutorials resolves, and
+every name in each subpackage's ``__all__`` imports.
+
+The site (mkdocs.yml): every page under docs/ is in its navigation, each API reference page
+documents exactly its subpackage's ``__all__`` with ``:::`` directives that resolve, and the
+gallery's commands are ones the command line accepts.  The build itself (``make docs``, run by
+``make test``) executes the tutorials and the gallery's commands.
 """
 
 from __future__ import annotations
@@ -27,7 +32,8 @@ import pytest
 from conftest import ROOT
 from springleg.cli import main
 
-DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
+TUTORIALS = sorted((ROOT / "docs" / "tutorials").glob("*.py"))
 SUBPACKAGES = ("analysis", "engine", "legs", "models", "sweeps", "io")
 # sub-commands that take tens of seconds to minutes as the documents write them
 SLOW_COMMANDS = {"reproduce", "stability-map", "leg-stiffness"}
@@ -124,8 +130,13 @@ def test_shell_commands_run(path, line, tmp_path, monkeypatch, capsys):
         assert len(words) == 2, f"{line!r}: one target expected"
         recipe = _make_recipe(words[1])
         if words[1] == "test":
-            # this suite is what `make test` runs (after the linters)
+            # this suite is what `make test` runs (after the linters), then the site
             assert any("pytest" in r for r in recipe), recipe
+            assert any("make" in r and "docs" in r.split() for r in recipe), recipe
+            return
+        if words[1] == "docs":
+            # the site's build (tens of seconds): make test runs it; here, that it is strict
+            assert any("mkdocs build --strict" in r for r in recipe), recipe
             return
         commands = [shlex.split(r) for r in recipe if r.startswith("springleg ")]
         assert commands, f"'make {words[1]}' runs no springleg command: {recipe}"
@@ -153,7 +164,7 @@ _DOTTED = re.compile(r"`(springleg(?:\.\w+)+)")
 
 def _dotted_names():
     names = set()
-    for path in DOCS:
+    for path in [*DOCS, *TUTORIALS]:
         names.update(_DOTTED.findall(path.read_text()))
     return sorted(names)
 
@@ -206,3 +217,86 @@ def test_readme_imports_from_the_analysis_package():
     from springleg.analysis import ReturnMap, continue_branch, find_fixed_point
 
     assert callable(find_fixed_point) and callable(continue_branch) and ReturnMap
+
+
+# ---------------------------------------------------------------------------- the site
+def _mkdocs_config() -> dict:
+    import yaml
+
+    class _Loader(yaml.SafeLoader):
+        pass
+
+    # mkdocs.yml may hold !!python/name tags (markdown extensions): read them as text
+    _Loader.add_multi_constructor("tag:yaml.org,2002:python/", lambda *a: None)
+    return yaml.load((ROOT / "mkdocs.yml").read_text(), Loader=_Loader)
+
+
+def _nav_pages(nav) -> list[str]:
+    out = []
+    for item in nav:
+        value = next(iter(item.values())) if isinstance(item, dict) else item
+        out.extend(_nav_pages(value) if isinstance(value, list) else [value])
+    return out
+
+
+def test_every_page_is_in_the_navigation():
+    docs = ROOT / "docs"
+    pages = {
+        p.relative_to(docs).as_posix()
+        for p in [*docs.rglob("*.md"), *TUTORIALS]
+        if "hooks" not in p.parts
+    }
+    nav = _nav_pages(_mkdocs_config()["nav"])
+    assert sorted(pages - set(nav)) == [], "pages missing from mkdocs.yml's nav"
+    assert sorted(set(nav) - pages) == [], "nav entries without a page"
+    assert len(TUTORIALS) == 5
+
+
+_DIRECTIVE = re.compile(r"^::: ([\w.]+)", re.M)
+
+
+@pytest.mark.parametrize("package", SUBPACKAGES)
+def test_api_pages_document_the_public_api(package):
+    mod = importlib.import_module(f"springleg.{package}")
+    text = (ROOT / "docs" / "api" / f"{package}.md").read_text()
+    targets = _DIRECTIVE.findall(text)
+    assert targets[0] == f"springleg.{package}", "the page opens with the package docstring"
+    documented = {t.rsplit(".", 1)[1] for t in targets[1:]}
+    assert documented == set(mod.__all__), (
+        f"docs/api/{package}.md: missing {sorted(set(mod.__all__) - documented)}, "
+        f"extra {sorted(documented - set(mod.__all__))}"
+    )
+    for target in targets[1:]:
+        # the directive names the defining module, where mkdocstrings reads the source
+        assert _resolve(target) is getattr(mod, target.rsplit(".", 1)[1]), target
+
+
+def test_api_index_directives_resolve():
+    for target in _DIRECTIVE.findall((ROOT / "docs" / "api" / "index.md").read_text()):
+        _resolve(target)
+
+
+def _gallery_hook():
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("gallery", ROOT / "docs/hooks/gallery.py")
+    hook = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(hook)
+    return hook
+
+
+def test_gallery_commands_parse():
+    """The gallery runs its commands at build time; here, that the CLI accepts each one."""
+    from springleg.cli import build_parser
+
+    hook = _gallery_hook()
+    assert _mkdocs_config()["hooks"] == ["docs/hooks/gallery.py"]
+    parser = build_parser()
+    folders = [folder for folder, _, _ in hook.COMMANDS]
+    assert len(set(folders)) == len(folders)
+    for folder, command, _ in hook.COMMANDS:
+        words = shlex.split(command.format(out=f"out/docs/{folder}"))
+        assert words[0] == "springleg"
+        parser.parse_args(words[1:])  # a usage error raises
+    # every caption belongs to a command's folder (what each writes is checked at build)
+    assert {c.split("/")[0] for c in hook.CAPTIONS} <= set(folders)

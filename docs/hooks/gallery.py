@@ -63,7 +63,7 @@ COMMANDS = [
 # and the placeholder text below.
 ANIMATION_PLACEHOLDER = (
     "## springleg animate\n\n"
-    "!!! note \"To come\"\n"
+    '!!! note "To come"\n'
     "    The animation of a gait (`springleg animate`) is added here when it is merged.\n"
 )
 
@@ -152,7 +152,8 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
         for name in _made[folder]:
             caption = CAPTIONS[name]
             if name.endswith(".mp4"):
-                parts.append(f'<video controls src="gallery/{name}"></video>\n\n*{name}*: {caption}\n')
+                video = f'<video controls src="gallery/{name}"></video>'
+                parts.append(f"{video}\n\n*{name}*: {caption}\n")
             else:
                 parts.append(f"![{caption}](gallery/{name})\n\n*{name}*: {caption}\n")
     parts.append(ANIMATION_PLACEHOLDER)

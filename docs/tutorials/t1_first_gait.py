@@ -67,8 +67,10 @@ fp = find_fixed_point(model, (start.height, start.speed))
 m = gait_metrics(model, fp)
 print(f"converged: {fp.converged}; apex {fp.apex_height:.4f} m at {fp.apex_speed:.4f} m/s")
 print(f"multipliers: {', '.join(f'{abs(z):.3g}' for z in fp.multipliers)}; stable: {fp.stable}")
-print(f"mean speed {m.mean_speed:.4f} m/s, stance {m.stance_time * 1e3:.1f} ms, "
-      f"duty factor {m.duty_factor:.3f}")
+print(
+    f"mean speed {m.mean_speed:.4f} m/s, stance {m.stance_time * 1e3:.1f} ms, "
+    f"duty factor {m.duty_factor:.3f}"
+)
 
 # %% [markdown]
 # The largest multiplier says how fast the run settles: a disturbance shrinks by that factor
@@ -80,5 +82,7 @@ rho = fp.spectral_radius
 gap0 = abs(apex[0] - fp.apex_height)
 predicted = int(np.ceil(np.log(1e-3 / gap0) / np.log(rho))) + 1
 observed = int(np.argmax(np.abs(apex - fp.apex_height) < 1e-3)) + 1
-print(f"first gap {gap0 * 1e3:.1f} mm, multiplier {rho:.3f}: within 1 mm after about "
-      f"{predicted} strides by the multiplier, {observed} in the run")
+print(
+    f"first gap {gap0 * 1e3:.1f} mm, multiplier {rho:.3f}: within 1 mm after about "
+    f"{predicted} strides by the multiplier, {observed} in the run"
+)

@@ -70,8 +70,10 @@ for r in radii:
     m = gait_metrics(model, fp)
     rows.append((r, fp.apex_height, m.mean_speed, fp.spectral_radius, fp.stable))
     guess = (fp.apex_height, fp.apex_speed)
-    print(f"r_l = {r * 1e3:5.1f} mm: apex {fp.apex_height:.4f} m, mean speed "
-          f"{m.mean_speed:.4f} m/s, multiplier {fp.spectral_radius:.3f}, stable {fp.stable}")
+    print(
+        f"r_l = {r * 1e3:5.1f} mm: apex {fp.apex_height:.4f} m, mean speed "
+        f"{m.mean_speed:.4f} m/s, multiplier {fp.spectral_radius:.3f}, stable {fp.stable}"
+    )
 
 # %%
 r_mm = np.array([row[0] for row in rows]) * 1e3
@@ -92,10 +94,12 @@ plt.show()
 
 # %%
 first, last = rows[0], rows[-1]
-print(f"from r_l = {first[0] * 1e3:.1f} to {last[0] * 1e3:.1f} mm: apex height "
-      f"{first[1]:.4f} -> {last[1]:.4f} m ({(last[1] - first[1]) * 1e3:+.1f} mm), mean speed "
-      f"{first[2]:.4f} -> {last[2]:.4f} m/s ({(last[2] / first[2] - 1) * 100:+.1f} %), "
-      f"multiplier {first[3]:.3f} -> {last[3]:.3f}")
+print(
+    f"from r_l = {first[0] * 1e3:.1f} to {last[0] * 1e3:.1f} mm: apex height "
+    f"{first[1]:.4f} -> {last[1]:.4f} m ({(last[1] - first[1]) * 1e3:+.1f} mm), mean speed "
+    f"{first[2]:.4f} -> {last[2]:.4f} m/s ({(last[2] / first[2] - 1) * 100:+.1f} %), "
+    f"multiplier {first[3]:.3f} -> {last[3]:.3f}"
+)
 print(f"stable at {sum(row[4] for row in rows)} of {len(rows)} radii")
 
 # %% [markdown]

@@ -60,9 +60,13 @@ plt.show()
 stable = cls == CLASSES.index("stable")
 values = np.where(stable, ds["spectral_radius"].values, np.inf)
 i, j = np.unravel_index(np.argmin(values), values.shape)
-print(f"most stable: touchdown {ds[x.name].values[i]:.0f} deg, sweep rate "
-      f"{ds[y.name].values[j]:.1f} rad/s, multiplier {values[i, j]:.3f}")
+print(
+    f"most stable: touchdown {ds[x.name].values[i]:.0f} deg, sweep rate "
+    f"{ds[y.name].values[j]:.1f} rad/s, multiplier {values[i, j]:.3f}"
+)
 row = int(np.argmin(np.abs(ds[y.name].values - 4.19)))
 angles = ds[x.name].values[stable[:, row]]
-print(f"at {ds[y.name].values[row]:.1f} rad/s: stable at touchdown angles "
-      f"{', '.join(f'{a:.0f}' for a in angles) or 'none'} (deg)")
+print(
+    f"at {ds[y.name].values[row]:.1f} rad/s: stable at touchdown angles "
+    f"{', '.join(f'{a:.0f}' for a in angles) or 'none'} (deg)"
+)

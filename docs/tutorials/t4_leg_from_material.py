@@ -25,6 +25,7 @@ from springleg.analysis import (
     stiffness_vs_angle,
     stiffness_vs_deflection,
 )
+from springleg.analysis.legstiffness import deflection_range
 
 E = 2.0e9  # Pa: a glass-fibre composite
 width, thickness = 0.02, 0.005  # m: a rectangular section
@@ -43,13 +44,12 @@ print(f"I = {I:.4g} m^4, E I = {E * I:.4g} N m^2 (the leg's: {leg.bending_stiffn
 # ## Stiffness from the point of deflection
 #
 # Moving the point of deflection d changes how much of the arc bends and where the pivot
-# sits: this is the variable-stiffness C-leg of the study's Figure 8, whose slider sets d.  The stiffness below is taken with the leg vertical, as on a force plate,
+# sits: this is the variable-stiffness C-leg of the study's Figure 8, whose slider sets d.
+# The stiffness below is taken with the leg vertical, as on a force plate,
 # over the points of deflection the PRBM covers for this leg (`deflection_range`: Howell's
 # table ends at a curvature ratio h / r_l of 2.2, and d must stay clear of the contact arc).
 
 # %%
-from springleg.analysis.legstiffness import deflection_range
-
 d_first, d_last = deflection_range(leg)
 d = np.linspace(d_first, d_last, 19)
 k_d = stiffness_vs_deflection(leg, d)
@@ -59,9 +59,11 @@ ax.set_xlabel("point of deflection d (mm of arc from the hip)")
 ax.set_ylabel("radial stiffness k (N/m)")
 ax.set_title(f"PRBM C-leg, E I = {E * I:.3g} N m^2, leg vertical")
 plt.show()
-print(f"k from {k_d.min():.0f} to {k_d.max():.0f} N/m over d = {d[0] * 1e3:.0f}.."
-      f"{d[-1] * 1e3:.0f} mm; softest at d = {d[np.argmin(k_d)] * 1e3:.0f} mm, stiffest at "
-      f"d = {d[np.argmax(k_d)] * 1e3:.0f} mm")
+print(
+    f"k from {k_d.min():.0f} to {k_d.max():.0f} N/m over d = {d[0] * 1e3:.0f}.."
+    f"{d[-1] * 1e3:.0f} mm; softest at d = {d[np.argmin(k_d)] * 1e3:.0f} mm, stiffest at "
+    f"d = {d[np.argmax(k_d)] * 1e3:.0f} mm"
+)
 
 # %% [markdown]
 # ## Stiffness through stance
@@ -77,8 +79,10 @@ ax.plot(np.degrees(phis), k_phi)
 ax.set_xlabel("leg angle phi (deg)")
 ax.set_ylabel("radial stiffness k (N/m)")
 plt.show()
-print(f"d = 70 mm: k = {k_phi[0]:.0f} N/m at touchdown, {k_phi[20]:.0f} N/m vertical, "
-      f"{k_phi[-1]:.0f} N/m at +20 deg")
+print(
+    f"d = 70 mm: k = {k_phi[0]:.0f} N/m at touchdown, {k_phi[20]:.0f} N/m vertical, "
+    f"{k_phi[-1]:.0f} N/m at +20 deg"
+)
 
 # %% [markdown]
 # Past the vertical the C-leg stands on its toe (`c-leg-toe`), so the stiffness stays at its
@@ -97,17 +101,21 @@ for dp in (0.07, 0.10):
     fp = find_fixed_point(model, (0.15, 0.5))
     m = gait_metrics(model, fp)
     results[dp] = (fp, m)
-    print(f"d = {dp * 1e3:.0f} mm: converged {fp.converged}, apex {fp.apex_height:.4f} m, "
-          f"mean speed {m.mean_speed:.4f} m/s, multiplier {fp.spectral_radius:.3f}, "
-          f"stable {fp.stable}")
+    print(
+        f"d = {dp * 1e3:.0f} mm: converged {fp.converged}, apex {fp.apex_height:.4f} m, "
+        f"mean speed {m.mean_speed:.4f} m/s, multiplier {fp.spectral_radius:.3f}, "
+        f"stable {fp.stable}"
+    )
 
 # %% [markdown]
 # Which point of deflection runs faster, from the two gaits just found:
 
 # %%
 (fa, ma), (fb, mb) = results[0.07], results[0.10]
-print(f"d = 100 mm against 70 mm: mean speed {(mb.mean_speed / ma.mean_speed - 1) * 100:+.1f} %, "
-      f"apex height {(fb.apex_height - fa.apex_height) * 1e3:+.1f} mm")
+print(
+    f"d = 100 mm against 70 mm: mean speed {(mb.mean_speed / ma.mean_speed - 1) * 100:+.1f} %, "
+    f"apex height {(fb.apex_height - fa.apex_height) * 1e3:+.1f} mm"
+)
 
 # %% [markdown]
 # The same leg from the command line: `examples/edubot-prbm.toml` holds these values

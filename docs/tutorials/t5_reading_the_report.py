@@ -65,8 +65,10 @@ legs = summary["legs"]
 print(f"{'leg':<22}{'speed m/s':>10}{'height m':>10}{'|mult|':>8}{'CoT':>7}  flags")
 for name, leg in legs.items():
     rho = max(abs(complex(*z)) for z in leg["multipliers"])
-    print(f"{name:<22}{leg['mean_speed']:>10.4f}{leg['max_height']:>10.4f}{rho:>8.3f}"
-          f"{leg['cost_of_transport']:>7.3f}  {', '.join(leg['flags']) or '-'}")
+    print(
+        f"{name:<22}{leg['mean_speed']:>10.4f}{leg['max_height']:>10.4f}{rho:>8.3f}"
+        f"{leg['cost_of_transport']:>7.3f}  {', '.join(leg['flags']) or '-'}"
+    )
 
 # %% [markdown]
 # ## Fragile results
@@ -82,9 +84,11 @@ degenerate = {n for n, leg in legs.items() if DEGENERATE & set(leg["flags"])}
 stance = {n: leg["stance_time"] for n, leg in legs.items()}
 for n in sorted(degenerate):
     others = [t for m, t in stance.items() if m != n]
-    print(f"{n}: {', '.join(sorted(DEGENERATE & set(legs[n]['flags'])))}; stance "
-          f"{stance[n] * 1e3:.1f} ms against {min(others) * 1e3:.1f}-{max(others) * 1e3:.1f} ms "
-          f"for the others, basin share {legs[n]['basin_share']}")
+    print(
+        f"{n}: {', '.join(sorted(DEGENERATE & set(legs[n]['flags'])))}; stance "
+        f"{stance[n] * 1e3:.1f} ms against {min(others) * 1e3:.1f}-{max(others) * 1e3:.1f} ms "
+        f"for the others, basin share {legs[n]['basin_share']}"
+    )
 at_bound = [n for n, leg in legs.items() if "optimum_at_bound" in leg["flags"]]
 print(f"optimum at the edge of its search box: {len(at_bound)} of {len(legs)} legs")
 
@@ -112,8 +116,10 @@ for key, reverse, what in (
     print(f"{what}: {a} at {va:.4g}, then {b} at {vb:.4g} ({abs(va / vb - 1) * 100:.1f} % apart)")
 rho = {n: max(abs(complex(*z)) for z in fair[n]["multipliers"]) for n in fair}
 order = sorted(rho, key=rho.get)
-print(f"most stable (smallest |multiplier|): {order[0]} at {rho[order[0]]:.3f}, then "
-      f"{order[1]} at {rho[order[1]]:.3f}")
+print(
+    f"most stable (smallest |multiplier|): {order[0]} at {rho[order[0]]:.3f}, then "
+    f"{order[1]} at {rho[order[1]]:.3f}"
+)
 
 # %% [markdown]
 # The study's claim that a growing rest length raises the gait (leg 2 against leg 1), checked
@@ -121,5 +127,7 @@ print(f"most stable (smallest |multiplier|): {order[0]} at {rho[order[0]]:.3f}, 
 
 # %%
 l1, l2 = legs["1-linear"], legs["2-growing-length"]
-print(f"leg 2 against leg 1: max height {l2['max_height'] / l1['max_height']:.2f} x, mean speed "
-      f"{(l2['mean_speed'] / l1['mean_speed'] - 1) * 100:+.1f} %")
+print(
+    f"leg 2 against leg 1: max height {l2['max_height'] / l1['max_height']:.2f} x, mean speed "
+    f"{(l2['mean_speed'] / l1['mean_speed'] - 1) * 100:+.1f} %"
+)

@@ -31,7 +31,32 @@ CORRECTOR_ITERATIONS = 10
 
 @dataclass(frozen=True)
 class Branch:
-    """A branch of fixed points along parameter ``name`` (in the unit the name gives)."""
+    """A branch of fixed points along parameter ``name`` (in the unit the name gives).
+
+    Made by :func:`continue_branch`; one entry per point along each array's first axis.
+
+    Parameters
+    ----------
+    name : str
+        The parameter continued (``springleg.analysis.PARAMETERS``, or ``*_deg``).
+    parameter : numpy.ndarray
+        Its value at each point (the name's unit).
+    state : numpy.ndarray
+        The fixed point in the section's coordinates, one row per point.
+    apex_height : numpy.ndarray
+        Apex height of each gait (m).
+    apex_speed : numpy.ndarray
+        Apex speed of each gait (m/s).
+    multipliers : numpy.ndarray
+        The multipliers at each point (complex, one row per point).
+    folds, flips : tuple of int
+        Indices of the points where the branch turns back (a multiplier crosses +1) and
+        where a period doubling occurs (a multiplier crosses -1).
+    message : str
+        Why the branch ended.
+    state_names : tuple of str
+        The names of the ``state`` columns.
+    """
 
     name: str
     parameter: np.ndarray
@@ -217,6 +242,40 @@ def continue_branch(
     recorded by an interrupted run of the same call, continues from the last of them and
     gives exactly the branch of an uninterrupted run (the start's fixed point and tangent are
     found again, a cheap step, and then replaced by the record).
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model at which the branch starts (its ``name`` parameter is replaced).
+    guess : (float, float)
+        Apex height (m) and apex speed (m/s) near the first gait.
+    name : str
+        The parameter to continue along.
+    start, stop : float
+        The range of the parameter, in its unit.
+    section : {"apex", "touchdown"}
+        The section of the return map.
+    max_points : int
+        Points at most (1 to ``MAX_BRANCH_POINTS``).
+    tol : float
+        Residual of each corrector.
+    step : float
+        First arclength step, as a fraction of the range.
+    settings : SolverSettings, optional
+        Engine settings of the maps.
+    resume : sequence of dict, optional
+        Points recorded by ``on_point`` in an interrupted run of the same call.
+    on_point : callable, optional
+        ``on_point(i, point)``, called as each point is accepted.
+
+    Returns
+    -------
+    Branch
+
+    Raises
+    ------
+    SpringlegError
+        Bad input, or no gait near ``guess`` at ``start``.
     """
     start, stop, max_points, guess = check_branch(
         model,

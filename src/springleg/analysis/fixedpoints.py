@@ -53,13 +53,60 @@ ACCEPT_FLOOR = 100.0
 
 def multiplier_pairs(multipliers) -> list[list[float]]:
     """Multipliers as ``[re, im]`` pairs: the one form every JSON and CSV file uses, whether
-    the multipliers are real or complex (``np.array(pairs) @ (1, 1j)`` reads them back)."""
+    the multipliers are real or complex (``np.array(pairs) @ (1, 1j)`` reads them back).
+
+    Parameters
+    ----------
+    multipliers : iterable of complex
+        Eigenvalues of a return map's Jacobian (1).
+
+    Returns
+    -------
+    list of [float, float]
+        ``[re, im]`` per multiplier.
+    """
     return [[float(complex(m).real), float(complex(m).imag)] for m in multipliers]
 
 
 @dataclass(frozen=True)
 class FixedPoint:
-    """A periodic gait (or the failed attempt at one), read by name."""
+    """A periodic gait (or the failed attempt at one), read by name.
+
+    Made by :func:`find_fixed_point` and :func:`find_fixed_points`; ``stable``,
+    ``spectral_radius`` and ``flags`` are derived from the fields.
+
+    Parameters
+    ----------
+    converged : bool
+        Whether the residual reached the search's tolerance.
+    section : {"apex", "touchdown"}
+        The section the map was taken on.
+    state : tuple of float
+        The fixed point in the section's coordinates.
+    apex_height : float
+        Apex height of the gait (m).
+    apex_speed : float
+        Horizontal speed at the apex (m/s).
+    energy : float
+        Mechanical energy at the apex (J).
+    residual : float
+        max|P(x) - x| at ``state`` (the section's units).
+    multipliers : tuple of complex
+        Eigenvalues of the map's Jacobian at the gait (1); stable when all are inside the
+        unit circle.
+    jacobian : tuple of tuple of float
+        That Jacobian.
+    jacobian_method : {"exact", "fd"}
+        How it was formed: saltation matrices and variational equations, or finite
+        differences.
+    iterations : int
+        Newton iterations taken.
+    message : str
+        How the search ended, in words.
+    descent_time : float
+        Time from apex to touchdown (s), sqrt(2 (h - y_td) / g); a gait under
+        ``GRAZING_TIME`` is flagged ``grazing``.
+    """
 
     converged: bool
     section: str
@@ -390,6 +437,37 @@ def find_fixed_point(
     apply) or ``"fd"``; ``settings`` the engine settings of the map (default
     ``returnmap.analysis_settings()``).  Bad input (wrong types, a guess that is not two
     finite numbers) raises ``SpringlegError``.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model.
+    guess : (float, float)
+        Apex height (m) and apex speed (m/s) to start from.
+    section : {"apex", "touchdown"}
+        The section of the return map.
+    energy : float, optional
+        The conservative model's energy level (J); default that of ``guess``.
+    tol : float
+        Residual max|P(x) - x| at which the search stops (the section's units).
+    max_iter : int
+        Newton iterations at most.
+    settle_strides : int
+        Strides of the map iterated from ``guess`` when Newton fails (a stable gait
+        attracts), before Newton polishes; 0 for none.
+    jacobian : {"exact", "fd"}
+        How the multipliers are formed.
+    settings : SolverSettings, optional
+        Engine settings of the map.
+
+    Returns
+    -------
+    FixedPoint
+
+    Raises
+    ------
+    SpringlegError
+        Bad input.
     """
     _check_common(model, jacobian, settings, tol)
     guess = v.vector("guess", guess, 2, "(apex height m, apex speed m/s)")
@@ -596,6 +674,35 @@ def find_fixed_points(
     energy level, apex heights (section "apex") or touchdown vy (section "touchdown"); else
     (height, speed) or (vx, vy).  Returns the distinct converged fixed points, sorted.
     ``mesh`` points per coordinate, at most ``MAX_MESH_POINTS`` (10^6) in all.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model.
+    box : sequence of (float, float)
+        One (low, high) range per section coordinate (m, m/s).
+    mesh : int
+        Mesh points per coordinate (>= 3).
+    section : {"apex", "touchdown"}
+        The section of the return map.
+    energy : float, optional
+        The conservative model's energy level (J).
+    tol : float
+        Residual at which each refinement stops.
+    jacobian : {"exact", "fd"}
+        How the multipliers are formed.
+    settings : SolverSettings, optional
+        Engine settings of the map.
+
+    Returns
+    -------
+    list of FixedPoint
+        The distinct converged fixed points, sorted.
+
+    Raises
+    ------
+    SpringlegError
+        Bad input: an empty or non-finite box, a mesh over the limit.
     """
     _check_common(model, jacobian, settings, tol)
     kw = {"settings": settings} if settings is not None else {}

@@ -41,6 +41,22 @@ def fd_jacobian(rmap, x, *, rel_step: float = 1e-5, floor: float = 0.1) -> np.nd
     step of the touchdown height, a parameter at its bound) that column is a one-sided
     difference from the defined side (first order); a column is NaN only where the map fails
     on both sides.
+
+    Parameters
+    ----------
+    rmap : ReturnMap
+        The map.
+    x : array_like
+        The section state (the map's coordinates).
+    rel_step : float
+        Step of each coordinate relative to max(|x_i|, ``floor``) (1).
+    floor : float
+        The smallest magnitude the step is taken relative to (the coordinate's unit).
+
+    Returns
+    -------
+    numpy.ndarray
+        The Jacobian, dim x dim.
     """
     x = np.asarray(x, dtype=float).ravel()
     n = x.size
@@ -193,7 +209,28 @@ def apex_jacobian_saltation(model, height: float, speed: float, *, rtol=1e-12, a
 
 
 def saltation_jacobian(rmap, x) -> np.ndarray:
-    """Exact Jacobian of ``rmap`` (a :class:`ReturnMap`, one stride) at section state ``x``."""
+    """Exact Jacobian of ``rmap`` (a :class:`ReturnMap`, one stride) at section state ``x``.
+
+    The product of the flows' variational solutions and the saltation matrices at touchdown
+    and liftoff, mapped into the section's coordinates.
+
+    Parameters
+    ----------
+    rmap : ReturnMap
+        A one-stride map of a model whose ``low_apex`` rule is ``"fail"``.
+    x : array_like
+        The section state.
+
+    Returns
+    -------
+    numpy.ndarray
+        The Jacobian, dim x dim.
+
+    Raises
+    ------
+    SpringlegError
+        A map of more than one stride, or another ``low_apex`` rule.
+    """
     if rmap.strides != 1:
         raise SpringlegError("the saltation Jacobian is written for one-stride maps")
     if rmap.model.rules.low_apex != "fail":

@@ -45,12 +45,42 @@ def slider_positions(leg: PRBMLeg, d_first=None, d_last=None, count: int = 11):
 
 
 def stiffness_vs_deflection(leg: PRBMLeg, d: np.ndarray, phi: float = 0.0) -> np.ndarray:
+    """Radial stiffness (N/m, eq. 9) of ``leg`` with its point of deflection at each ``d``.
+
+    Parameters
+    ----------
+    leg : PRBMLeg
+        The leg (its radius and E I; its own ``deflection_point`` is not used).
+    d : numpy.ndarray
+        Points of deflection, arc length from the hip (m), within the PRBM table's range.
+    phi : float
+        The leg angle (rad; default 0, the leg vertical as on a force plate).
+
+    Returns
+    -------
+    numpy.ndarray
+        k at each ``d`` (N/m).
+    """
     return np.array(
         [effective_stiffness(leg.radius, leg.bending_stiffness, float(x), phi) for x in d]
     )
 
 
 def stiffness_vs_angle(leg: PRBMLeg, phis: np.ndarray) -> np.ndarray:
+    """Radial stiffness (N/m, eq. 9) of ``leg`` through stance, at each leg angle.
+
+    Parameters
+    ----------
+    leg : PRBMLeg
+        The leg, with its point of deflection.
+    phis : numpy.ndarray
+        Leg angles from the vertical (rad; negative while the foot is ahead of the hip).
+
+    Returns
+    -------
+    numpy.ndarray
+        k at each angle (N/m).
+    """
     return np.array(
         [
             effective_stiffness(leg.radius, leg.bending_stiffness, leg.deflection_point, float(p))
@@ -61,6 +91,22 @@ def stiffness_vs_angle(leg: PRBMLeg, phis: np.ndarray) -> np.ndarray:
 
 @dataclass(frozen=True)
 class StiffnessFit:
+    """The bending stiffness that best fits measured stiffness (:func:`fit_bending_stiffness`).
+
+    Parameters
+    ----------
+    bending_stiffness : float
+        The fitted E I (N m^2).
+    youngs_modulus : float
+        The fitted E I over the leg's I (Pa).
+    scale : float
+        The fitted E I over the leg's (1).
+    rms_residual : float
+        RMS of measured minus fitted stiffness (N/m).
+    relative_rms : float
+        ``rms_residual`` over the RMS of the measured stiffness (1).
+    """
+
     bending_stiffness: float  # fitted E I, N m^2
     youngs_modulus: float  # E I fitted over the leg's I, Pa
     scale: float  # fitted E I over the leg's E I
@@ -74,7 +120,31 @@ class StiffnessFit:
 def fit_bending_stiffness(
     leg: PRBMLeg, d: np.ndarray, k_measured: np.ndarray, phi: float = 0.0
 ) -> StiffnessFit:
-    """E I of the PRBM leg that best fits measured stiffness ``k_measured`` at points ``d``."""
+    """E I of the PRBM leg that best fits measured stiffness ``k_measured`` at points ``d``.
+
+    The PRBM stiffness is proportional to E I (eq. 10), so the least-squares fit is closed
+    form: scale = (k_model . k_measured) / (k_model . k_model).
+
+    Parameters
+    ----------
+    leg : PRBMLeg
+        The leg whose E I is scaled.
+    d : numpy.ndarray
+        Points of deflection of the measurements (m).
+    k_measured : numpy.ndarray
+        The measured stiffness at each (N/m), finite and > 0.
+    phi : float
+        Leg angle of the measurements (rad; default 0, vertical).
+
+    Returns
+    -------
+    StiffnessFit
+
+    Raises
+    ------
+    SpringlegError
+        No measurement, or one that is not finite and > 0.
+    """
     k_measured = np.asarray(k_measured, dtype=float)
     if k_measured.size < 1 or not np.all(np.isfinite(k_measured)) or np.any(k_measured <= 0):
         raise SpringlegError("measured stiffness values must be finite and > 0 N/m")

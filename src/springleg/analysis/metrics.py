@@ -13,13 +13,13 @@
 | ``actuator_work`` | motor_work + law_work | J |
 | ``damper_loss`` | energy dissipated by the damper per stride | J |
 | ``cost_of_transport`` | actuator_work / (M g stride_length): 0 for the conservative model | 1 |
+| ``multipliers``, ``spectral_radius``, ``stable`` | from the fixed point | 1 |
+| ``stability_margin`` | 1 - spectral radius | 1 |
 
 ``law_work`` is the spring's work on the body plus the spring energy lost at liftoff: the leg's
 geometry changes because the hip turns it, so this work too comes from the hip; it is 0 for
 constant laws.  On a periodic gait the body's energy returns to its value, so actuator_work equals
 damper_loss + spring_energy_lost - slide_work (tested).
-| ``multipliers``, ``spectral_radius``, ``stable`` | from the fixed point | |
-| ``stability_margin`` | 1 - spectral radius | 1 |
 """
 
 from __future__ import annotations
@@ -36,7 +36,39 @@ from springleg.errors import SpringlegError
 
 @dataclass(frozen=True)
 class GaitMetrics:
-    """Metrics of one stride of a gait (the table in :mod:`springleg.analysis.metrics`)."""
+    """Metrics of one stride of a gait (the table in :mod:`springleg.analysis.metrics`).
+
+    Parameters
+    ----------
+    mean_speed : float
+        Stride length over stride time (m/s).
+    apex_speed : float
+        Horizontal speed at the apex (m/s).
+    max_height : float
+        Apex hip height (m).
+    stance_time, flight_time, stride_time : float
+        Durations (s).
+    duty_factor : float
+        Stance time over stride time (1).
+    stride_length : float
+        Forward travel per stride (m).
+    motor_work : float
+        Net work of the hip motor per stride, touchdown impulse included (J).
+    law_work : float
+        Work of the leg's rest-length and stiffness laws (J).
+    actuator_work : float
+        ``motor_work + law_work`` (J).
+    damper_loss : float
+        Energy the damper dissipates per stride (J).
+    cost_of_transport : float
+        actuator_work / (M g stride_length) (1).
+    multipliers : tuple of complex
+        The gait's multipliers (1).
+    spectral_radius : float
+        The largest |multiplier| (1).
+    stable : bool
+        All multipliers inside the unit circle.
+    """
 
     mean_speed: float
     apex_speed: float
@@ -68,7 +100,30 @@ class GaitMetrics:
 
 
 def stride_metrics(model, result, multipliers=(), spectral_radius=float("nan"), stable=False):
-    """Metrics of the last stride of a simulation result."""
+    """Metrics of the last stride of a simulation result.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model the result ran (its mass and gravity give the cost of transport).
+    result : SimulationResult
+        A run with at least one completed stride.
+    multipliers : sequence of complex
+        The gait's multipliers, when the stride is a periodic gait's.
+    spectral_radius : float
+        Their largest modulus (NaN when not known).
+    stable : bool
+        Whether the gait is stable.
+
+    Returns
+    -------
+    GaitMetrics
+
+    Raises
+    ------
+    SpringlegError
+        The result has no completed stride.
+    """
     s = result.strides
     if result.n_strides == 0:
         raise SpringlegError("no completed stride to measure")
@@ -104,7 +159,26 @@ def stride_metrics(model, result, multipliers=(), spectral_radius=float("nan"), 
 
 def gait_metrics(model, fp: FixedPoint, settings=None) -> GaitMetrics:
     """Metrics of the periodic gait ``fp`` (one stride simulated from its apex, with
-    ``settings``: by default the analyses' rtol = 1e-12, atol = 1e-14)."""
+    ``settings``: by default the analyses' rtol = 1e-12, atol = 1e-14).
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model whose gait ``fp`` is.
+    fp : FixedPoint
+        A converged fixed point.
+    settings : SolverSettings, optional
+        Engine settings of the stride.
+
+    Returns
+    -------
+    GaitMetrics
+
+    Raises
+    ------
+    SpringlegError
+        ``fp`` did not converge.
+    """
     if not fp.converged:
         raise SpringlegError(f"no periodic gait to measure: {fp.message}")
     res = simulate(

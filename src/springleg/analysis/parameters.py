@@ -103,6 +103,25 @@ def with_parameter(model, name: str, value: float):
     Level parameters (``energy``, ``level_speed``) leave the model unchanged; see
     :func:`level_energy`.  Raises ``SpringlegError`` (a ``ValueError``) with the reason when the
     value is impossible.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model to copy.
+    name : str
+        A name of ``PARAMETERS``, or its ``_deg`` form for an angle in degrees.
+    value : float
+        The new value, in the name's unit.
+
+    Returns
+    -------
+    ConservativeSLIP or ClockDrivenSLIP
+        The copy (``dataclasses.replace``; the model itself is unchanged).
+
+    Raises
+    ------
+    SpringlegError
+        An unknown name, one that does not apply to the model, or an impossible value.
     """
     base, factor = canonical(name)
     check_applies(model, name)

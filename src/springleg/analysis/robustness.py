@@ -28,6 +28,17 @@ class StepTolerance:
 
     ``at_bound`` is True when the gait survives the top of the range ``bound``: then
     ``height`` equals ``bound`` and means "at least this much", not a measured limit.
+
+    Parameters
+    ----------
+    direction : {"down", "up"}
+        A step down (the ground drops) or up.
+    height : float
+        The largest step survived (m).
+    bound : float
+        The top of the search range (m).
+    at_bound : bool
+        The gait survives ``bound``: ``height`` is a lower bound.
     """
 
     direction: str
@@ -66,6 +77,30 @@ def step_tolerance(
     Steps down are searched up to ``max_down`` (default ten touchdown heights), steps up to
     the apex height above the touchdown height.  A gait that survives the bound is returned
     with ``at_bound=True`` and the bound as its height.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model.
+    fp : FixedPoint
+        Its converged gait.
+    direction : {"down", "up"}
+        The step's direction.
+    strides : int
+        Strides the gait must run after the step to survive it.
+    tol : float
+        Width (m) at which the bisection on the step height stops.
+    max_down : float, optional
+        The largest step down searched (m); default ten touchdown heights.
+
+    Returns
+    -------
+    StepTolerance
+
+    Raises
+    ------
+    SpringlegError
+        A direction other than "down" or "up".
     """
     if direction not in ("down", "up"):
         raise SpringlegError(f"direction must be 'down' or 'up', got {direction!r}")
@@ -106,7 +141,28 @@ def basin_share(
     strides: int = 100,
     rtol: float = 1e-4,
 ) -> tuple[float, np.ndarray]:
-    """Share of the grid ``heights`` x ``speeds`` that converges to the gait, and the mask."""
+    """Share of the grid ``heights`` x ``speeds`` that converges to the gait, and the mask.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model.
+    fp : FixedPoint
+        Its converged gait.
+    heights, speeds : numpy.ndarray
+        Apex heights (m) and apex speeds (m/s) of the grid of starts.
+    strides : int
+        Strides run from each start.
+    rtol : float
+        Relative distance to the gait's apex state within which a start has converged (1).
+
+    Returns
+    -------
+    share : float
+        The share of starts that converge (0 to 1).
+    mask : numpy.ndarray of bool
+        Which starts converge, ``heights`` by ``speeds``.
+    """
     H, V = np.meshgrid(heights, speeds, indexing="ij")
     pts = np.column_stack([H.ravel(), V.ravel()])
     rmap = ReturnMap(model, strides=strides)

@@ -22,6 +22,16 @@ from springleg.models.base import flight_flow
 
 @dataclass(frozen=True)
 class ReferenceResult:
+    """What the independent scipy path returns: the outcome and the stride records.
+
+    Parameters
+    ----------
+    outcome : Outcome
+        How the run ended.
+    strides : tuple of dict
+        One dict per completed stride, keyed as the columns of ``StrideTable``.
+    """
+
     outcome: Outcome
     strides: tuple[dict, ...]
 
@@ -124,7 +134,30 @@ def simulate_reference(
     atol: float = 1e-12,
     max_stance_time: float = 10.0,
 ) -> ReferenceResult:
-    """Simulate with ``solve_ivp``; returns the outcome and a dict per completed stride."""
+    """Simulate with ``solve_ivp``; returns the outcome and a dict per completed stride.
+
+    The same right-hand sides and guards as the compiled engine (the family's kernels),
+    integrated by scipy: the independent check of :func:`springleg.simulate`.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model.
+    initial : InitialState
+        Where the run starts.
+    strides : int
+        Strides to run (>= 1).
+    method : str
+        The ``solve_ivp`` method (default ``"DOP853"``).
+    rtol, atol : float
+        Its relative and absolute tolerances (default 1e-12).
+    max_stance_time : float
+        Longest stance (s) before the run ends as ``no_liftoff``.
+
+    Returns
+    -------
+    ReferenceResult
+    """
     opts = {"method": method, "rtol": rtol, "atol": atol}
     y_td = model.touchdown_height
     t, x = initial.t, initial.x

@@ -87,6 +87,12 @@ class StrideTable:
     ``liftoff_leg_angle`` = +sweep limit.  ``apex_speed`` is the
     horizontal speed at the apex (the mean speed of a gait is a metric of
     :mod:`springleg.analysis.metrics`, ``mean_speed``).
+
+    Parameters
+    ----------
+    records : numpy.ndarray
+        The engine's read-only record array, one row per stride in the kernel's record
+        layout (built by the engine through :meth:`from_records`, not by hand).
     """
 
     records: np.ndarray
@@ -156,7 +162,19 @@ class StrideTable:
 
 @dataclass(frozen=True)
 class EventRecord:
-    """All occurrences of one named event: times and body states (ground frame)."""
+    """All occurrences of one named event: times and body states (ground frame).
+
+    Parameters
+    ----------
+    name : {"touchdown", "liftoff", "apex"}
+        The event.
+    time : numpy.ndarray
+        Its times (s), one per completed stride.
+    x, y : numpy.ndarray
+        Body position there (m); ``y`` the height above the ground.
+    vx, vy : numpy.ndarray
+        Body velocity there (m/s).
+    """
 
     name: str
     time: np.ndarray
@@ -168,7 +186,21 @@ class EventRecord:
 
 @dataclass(frozen=True)
 class Samples:
-    """Dense samples for plots: time, position, velocity, phase (0 flight, 1 stance)."""
+    """Dense samples for plots: time, position, velocity, phase (0 flight, 1 stance).
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times (s), every ``SolverSettings.sample_dt`` and at each event.
+    x, y : numpy.ndarray
+        Body position (m).
+    vx, vy : numpy.ndarray
+        Body velocity (m/s).
+    phase : numpy.ndarray
+        0 in flight, 1 in stance.
+    foot_x : numpy.ndarray
+        The foot's horizontal position (m; NaN in flight).
+    """
 
     t: np.ndarray
     x: np.ndarray
@@ -181,7 +213,19 @@ class Samples:
 
 @dataclass(frozen=True)
 class FinalState:
-    """Where the run ended: time, body state, and phase name."""
+    """Where the run ended: time, body state, and phase name.
+
+    Parameters
+    ----------
+    t : float
+        Time (s).
+    x, y : float
+        Body position (m).
+    vx, vy : float
+        Body velocity (m/s).
+    phase : {"flight", "stance"}
+        The phase the run ended in.
+    """
 
     t: float
     x: float
@@ -193,7 +237,21 @@ class FinalState:
 
 @dataclass(frozen=True)
 class SimulationResult:
-    """Outcome, stride records, final state and (optionally) dense samples of one run."""
+    """Outcome, stride records, final state and (optionally) dense samples of one run.
+
+    Parameters
+    ----------
+    outcome : Outcome
+        How the run ended (``Outcome.STRIDE_LIMIT`` is the normal end).
+    strides : StrideTable
+        One record per completed stride, read by column name.
+    final : FinalState
+        Where the run ended.
+    model, initial, settings
+        The model, initial state and engine settings the run used.
+    samples : Samples, optional
+        Dense samples (``simulate(..., dense=True)``), else None.
+    """
 
     outcome: Outcome
     strides: StrideTable

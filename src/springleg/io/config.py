@@ -283,6 +283,21 @@ class Config:
     ``solver`` holds the keys the file's ``[solver]`` table gives (``settings`` fills the rest
     with the simulation defaults); :meth:`analysis_settings` combines them with the tighter
     defaults of the return-map analyses.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The ``[model]`` and ``[leg]`` tables.
+    initial : InitialState
+        The ``[initial]`` table: where a run starts.
+    settings : SolverSettings
+        The engine settings of a simulation (``[solver]`` over the defaults).
+    strides : int
+        ``[run] strides``, the strides of ``simulate`` (default 50).
+    source : str
+        Where the config came from (its path), for messages.
+    solver : mapping
+        The keys the ``[solver]`` table gave, as written.
     """
 
     model: ConservativeSLIP | ClockDrivenSLIP
@@ -433,7 +448,24 @@ def _build(t: dict) -> Config:
 
 
 def parse_config(text: str, source: str = "<config>") -> Config:
-    """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line)."""
+    """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line).
+
+    Parameters
+    ----------
+    text : str
+        The TOML text of a config.
+    source : str
+        Its name in messages (a path).
+
+    Returns
+    -------
+    Config
+
+    Raises
+    ------
+    ConfigError
+        Text that is not TOML, an unknown key, a missing or impossible value.
+    """
     label = v.path(source)
     if not isinstance(text, str):
         raise ConfigError(f"{label}: the config must be TOML text, got {type(text).__name__}")
@@ -454,7 +486,22 @@ def parse_config(text: str, source: str = "<config>") -> Config:
 
 
 def load_config(path: str | Path) -> Config:
-    """Read and validate a TOML config file; raises :class:`ConfigError` (one line)."""
+    """Read and validate a TOML config file; raises :class:`ConfigError` (one line).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The config file (UTF-8 TOML).
+
+    Returns
+    -------
+    Config
+
+    Raises
+    ------
+    ConfigError
+        A missing or unreadable file, or what :func:`parse_config` refuses.
+    """
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError(f"the config path must be a str or Path, got {v.short(path)}")
     p = Path(path)
@@ -473,7 +520,22 @@ def load_config(path: str | Path) -> Config:
 
 
 def dump_config(model, initial, *, comment: str = "") -> str:
-    """TOML text that :func:`load_config` reads back into ``model`` and ``initial``."""
+    """TOML text that :func:`load_config` reads back into ``model`` and ``initial``.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model and its leg.
+    initial : InitialState
+        The initial state.
+    comment : str
+        Lines written as ``#`` comments at the top.
+
+    Returns
+    -------
+    str
+        The config's TOML text.
+    """
     import math as _m
 
     def val(x):

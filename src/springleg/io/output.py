@@ -35,7 +35,20 @@ STRIDE_CSV_COLUMNS = (
 
 
 def write_strides_csv(result: SimulationResult, path: str | Path) -> Path:
-    """One row per completed stride (SI units; angles in rad)."""
+    """One row per completed stride (SI units; angles in rad).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run whose strides are written (columns ``STRIDE_CSV_COLUMNS``).
+    path : str or os.PathLike
+        The CSV file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     p = Path(path)
     with p.open("w", newline="") as fh:
         w = csv.writer(fh)
@@ -57,7 +70,25 @@ def write_strides_csv(result: SimulationResult, path: str | Path) -> Path:
 
 
 def write_trajectory_csv(result: SimulationResult, path: str | Path) -> Path:
-    """Dense samples: t (s), x, y (m), vx, vy (m/s), phase, foot_x (m, stance only)."""
+    """Dense samples: t (s), x, y (m), vx, vy (m/s), phase, foot_x (m, stance only).
+
+    Parameters
+    ----------
+    result : SimulationResult
+        A run simulated with ``dense=True``.
+    path : str or os.PathLike
+        The CSV file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    ValueError
+        The result has no dense samples.
+    """
     if result.samples is None:
         raise ValueError("the result has no dense samples: simulate with dense=True")
     s = result.samples

@@ -10,7 +10,20 @@ import xarray as xr
 
 
 def write_branch_csv(branch, path: str | Path) -> Path:
-    """One row per branch point: parameter, state, apex, multipliers, stable, fold/flip marks."""
+    """One row per branch point: parameter, state, apex, multipliers, stable, fold/flip marks.
+
+    Parameters
+    ----------
+    branch : Branch
+        A branch of :func:`springleg.analysis.continue_branch`.
+    path : str or os.PathLike
+        The CSV file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     p = Path(path)
     n_mu = branch.multipliers.shape[1] if len(branch) else 0
     # a reduced apex state is the apex height itself: write each quantity once
@@ -42,7 +55,20 @@ def write_branch_csv(branch, path: str | Path) -> Path:
 
 def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     """netCDF through xarray: netCDF4 when the netCDF4 package is installed, else scipy's
-    netCDF3 writer (no extra dependency)."""
+    netCDF3 writer (no extra dependency).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A labelled result, e.g. of :func:`springleg.sweeps.stability_map`.
+    path : str or os.PathLike
+        The ``.nc`` file to write.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
     p = Path(path)
     try:
         import netCDF4  # noqa: F401

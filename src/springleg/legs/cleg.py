@@ -38,7 +38,23 @@ from springleg.legs.prbm_table import load_table, splines
 
 
 def prbm_parameters(curvature: float) -> tuple[float, float]:
-    """(rho, K_Theta) at the curvature ratio h / r_l: natural cubic splines of the table."""
+    """(rho, K_Theta) at the curvature ratio h / r_l: natural cubic splines of the table.
+
+    Parameters
+    ----------
+    curvature : float
+        The curvature ratio h / r_l of the loaded segment (1), inside the table's range.
+
+    Returns
+    -------
+    rho, K_Theta : float
+        Howell's characteristic radius factor and stiffness coefficient (1), eq. (10).
+
+    Raises
+    ------
+    SpringlegError
+        A curvature ratio outside the table.
+    """
     tab = load_table()
     k = tab[:, 0]
     if not k[0] - 1e-12 <= curvature <= k[-1] + 1e-12:
@@ -157,7 +173,29 @@ def rest_length(radius: float, phi: float) -> float:
 def effective_stiffness(
     radius, bending_stiffness, deflection_point, phi, compression: float = 1e-7
 ) -> float:
-    """Radial stiffness k = F_r / (l0 - r) at a small compression (N/m), eq. (9)."""
+    """Radial stiffness k = F_r / (l0 - r) at a small compression (N/m), eq. (9).
+
+    Eq. (9): k = k_t alpha / (n (l0 - r) cos(beta)), with k_t from eq. (10) and the
+    geometry of eqs. (12)-(20).
+
+    Parameters
+    ----------
+    radius : float
+        C-leg radius r_l (m).
+    bending_stiffness : float
+        E I of the leg (N m^2).
+    deflection_point : float
+        d, arc length from the hip to the point of deflection (m).
+    phi : float
+        Leg angle from the vertical (rad).
+    compression : float
+        The compression l0 - r at which F_r is taken, relative to r_l (1).
+
+    Returns
+    -------
+    float
+        k (N/m).
+    """
     l0 = rest_length(radius, phi)
     c = compression * radius
     return radial_force(radius, bending_stiffness, deflection_point, l0 - c, phi) / c

@@ -72,7 +72,29 @@ def _continuation(curvature, fx, fy, moment, load, steps) -> float:
 
 @dataclass(frozen=True)
 class ElasticaSolution:
-    """Deformed beam: tip position, tip angle, root moment, and the shape on request."""
+    """Deformed beam: tip position, tip angle, root moment, and the shape on request.
+
+    All in the unit beam's terms (length L = 1, EI = 1; see the module docstring).
+
+    Parameters
+    ----------
+    curvature : float
+        Initial curvature L / R (1).
+    force : (float, float)
+        End force (fx, fy), load index F L^2 / EI, in the clamp frame.
+    moment : float
+        End moment M L / EI.
+    tip : (float, float)
+        Tip position (x, y) (units of L).
+    tip_angle : float
+        Tangent angle at the tip (rad).
+    root_moment : float
+        Bending moment at the clamp, m(0) (units of EI / L).
+    s : numpy.ndarray, optional
+        Arc lengths of the shape's points (units of L), when asked for.
+    shape : numpy.ndarray, optional
+        (n, 3): x, y and theta at each of ``s``.
+    """
 
     curvature: float
     force: tuple[float, float]
@@ -163,6 +185,30 @@ def solve_elastica(
 
     Raises ``SpringlegError`` for non-finite input, a load index (|F| L^2 / EI + |M| L / EI)
     above ``MAX_LOAD_INDEX``, or when the steps fail (beyond a limit load or a snap-through).
+
+    Parameters
+    ----------
+    curvature : float
+        Initial curvature L / R of the unit beam (1; 0 straight, pi a half circle).
+    fx, fy : float
+        End force in the clamp frame, as load indices F L^2 / EI (1), fixed in direction.
+    moment : float
+        End moment M L / EI (1).
+    steps : int, optional
+        The first load step is 1/steps of the load (default: a load index of 2 per step).
+    shape_points : int
+        Points of the deformed shape to return (0: none).
+    guess : float, optional
+        The root moment to solve the full load from in one step.
+
+    Returns
+    -------
+    ElasticaSolution
+
+    Raises
+    ------
+    SpringlegError
+        Non-finite input, a load index over the limit, or load steps that fail.
     """
     for name, val in (("curvature", curvature), ("fx", fx), ("fy", fy), ("moment", moment)):
         v.finite(name, val)
@@ -206,6 +252,23 @@ def cantilever_closed_form(load_index: float) -> tuple[float, float, float]:
     Returns (x_tip, y_tip, tip_angle) for the unit beam with load index P = F L^2 / EI:
     sqrt(P) = K(k) - F(phi1, k), k^2 = (1 + sin(theta_tip)) / 2, sin(phi1) = 1 / (sqrt(2) k),
     y_tip = 1 - 2 (E(k) - E(phi1, k)) / sqrt(P), x_tip = sqrt(2 sin(theta_tip) / P).
+
+    Parameters
+    ----------
+    load_index : float
+        P = F L^2 / EI (1), > 0.
+
+    Returns
+    -------
+    x_tip, y_tip : float
+        Tip position of the unit beam (units of L).
+    tip_angle : float
+        Tangent angle at the tip (rad).
+
+    Raises
+    ------
+    SpringlegError
+        A load index that is not > 0.
     """
     from scipy.optimize import brentq
     from scipy.special import ellipe, ellipeinc, ellipk, ellipkinc

@@ -92,7 +92,31 @@ def chord_frame(psi):
 # ------------------------------------------------------------------ the contact problem
 @dataclass(frozen=True)
 class ContactSolution:
-    """Solutions of the contact problem for arrays of (psi, hip); unconverged entries are NaN."""
+    """Solutions of the contact problem for arrays of (psi, hip); unconverged entries are NaN.
+
+    Units r_l = 1 and E I = 1 (the module docstring's table).
+
+    Parameters
+    ----------
+    psi : numpy.ndarray
+        Leg rotation (rad, clockwise; 0 with the hip straight above the toe).
+    hip : (numpy.ndarray, numpy.ndarray)
+        The hip's place (x, y) (r_l).
+    fx, fy : numpy.ndarray
+        Ground reaction on the leg (E I / r_l^2).
+    s_c : numpy.ndarray
+        Arc length from the hip to the contact point (r_l).
+    toe_angle : numpy.ndarray
+        q, the tip's tilt from the ground when standing on the toe (rad; 0 rolling).
+    m0 : numpy.ndarray
+        Bending moment at the hip (E I / r_l): the motor's torque.
+    energy : numpy.ndarray
+        Elastic energy U (E I / r_l).
+    s_peak : numpy.ndarray
+        Arc length where |m| is largest, where the bending concentrates (r_l).
+    converged : numpy.ndarray of bool
+        Which entries converged.
+    """
 
     psi: np.ndarray
     hip: tuple[np.ndarray, np.ndarray]
@@ -202,6 +226,29 @@ def solve_contact(
     truncation error is about (pi / n_steps)^4.  ``clamp`` (arc length from the hip, r_l = 1)
     holds the leg rigid between the hip and the clamp, as the slider of a variable-stiffness
     leg does; the elastic part runs from the clamp to the contact.
+
+    Parameters
+    ----------
+    psi : array_like
+        Leg rotations (rad).
+    hip_x, hip_y : array_like
+        The hip's place (r_l), broadcast against ``psi``.
+    guess : numpy.ndarray, optional
+        Rows fx, fy, q to start Newton from (one step, no continuation).
+    continuation : int
+        Steps of the hip's displacement from the rigid leg's place.
+    n_steps : int
+        RK4 steps along the arc.
+    tol : float
+        Residual of the hip's place at which Newton stops (r_l).
+    max_iter : int
+        Newton iterations per step at most.
+    clamp : float
+        Arc length from the hip (r_l) up to which the leg is held rigid (0: none).
+
+    Returns
+    -------
+    ContactSolution
     """
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
     hx = np.broadcast_to(np.asarray(hip_x, dtype=float), psi.shape).astype(float)
@@ -307,7 +354,24 @@ def stiffness_matrices(psi, d_r=0.0, d_t=0.0, clamp=0.0, h: float = 1e-4) -> np.
     ``psi`` and hip displacement (d_r, d_t): K[i, j] = -d f_i / d d_j over (radial,
     tangential).  K[0, 0] is the radial stiffness, K[1, 1] the tangential one, K[0, 1] and
     K[1, 0] their coupling (equal, for a conservative leg).  Central differences of the
-    elastica with step ``h``; ``clamp``: the slider's arc length from the hip (r_l = 1)."""
+    elastica with step ``h``; ``clamp``: the slider's arc length from the hip (r_l = 1).
+
+    Parameters
+    ----------
+    psi : array_like
+        Leg rotations (rad).
+    d_r, d_t : array_like
+        The hip's displacement along and across the chord (r_l), broadcast against ``psi``.
+    clamp : array_like
+        The slider's arc length from the hip (r_l; 0: none).
+    h : float
+        Step of the central differences (r_l).
+
+    Returns
+    -------
+    numpy.ndarray
+        K, shape ``psi.shape + (2, 2)`` (E I / r_l^3).
+    """
     psi, d_r, d_t, clamp = np.broadcast_arrays(
         *(np.asarray(a, float) for a in (psi, d_r, d_t, clamp))
     )

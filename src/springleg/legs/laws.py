@@ -316,7 +316,13 @@ class StiffnessLawBase:
 # ====================================================================== rest-length laws
 @dataclass(frozen=True, kw_only=True)
 class ConstantRestLength:
-    """A straight leg of constant rest length ``length`` (m)."""
+    """A straight leg of constant rest length ``length`` (m).
+
+    Parameters
+    ----------
+    length : float
+        Rest length l0 (m), > 0.
+    """
 
     length: float
     kernel_code: ClassVar[int | None] = L.REST_CONSTANT
@@ -339,7 +345,13 @@ class ConstantRestLength:
 @dataclass(frozen=True, kw_only=True)
 class CLegRestLength:
     """Eq. (5): l0 = 2 r_l cos(phi), the chord of a rigid half circle of radius ``radius``
-    (m) from the hip to its lowest point, over the whole stance."""
+    (m) from the hip to its lowest point, over the whole stance.
+
+    Parameters
+    ----------
+    radius : float
+        C-leg radius r_l (m), > 0.
+    """
 
     radius: float
     kernel_code: ClassVar[int | None] = L.REST_CLEG
@@ -361,7 +373,13 @@ class CLegRestLength:
 @dataclass(frozen=True, kw_only=True)
 class CLegToeRestLength:
     """Eq. (5) while the leg rolls towards its toe (phi < 0), then 2 r_l on the toe
-    (``springleg.legs.cleg``)."""
+    (``springleg.legs.cleg``).
+
+    Parameters
+    ----------
+    radius : float
+        C-leg radius r_l (m), > 0.
+    """
 
     radius: float
     kernel_code: ClassVar[int | None] = L.REST_CLEG_TOE
@@ -383,7 +401,13 @@ class CLegToeRestLength:
 # ====================================================================== stiffness laws
 @dataclass(frozen=True, kw_only=True)
 class ConstantStiffness(StiffnessLawBase):
-    """A constant stiffness ``stiffness`` = k (N/m)."""
+    """A constant stiffness ``stiffness`` = k (N/m).
+
+    Parameters
+    ----------
+    stiffness : float
+        k (N/m), > 0.
+    """
 
     stiffness: float
     kernel_code: ClassVar[int | None] = L.STIFF_CONSTANT
@@ -403,7 +427,15 @@ class ConstantStiffness(StiffnessLawBase):
 @dataclass(frozen=True, kw_only=True)
 class CosineStiffness(StiffnessLawBase):
     """Eq. (11): k = k0 cos(C2 (phi + phi0)), k0 = ``stiffness`` (N/m) at touchdown and
-    C2 = ``decay`` (>= 0; the study gives no value)."""
+    C2 = ``decay`` (>= 0; the study gives no value).
+
+    Parameters
+    ----------
+    stiffness : float
+        k0, the stiffness at touchdown (N/m), > 0.
+    decay : float
+        C2 (1), >= 0; 0 (the default) is a constant stiffness.
+    """
 
     stiffness: float
     decay: float = 0.0
@@ -736,6 +768,8 @@ class PRBMLeg(_BeamLeg):
         E of the leg material (Pa).
     second_moment : float, optional
         I of the section (m^4); or give ``width`` and ``thickness`` (m) of a rectangle.
+    width, thickness : float, optional
+        Width and thickness of a rectangular section (m): I = width thickness^3 / 12.
     deflection_point : float
         d, arc length from the hip to the point of deflection (m).
     roll_speed, foot_motion
@@ -849,7 +883,25 @@ class ElasticaLeg(_BeamLeg):
     by its own guard (the ground's normal force falls to zero).  Its force is two-dimensional
     (the contact's table), so it has no radial force law: the reference path runs it through
     its family's kernels, and no exact Jacobian exists (``has_reference`` False: no
-    saltation Jacobian)."""
+    saltation Jacobian).
+
+    Parameters
+    ----------
+    touchdown_angle : float
+        Leg angle from the vertical at touchdown (rad), within the elastica table's range.
+    radius : float
+        C-leg radius r_l (m).
+    youngs_modulus : float
+        E of the leg material (Pa).
+    second_moment : float, optional
+        I of the section (m^4); or give ``width`` and ``thickness``.
+    width, thickness : float, optional
+        Width and thickness of a rectangular section (m): I = width thickness^3 / 12.
+    roll_speed : float
+        Must be 0: the leg rolls by itself.
+    foot_motion : {"roll"}
+        Always "roll".
+    """
 
     foot_motion: str = "roll"
     contact_stance: ClassVar[bool] = True

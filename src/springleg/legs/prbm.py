@@ -36,7 +36,29 @@ from springleg.legs.elastica import solve_elastica, undeformed_point
 
 @dataclass(frozen=True)
 class PRBMFit:
-    """Fitted PRBM parameters of a unit beam of initial curvature ``curvature`` = L / R."""
+    """Fitted PRBM parameters of a unit beam of initial curvature ``curvature`` = L / R.
+
+    Parameters
+    ----------
+    curvature : float
+        Initial curvature L / R (1).
+    rho : float
+        Characteristic radius factor (1): the pivot sits at (1 - rho) L from the clamp.
+    k_theta : float
+        Stiffness coefficient K_Theta (1) of k_t = rho K_Theta E I / L, eq. (10).
+    theta_max : float
+        The fit holds to ``error_tol`` for 0 <= Theta <= theta_max (rad).
+    load_max : float
+        The load index F L^2 / EI reached at ``theta_max`` (1).
+    error_tol : float
+        The relative tip error the fit is held to (1).
+    max_error : float
+        The largest relative tip error over the valid range (1).
+    k_theta_mean : float
+        The average of P_t / Theta over the range (1).
+    direction : {1, -1}
+        Sign of the end force (1: towards the side the beam curves to).
+    """
 
     curvature: float
     rho: float
@@ -110,6 +132,28 @@ def fit_prbm(
     The load index is swept over (0, ``load_max``] (default 12, past Howell's range for the
     straight beam) in ``loads`` steps; the fit's validity range is where the tip error stays
     within ``error_tol``.
+
+    Parameters
+    ----------
+    curvature : float
+        L / R of the unit beam, in [0, 2 pi].
+    error_tol : float
+        Relative tip error allowed, in (0, 1) (default 0.005, Howell's 0.5 %).
+    load_max : float, optional
+        Largest load index F L^2 / EI of the sweep (default 12).
+    loads : int
+        Load steps of the sweep (2 to 10,000).
+    direction : {1, -1}
+        Sign of the end force (1: towards the side the beam curves to).
+
+    Returns
+    -------
+    PRBMFit
+
+    Raises
+    ------
+    SpringlegError
+        A value out of its range.
     """
     if direction not in (1, -1):
         raise SpringlegError(f"direction must be 1 or -1, got {direction!r}")

@@ -100,7 +100,15 @@ class GaitRules:
 
 @dataclass(frozen=True)
 class Guard:
-    """A named stance guard: ``function(t, z)`` fires when it rises through zero."""
+    """A named stance guard: ``function(t, z)`` fires when it rises through zero.
+
+    Parameters
+    ----------
+    name : str
+        The guard's name (``"liftoff"``, ``"ground"``, ``"sweep"``, ...).
+    function : callable
+        ``function(t, z) -> float`` of the time (s) and the stance state.
+    """
 
     name: str
     function: Callable[[float, np.ndarray], float]
@@ -123,6 +131,15 @@ class PoincareSection:
     ``coordinates`` name the map's state at an apex (``apex_height`` m, ``apex_speed`` m/s);
     ``energy_level``: the map lives on one energy level (the speed follows from the height),
     so its dimension is one less than the apex state's.
+
+    Parameters
+    ----------
+    name : {"apex", "touchdown"}
+        Where the map is taken.
+    coordinates : tuple of str
+        The names of the map's coordinates.
+    energy_level : bool
+        True when the map lives on one energy level (the conservative model).
     """
 
     name: str

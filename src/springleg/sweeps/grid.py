@@ -16,7 +16,23 @@ from springleg.limits import MAX_AXIS_POINTS
 @dataclass(frozen=True)
 class Axis:
     """``num`` values of parameter ``name`` from ``start`` to ``stop`` (inclusive);
-    2 <= ``num`` <= ``MAX_AXIS_POINTS`` (10^4)."""
+    2 <= ``num`` <= ``MAX_AXIS_POINTS`` (10^4).
+
+    Parameters
+    ----------
+    name : str
+        A parameter of ``springleg.analysis.PARAMETERS``, or its ``_deg`` form for an angle
+        in degrees (``touchdown_angle_deg``).
+    start, stop : float
+        The first and last values, start < stop, in the parameter's unit (SI, or degrees).
+    num : int
+        The number of values, 2 to ``MAX_AXIS_POINTS``.
+
+    Raises
+    ------
+    SpringlegError
+        An unknown name, non-finite or reversed ends, or a count out of range.
+    """
 
     name: str
     start: float
@@ -55,7 +71,22 @@ class Axis:
 
 
 def parse_axis(text: str) -> Axis:
-    """``NAME=START:STOP:NUM`` -> :class:`Axis` (one-line error otherwise)."""
+    """``NAME=START:STOP:NUM`` -> :class:`Axis` (one-line error otherwise).
+
+    Parameters
+    ----------
+    text : str
+        The axis as the command line takes it, e.g. ``touchdown_angle_deg=20:50:31``.
+
+    Returns
+    -------
+    Axis
+
+    Raises
+    ------
+    SpringlegError
+        Text that does not read NAME=START:STOP:NUM, or an axis :class:`Axis` refuses.
+    """
     v.instance("axis", text, str, "text NAME=START:STOP:NUM")
     name, sep, rest = text.partition("=")
     parts = rest.split(":")

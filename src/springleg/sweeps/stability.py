@@ -460,6 +460,9 @@ def stability_map(
         Seed of the search; for the conservative model, also its energy level unless an axis
         is ``energy`` or ``level_speed`` or ``energy`` is given.
     x, y : Axis
+        The grid's axes: a parameter name (``springleg.analysis.PARAMETERS``) and its values.
+    energy : float, optional
+        The conservative model's energy level (J), where no axis sets it.
     mesh : int
         Apex heights in the mesh search of the conservative model (two fixed points closer
         than the mesh spacing, near a fold, can be missed).
