@@ -14,12 +14,13 @@ theme:
     - navigation.sections
     - content.code.copy
 
-# the gallery's generator is build code, not a page
+# the build's hooks (the gallery's generator, the docstrings' roles) are code, not pages
 exclude_docs: |
   hooks/
 
 hooks:
   - docs/hooks/gallery.py
+  - docs/hooks/roles.py
 
 nav:
   - Home: index.md

@@ -290,7 +290,7 @@ def test_gallery_commands_parse():
     from springleg.cli import build_parser
 
     hook = _gallery_hook()
-    assert _mkdocs_config()["hooks"] == ["docs/hooks/gallery.py"]
+    assert "docs/hooks/gallery.py" in _mkdocs_config()["hooks"]
     parser = build_parser()
     folders = [folder for folder, _, _ in hook.COMMANDS]
     assert len(set(folders)) == len(folders)

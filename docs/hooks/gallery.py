@@ -17,6 +17,7 @@ import shutil
 import subprocess
 import sys
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from mkdocs.exceptions import PluginError
@@ -88,36 +89,46 @@ CAPTIONS = {
 _made: dict[str, list[str]] = {}
 
 
-def _run_all() -> None:
+def _run(folder: str, command: str, env: dict) -> tuple[list[str], float]:
+    """Run one command into out/docs/FOLDER; the figures it wrote and its time (s)."""
+    words = shlex.split(command.format(out=OUT / folder))
+    start = time.perf_counter()
+    proc = subprocess.run(
+        [sys.executable, "-m", "springleg", *words[1:]],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        check=False,
+    )
+    if proc.returncode != 0:
+        raise PluginError(
+            f"gallery: {shlex.join(words)} exited {proc.returncode}: {proc.stderr.strip()}"
+        )
     root_out = ROOT / OUT
-    shutil.rmtree(root_out, ignore_errors=True)
+    made = sorted(
+        p.relative_to(root_out).as_posix()
+        for p in (root_out / folder).rglob("*")
+        if p.suffix in FIGURES
+    )
+    return made, time.perf_counter() - start
+
+
+def _run_all() -> None:
+    shutil.rmtree(ROOT / OUT, ignore_errors=True)
     env = dict(os.environ)
     src = str(ROOT / "src")
     env["PYTHONPATH"] = os.pathsep.join(p for p in (src, env.get("PYTHONPATH")) if p)
     env.setdefault("MPLBACKEND", "Agg")
     _made.clear()
-    for folder, command, _ in COMMANDS:
-        words = shlex.split(command.format(out=OUT / folder))
-        start = time.perf_counter()
-        proc = subprocess.run(
-            [sys.executable, "-m", "springleg", *words[1:]],
-            cwd=ROOT,
-            env=env,
-            capture_output=True,
-            text=True,
-            check=False,
-        )
-        if proc.returncode != 0:
-            raise PluginError(
-                f"gallery: {shlex.join(words)} exited {proc.returncode}: {proc.stderr.strip()}"
-            )
-        made = sorted(
-            p.relative_to(root_out).as_posix()
-            for p in (root_out / folder).rglob("*")
-            if p.suffix in FIGURES
-        )
-        _made[folder] = made
-        print(f"gallery: {folder} in {time.perf_counter() - start:.1f} s", file=sys.stderr)
+    # two at a time (each command is one process), the longest (last in COMMANDS) first: the
+    # build's longest part halves on two cores; the page keeps the order of COMMANDS
+    with ThreadPoolExecutor(max_workers=min(2, os.cpu_count() or 1)) as pool:
+        runs = {f: pool.submit(_run, f, command, env) for f, command, _ in reversed(COMMANDS)}
+        for folder, _, _ in COMMANDS:
+            run = runs[folder]
+            _made[folder], seconds = run.result()
+            print(f"gallery: {folder} in {seconds:.1f} s", file=sys.stderr)
     every = [f for names in _made.values() for f in names]
     missing = sorted(set(every) - set(CAPTIONS))
     stale = sorted(set(CAPTIONS) - set(every))

@@ -45,11 +45,10 @@ fig, ax = plt.subplots(figsize=(6.5, 4))
 mesh = ax.pcolormesh(
     ds[x.name].values, ds[y.name].values, rho.values.T, shading="nearest", cmap="viridis"
 )
-ax.contour(ds[x.name].values, ds[y.name].values, rho.values.T, levels=[1.0], colors="w")
 fig.colorbar(mesh, label="largest |multiplier| (1)")
 ax.set_xlabel("touchdown angle (deg)")
 ax.set_ylabel("sweep rate (rad/s)")
-ax.set_title("C-leg, r_l = 67.5 mm, k = 4200 N/m (white: |multiplier| = 1)")
+ax.set_title("C-leg, r_l = 67.5 mm, k = 4200 N/m (blank: no gait, fell or none)")
 plt.show()
 
 # %% [markdown]
