@@ -79,7 +79,19 @@ class ClockDrivenSLIP(ModelBase):
     centripetal : bool
         Keep the r phi'^2 term (default True) or use eq. (4) as printed.
     damping_mode : {"radial", "velocity"}
+        What the damper of eq. (3) opposes: the radial rate r' (eq. 4, default) or the
+        mass's velocity (the study's text).
     rules : GaitRules
+        How stance ends and the next one starts (the choices the study leaves open).
+
+    Notes
+    -----
+    Stance, eq. (4), with the damper of eq. (3) in parallel with the spring:
+    phi' = C1 (``sweep_rate``), r'' = r C1^2 - g cos(phi) + (k/M) (l0 - r) - (b/M) r', with
+    ``gravity`` = g the magnitude (the study folds the sign into g).  The printed eq. (4) has
+    no centripetal term r C1^2; ``centripetal=False`` drops it to match.
+    Holding phi' = C1 from touchdown on makes the tangential velocity jump to r C1 there:
+    the motor's touchdown work, besides its work in stance.
     """
 
     FAMILY: ClassVar[int] = L.FAMILY_CLOCK

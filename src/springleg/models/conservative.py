@@ -56,6 +56,15 @@ class ConservativeSLIP(ModelBase):
     leg : LegLaw
         A :class:`springleg.SpringLeg` or :class:`springleg.PRBMLeg`.
     rules : GaitRules
+        How stance ends and the next one starts (the choices the study leaves open).
+
+    Notes
+    -----
+    Flight, eq. (1): x'' = 0, y'' = -g.  Stance, eq. (2), theta the leg's angle from the
+    vertical and r the distance foot -> mass:
+    x'' = (k/M) (l0 - r) sin(theta), y'' = -g + (k/M) (l0 - r) cos(theta).  The study folds
+    the sign into g (g = -9.8 m/s^2); here ``gravity`` is the magnitude.  The leg touches
+    down at the fixed angle ``leg.touchdown_angle`` and lifts off at its rest length.
 
     Examples
     --------
