@@ -36,10 +36,9 @@ lint: $(VENV)/.installed
 
 # the site into site/, with --strict (mkdocs.yml): a broken link, a docstring mkdocstrings
 # cannot read, a tutorial cell that raises or a gallery command that fails stops the build.
-# The tutorials and the gallery's commands run as it builds; MPLBACKEND is cleared so that
-# the tutorials' kernels draw their figures inline
+# The tutorials and the gallery's commands run as it builds (about a minute on 2 cores)
 docs: $(VENV)/.installed
-	env -u MPLBACKEND $(VENV)/bin/mkdocs build --strict --quiet
+	$(VENV)/bin/mkdocs build --strict --quiet
 
 bench: $(VENV)/.installed
 	$(PY) benchmarks/run.py
