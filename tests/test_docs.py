@@ -300,3 +300,19 @@ def test_gallery_commands_parse():
         parser.parse_args(words[1:])  # a usage error raises
     # every caption belongs to a command's folder (what each writes is checked at build)
     assert {c.split("/")[0] for c in hook.CAPTIONS} <= set(folders)
+
+
+_FIGURE_NAME = re.compile(r"""["']([\w.{}-]+\.(?:png|gif|mp4))["']""")
+
+
+def test_gallery_shows_every_figure_the_tool_names():
+    """Each figure file name the package writes (a literal in its source) has a caption in
+    the gallery: a new figure cannot be left out of it.  The build checks the other way (a
+    caption whose figure no command made fails it)."""
+    hook = _gallery_hook()
+    named = set()
+    for path in (ROOT / "src" / "springleg").rglob("*.py"):
+        named.update(_FIGURE_NAME.findall(path.read_text()))
+    assert len(named) >= 10, sorted(named)
+    shown = {c.rsplit("/", 1)[-1] for c in hook.CAPTIONS}
+    assert sorted(named - shown) == [], "figures the gallery does not show"
