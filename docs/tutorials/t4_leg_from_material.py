@@ -83,10 +83,12 @@ print(
     f"d = 70 mm: k = {k_phi[0]:.0f} N/m at touchdown, {k_phi[20]:.0f} N/m vertical, "
     f"{k_phi[-1]:.0f} N/m at +20 deg"
 )
+late = k_phi[phis >= 0]
+print(f"from the vertical on, k varies by {np.ptp(late):.3g} N/m")
 
 # %% [markdown]
-# Past the vertical the C-leg stands on its toe (`c-leg-toe`), so the stiffness stays at its
-# vertical value.
+# Past the vertical the C-leg stands on its toe (`c-leg-toe`): the geometry stops changing,
+# and so does the stiffness, as the last line shows.
 #
 # ## The gait of the designed leg
 #
