@@ -16,14 +16,9 @@ import re
 
 import springleg
 
-# analysis/optimize.py is being rewritten on another branch (its search, Optimum's fields):
-# its docstrings are completed there or at the merge, not edited here twice.  Each entry must
-# still be an offender (test_pending_entries_are_still_missing): a fixed one leaves the list.
-PENDING = {
-    "springleg.analysis.Optimum",
-    "springleg.analysis.optimise_gait",
-    "springleg.analysis.optimise_gaits",
-}
+# an entry here must still be an offender (test_pending_entries_are_still_missing): a fixed
+# one leaves the list
+PENDING: set[str] = set()
 PACKAGES = (
     "springleg",
     *(f"springleg.{p}" for p in ("models", "legs", "engine", "analysis", "sweeps", "io")),

@@ -87,7 +87,7 @@ RESTART = "restart at the best"
 class Candidate:
     """Where one start of a search ended.
 
-    Attributes
+    Parameters
     ----------
     controls : dict of str to float
         The controls at the end, in their units (degrees where the name says so).
@@ -121,7 +121,7 @@ class Candidate:
 class BoxSearch:
     """The ends of a search from independent starts, and whether they agree.
 
-    Attributes
+    Parameters
     ----------
     best : Candidate
         The reported optimum: the end of lowest value.
@@ -154,15 +154,45 @@ class BoxSearch:
 
 @dataclass(frozen=True)
 class Optimum:
-    """The best stable gait found for one objective.
+    """The best stable gait found for one objective, and whether the search settled it.
 
-    ``at_bound`` maps each control that lies at an edge of its range to ``"low"`` or
-    ``"high"`` (empty when the optimum is inside the box).  ``settled`` says whether
-    independent starts found the same optimum (within ``control_tol`` in each control and
-    ``objective_tol`` in the objective); when not, ``alternatives`` holds the other distinct
-    candidates with their values (``Candidate.value``, ``Candidate.metrics``).  ``seed`` is
-    the first differential evolution seed of a global search (None for a local one);
-    ``candidates`` every start's end.  ``flags`` names the conditions for the report.
+    Parameters
+    ----------
+    objective : str
+        One of ``OBJECTIVES``.
+    controls : dict of str to float
+        The optimum's controls, in their units (degrees where the name says so).
+    model
+        The model at those controls.
+    fixed_point : FixedPoint
+        Its stable periodic gait.
+    metrics : GaitMetrics
+        The gait's metrics (mean speed, cost of transport, spectral radius, ...).
+    evaluations : int
+        Control points at which a gait was sought.
+    at_bound : dict of str to str
+        Each control at an edge of its range, ``"low"`` or ``"high"`` (empty inside the
+        box): there the optimum is the box's, and a wider box may do better.
+    settled : bool
+        Whether independent starts found the same optimum: at least two of them end within
+        ``objective_tol`` of its value, and every end there lies within ``control_tol`` of
+        it in every control.
+    alternatives : tuple of Candidate
+        When not settled, the other distinct ends with their values and gaits
+        (``Candidate.value``, ``Candidate.metrics``), best first; empty when settled.
+    candidates : tuple of Candidate
+        Every start's end, in the order the starts ran.
+    seed : int or None
+        The first differential evolution seed of a global search (None: none ran).
+    control_tol, stop_tol : dict of str to float
+        The agreement and the stopping tolerance of each control, in its unit.
+    objective_tol : float
+        The objective's agreement tolerance, in its unit (``OBJECTIVE_TOL``).
+
+    Notes
+    -----
+    ``flags`` names the conditions the report marks: ``optimum_at_bound`` and
+    ``optimum_unsettled``.
     """
 
     objective: str
@@ -611,9 +641,32 @@ def optimise_gait(
     generations: int = 15,
     seed: int = 0,
 ) -> Optimum | None:
-    """Best stable gait of ``model`` for ``objective`` over the control box ``bounds``
-    (``optimise_gaits`` with one objective).  Returns None when no start reached a stable
-    gait."""
+    """Best stable gait of ``model`` for one objective over the control box ``bounds``
+    (``optimise_gaits`` with one objective).
+
+    Parameters
+    ----------
+    model
+        The model whose controls are varied (``with_parameter`` names).
+    guess : (float, float)
+        Apex height (m) and speed (m/s) to start the first fixed-point search from.
+    objective : str
+        One of ``OBJECTIVES``.
+    bounds : dict of str to (float, float)
+        Each control's range, in its unit (degrees where the name says so).
+    grid, maxiter, starts, search, generations, seed
+        As for ``optimise_gaits``.
+
+    Returns
+    -------
+    Optimum or None
+        None when no start reached a stable gait.
+
+    Raises
+    ------
+    SpringlegError
+        For an unknown objective, control or search, or a bad range or count.
+    """
     if objective not in OBJECTIVES:
         raise SpringlegError(f"objective must be one of {', '.join(OBJECTIVES)}, got {objective!r}")
     return optimise_gaits(
