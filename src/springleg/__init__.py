@@ -11,8 +11,11 @@ Examples
 >>> cfg = sl.load_config("examples/edubot.toml")          # doctest: +SKIP
 >>> res = sl.simulate(cfg.model, cfg.initial, strides=50)  # doctest: +SKIP
 >>> res.outcome, res.strides["apex_height"]                # doctest: +SKIP
+>>> res = sl.simulate(cfg.model, cfg.initial, 3, dense=True)  # doctest: +SKIP
+>>> sl.animate(res, "gait.gif")                             # doctest: +SKIP
 """
 
+from springleg._exports import lazy_exports
 from springleg._version import __version__
 from springleg.engine import (
     EventRecord,
@@ -61,7 +64,23 @@ __all__ = [
     "SpringlegError",
     "StrideTable",
     "__version__",
+    "animate",
+    "frame_strip",
     "load_config",
     "parse_config",
+    "phase_portraits",
+    "return_map_figure",
     "simulate",
 ]
+
+# the figures of a gait load matplotlib: imported the first time they are read
+__getattr__, __dir__ = lazy_exports(
+    __name__,
+    {
+        "animate": "springleg.plots.animation",
+        "frame_strip": "springleg.plots.animation",
+        "phase_portraits": "springleg.plots.phase",
+        "return_map_figure": "springleg.plots.phase",
+    },
+    globals(),
+)

@@ -5,6 +5,8 @@
 ``springleg fixed-points CONFIG.toml [--box LO:HI[,LO:HI]] [--mesh N] [--json]``
 ``springleg continue CONFIG.toml --param NAME --from A --to B [--out DIR] [--json]``
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
+``springleg animate CONFIG.toml --out gait.gif [--strides N] [--fps F] [--duration S]``
+``springleg gait-plots CONFIG.toml --out DIR``
 
 A thin layer: it parses, calls the library, and maps errors to exit codes (``EPILOG``: 0 a
 result, 1 no periodic gait found, 2 bad input with one line on stderr, 130/143 interrupted
@@ -283,7 +285,94 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--quick", action="store_true", help="coarser grids, under a minute")
     q.add_argument("--out", type=_out_dir, default=Path("out/reproduce"))
     q.add_argument("--force", action="store_true", help=_FORCE_HELP)
+    _add_gait_commands(sub)
     return p
+
+
+def _positive_number(unit: str):
+    """An argparse type: a finite number > 0 (``unit`` names it in the message)."""
+
+    def parse(text: str) -> float:
+        try:
+            x = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(
+                f"must be a number ({unit}), got {short(text)}"
+            ) from None
+        if not (math.isfinite(x) and x > 0):
+            raise argparse.ArgumentTypeError(f"must be > 0 ({unit}), got {short(text)}")
+        return x
+
+    return parse
+
+
+def _frame_size(text: str) -> tuple[int, int]:
+    try:
+        w, h = (int(a) for a in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"must be WIDTHxHEIGHT in pixels, e.g. 960x480, got {short(text)}"
+        ) from None
+    return w, h
+
+
+def _add_gait_commands(sub) -> None:
+    """``animate`` and ``gait-plots``: a gait you can see (springleg.plots.animation, .phase)."""
+    a = sub.add_parser(
+        "animate",
+        help="an animation of a run: the body, the leg as it is, leg force and angle",
+        epilog="The run is animated up to where it ended; a run that falls says so in the "
+        "title.  Frames: duration x fps.  " + _EXIT_CODES,
+    )
+    a.add_argument("config", help="TOML config file")
+    a.add_argument(
+        "--out", type=Path, required=True, help="the animation: a .gif, or .mp4 (needs ffmpeg)"
+    )
+    a.add_argument(
+        "--strides",
+        type=_whole(MAX_DENSE_STRIDES),
+        default=3,
+        help="strides to run and animate (default 3)",
+    )
+    a.add_argument(
+        "--fps",
+        type=_positive_number("frames per second"),
+        default=25.0,
+        help="frames per second of video (default 25, at most 100)",
+    )
+    a.add_argument(
+        "--speed",
+        type=_positive_number("s of gait per s of video"),
+        default=None,
+        help="seconds of the gait per second of video (default 0.25: 4x slower than life)",
+    )
+    a.add_argument(
+        "--duration",
+        type=_positive_number("s"),
+        default=None,
+        help="seconds of video (default: the whole run at --speed; alone, the whole run "
+        "fitted into it)",
+    )
+    a.add_argument(
+        "--size",
+        type=_frame_size,
+        default=(960, 480),
+        help="frame size WIDTHxHEIGHT in pixels, both even (default 960x480)",
+    )
+    g = sub.add_parser(
+        "gait-plots",
+        help="phase portraits and the apex return map with its fixed point",
+        epilog="Writes phase-portraits.png and return-map.png into --out (made if absent).  "
+        + _EXIT_CODES,
+    )
+    g.add_argument("config", help="TOML config file")
+    g.add_argument("--out", type=_out_dir, required=True, help="folder for the two figures")
+    g.add_argument(
+        "--strides",
+        type=_whole(MAX_DENSE_STRIDES),
+        default=20,
+        help="strides of the run drawn in the portraits and on the map (default 20)",
+    )
 
 
 def _read_measured(path: Path):
@@ -910,6 +999,67 @@ def _stability_map(args) -> int:
     return 0
 
 
+def _animate(args) -> int:
+    from springleg.engine.simulate import simulate
+    from springleg.io.config import load_config
+    from springleg.plots.animation import GaitAnimation, check_output
+
+    check_output(args.out)  # a bad suffix or a missing ffmpeg before the run
+    cfg = load_config(args.config)
+    result = simulate(cfg.model, cfg.initial, args.strides, settings=cfg.settings, dense=True)
+    anim = GaitAnimation(
+        result,
+        fps=args.fps,
+        speed=args.speed,
+        duration=args.duration,
+        size=args.size,
+        title=Path(args.config).name,
+    )
+    anim.write(args.out)
+    o = anim.options
+    w, h = o.size
+    print(
+        f"wrote {args.out}: {anim.n_frames} frames, {w}x{h} px, "
+        f"{anim.n_frames / o.fps:.3g} s at {o.fps:g} fps ({o.speed:.3g} s of gait per s); "
+        f"outcome {result.outcome.label} after {result.n_strides} stride"
+        + ("" if result.n_strides == 1 else "s")
+    )
+    return 0
+
+
+def _gait_plots(args) -> int:
+    from springleg.engine.simulate import simulate
+    from springleg.io.config import load_config
+    from springleg.plots.phase import phase_portraits, return_map_figure
+
+    cfg = load_config(args.config)
+    result = simulate(cfg.model, cfg.initial, args.strides, settings=cfg.settings, dense=True)
+    try:
+        args.out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SpringlegError(f"cannot make the folder {str(args.out)!r}: {exc.strerror}") from None
+    name = Path(args.config).name
+    phase_portraits(result, args.out / "phase-portraits.png", title=name)
+    fig = return_map_figure(
+        cfg.model,
+        args.out / "return-map.png",
+        guess=_guess(cfg),
+        result=result,
+        settings=cfg.analysis_settings(),
+        title=name,
+    )
+    print(f"wrote {args.out}/phase-portraits.png, return-map.png")
+    fp = fig.fixed_point
+    if fp is None:
+        print("no periodic gait found near the initial state: the map is drawn without one")
+    else:
+        print(
+            f"periodic gait: apex height {fp.apex_height:.9g} m, apex speed "
+            f"{fp.apex_speed:.9g} m/s; {fig.annotation}"
+        )
+    return 0
+
+
 RESUMABLE = ("stability-map", "continue", "reproduce")
 
 COMMANDS = {
@@ -922,6 +1072,8 @@ COMMANDS = {
     "prbm": _prbm,
     "reproduce": _reproduce,
     "leg-stiffness": _leg_stiffness,
+    "animate": _animate,
+    "gait-plots": _gait_plots,
 }
 
 
