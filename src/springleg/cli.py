@@ -1034,10 +1034,6 @@ def _gait_plots(args) -> int:
 
     cfg = load_config(args.config)
     result = simulate(cfg.model, cfg.initial, args.strides, settings=cfg.settings, dense=True)
-    try:
-        args.out.mkdir(parents=True, exist_ok=True)
-    except OSError as exc:
-        raise SpringlegError(f"cannot make the folder {str(args.out)!r}: {exc.strerror}") from None
     name = Path(args.config).name
     phase_portraits(result, args.out / "phase-portraits.png", title=name)
     fig = return_map_figure(

@@ -34,6 +34,16 @@ from springleg.legs import ElasticaLeg, PRBMLeg, SpringLeg
 KINDS = ("spring", "c-leg", "prbm", "elastica")
 
 
+def writable(out) -> None:
+    """Make the folder of the file ``out`` (and its parents) if it is absent."""
+    try:
+        out.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise SpringlegError(
+            f"cannot make the folder {str(out.parent)!r} for {out.name}: {exc.strerror}"
+        ) from None
+
+
 def leg_kind(leg) -> str:
     """How a leg is drawn: "spring", "c-leg", "prbm" or "elastica"."""
     if isinstance(leg, ElasticaLeg):
@@ -128,6 +138,8 @@ class Gait:
         self.phi0 = float(self.leg.touchdown_angle)
         self.flight_length = float(self.leg.rest_length_at(-self.phi0))
         self.stances = self._find_stances()
+        self._flight_idx = np.flatnonzero(~self.phase)
+        self._stance_idx: dict[float, np.ndarray] = {}
         self._shape_cache: dict[float, tuple] = {}
 
     # ------------------------------------------------------------------ stances
@@ -187,47 +199,59 @@ class Gait:
 
     # ------------------------------------------------------------------ state at any time
     def state(self, t: float) -> tuple[float, float, float, float, float]:
-        """(x, y, vx, vy, foot x) at time ``t``: cubic Hermite through the samples on either
-        side (positions with their velocities) within a phase, linear across a touchdown or
-        liftoff; the foot linear (it moves at a constant speed between the toe's kink)."""
-        tt = self.t
-        t = min(max(float(t), float(tt[0])), float(tt[-1]))
-        k = int(np.searchsorted(tt, t, side="right")) - 1
-        k = min(max(k, 0), len(tt) - 2)
-        t0, t1 = float(tt[k]), float(tt[k + 1])
-        h = t1 - t0
-        u = 0.0 if h <= 0 else (t - t0) / h
-        same = self.phase[k] == self.phase[k + 1]
-
-        def lin(a: np.ndarray) -> float:
-            return float((1.0 - u) * a[k] + u * a[k + 1])
-
-        if same and h > 0:
+        """(x, y, vx, vy, foot x) at time ``t``, from the samples of its phase: cubic Hermite
+        between two samples (positions with their velocities), linear from a phase's last
+        sample across a touchdown or liftoff; the foot linear (NaN in flight).  At a liftoff,
+        sampled twice (stance and flight), the stance's sample."""
+        t = min(max(float(t), float(self.t[0])), float(self.t[-1]))
+        st = self.stance_at(t)
+        if st is None:
+            sel = self._flight_idx
+        else:
+            sel = self._stance_idx.setdefault(
+                st.t_touchdown,
+                np.flatnonzero(self.phase & (self.t > st.t_touchdown) & (self.t <= st.t_end)),
+            )
+            if sel.size == 0:  # a stance that ended within its first step
+                sel = np.flatnonzero(self.t <= t)[-1:]
+        ts = self.t[sel]
+        j = int(np.searchsorted(ts, t, side="right")) - 1
+        if j >= 0 and ts[j] == t:
+            k = int(sel[j])
+            return self._sample(k, k, 0.0, st is not None)
+        if 0 <= j < len(sel) - 1 and sel[j + 1] == sel[j] + 1:
+            a, b, hermite = int(sel[j]), int(sel[j + 1]), True
+        elif j < 0:  # before the phase's first sample: from the sample before it
+            a, b, hermite = max(int(sel[0]) - 1, 0), int(sel[0]), False
+        else:  # after a sample whose next one is of the other phase
+            a = int(sel[j])
+            b, hermite = min(a + 1, len(self.t) - 1), False
+        h = float(self.t[b] - self.t[a])
+        u = 0.0 if h <= 0 else (t - float(self.t[a])) / h
+        x, y, vx, vy, foot = self._sample(a, b, u, st is not None)
+        if hermite:
             h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
             h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
-            x = (
-                h00 * self.x[k]
-                + h10 * h * self.vx[k]
-                + h01 * self.x[k + 1]
-                + h11 * h * self.vx[k + 1]
-            )
-            y = (
-                h00 * self.y[k]
-                + h10 * h * self.vy[k]
-                + h01 * self.y[k + 1]
-                + h11 * h * self.vy[k + 1]
-            )
-            x, y = float(x), float(y)
-        else:
-            x, y = lin(self.x), lin(self.y)
-        vx, vy = lin(self.vx), lin(self.vy)
-        foot = lin(self.foot_x) if self.phase[k] and self.phase[k + 1] else math.nan
-        if not self.phase[k] and self.phase[k + 1] or (self.phase[k] and not self.phase[k + 1]):
-            st = self.stance_at(t)
-            if st is not None:
-                # between touchdown and the first stance step, or the last and liftoff
-                foot = float(self.foot_x[k + 1] if self.phase[k + 1] else self.foot_x[k])
+            X, Y, VX, VY = self.x, self.y, self.vx, self.vy
+            x = float(h00 * X[a] + h10 * h * VX[a] + h01 * X[b] + h11 * h * VX[b])
+            y = float(h00 * Y[a] + h10 * h * VY[a] + h01 * Y[b] + h11 * h * VY[b])
         return x, y, vx, vy, foot
+
+    def _sample(self, a: int, b: int, u: float, stance: bool):
+        """Linear between samples a and b; the foot from the stance's own samples."""
+
+        def lin(arr: np.ndarray) -> float:
+            return float((1.0 - u) * arr[a] + u * arr[b])
+
+        foot = math.nan
+        if stance:
+            fa, fb = self.foot_x[a], self.foot_x[b]
+            if not self.phase[a]:
+                fa = fb
+            if not self.phase[b]:
+                fb = fa
+            foot = float((1.0 - u) * fa + u * fb)
+        return lin(self.x), lin(self.y), lin(self.vx), lin(self.vy), foot
 
     # ------------------------------------------------------------------ leg series
     def _foot_speed(self, phi: float) -> float:
@@ -323,7 +347,8 @@ class Gait:
         rl = float(self.leg.radius)
         psi = self._psi(phi)
         s_c = math.pi if psi >= 0.0 and self.leg.has_toe else math.pi + psi
-        s = np.linspace(0.0, max(math.pi, s_c), n)
+        # the contact is a vertex of the polyline: the drawn leg meets the ground there
+        s = np.union1d(np.linspace(0.0, max(math.pi, s_c), n), [s_c])
         arc = rl * _circle_points(psi, s)
         return arc, rl * _circle_point(psi, s_c), s_c
 

@@ -31,13 +31,14 @@ from matplotlib.patches import Circle  # noqa: E402
 from springleg import _validate as v  # noqa: E402
 from springleg.engine.results import SimulationResult  # noqa: E402
 from springleg.errors import SpringlegError  # noqa: E402
-from springleg.plots._gait import Gait, LegDrawing  # noqa: E402
+from springleg.plots._gait import Gait, LegDrawing, writable  # noqa: E402
 
 __all__ = ["FORMATS", "MAX_FRAMES", "GaitAnimation", "animate", "check_output", "frame_strip"]
 
 FORMATS = (".gif", ".mp4")
 MAX_FRAMES = 3000  # a 2 minute video at 25 fps; more is a mistake, not a request
 DPI = 100
+_SCENE = (0.05, 0.1, 0.52, 0.76)  # the scene's axes in the figure: left, bottom, width, height
 _LEG_COLOURS = {"spring": "C0", "c-leg": "C1", "prbm": "C2", "elastica": "C3"}
 _LEG_NAMES = {
     "spring": "straight spring leg",
@@ -144,6 +145,14 @@ class GaitAnimation:
         self.title = _title(result, title)
         self.series = self.gait.series()
         self._fig = None
+        # the scene: equal scales, its width in metres from its height and its pixels
+        L = max(self.gait.flight_length, 1e-6)
+        y_top = max(float(np.nanmax(self.gait.y)) + 0.25 * L, 1.4 * L)
+        self._y_range = (-0.25 * L, y_top)
+        w, h = self.options.size
+        box_w, box_h = _SCENE[2] * w, _SCENE[3] * h
+        self.metres_per_pixel = (y_top + 0.25 * L) / box_h
+        self._span_x = self.metres_per_pixel * box_w
         if self.gait.kind == "elastica":
             self.gait.elastica_shapes(self.times)  # every frame's shape in one solve
 
@@ -165,12 +174,9 @@ class GaitAnimation:
         fig = plt.figure(figsize=(w / DPI, h / DPI), dpi=DPI)
         gait, s = self.gait, self.series
         L = max(gait.flight_length, 1e-6)
-        y_top = max(float(np.nanmax(gait.y)) + 0.25 * L, 1.4 * L)
-        y_bot = -0.25 * L
-        ax = fig.add_axes((0.05, 0.1, 0.52, 0.76))
-        # equal scales: the scene's width in metres follows from its height and pixels
-        box_w, box_h = 0.52 * w, 0.76 * h
-        span_x = (y_top - y_bot) * box_w / box_h
+        y_bot, y_top = self._y_range
+        ax = fig.add_axes(_SCENE)
+        span_x = self._span_x
         ax.set_ylim(y_bot, y_top)
         ax.set_xlim(-span_x / 2, span_x / 2)
         ax.set_aspect("equal", adjustable="box")
@@ -179,8 +185,6 @@ class GaitAnimation:
         ax.set_xlabel("x - x_hip (m)", fontsize=8)
         ax.set_ylabel("y (m)", fontsize=8)
         ax.tick_params(labelsize=7)
-        self.metres_per_pixel = (y_top - y_bot) / box_h
-        self._span_x = span_x
         ax.axhspan(y_bot, 0.0, color="0.88", lw=0, zorder=0)
         ax.axhline(0.0, color="0.3", lw=1.2, zorder=1)
         self._hatch_step = L / 4
@@ -335,8 +339,8 @@ def _title(result: SimulationResult, title: str | None) -> str:
 
 
 def check_output(path) -> Path:
-    """``path`` as an animation file: refuse a suffix other than .gif or .mp4, .mp4 without
-    ffmpeg, or a folder that does not exist (before any frame is drawn)."""
+    """``path`` as an animation file: refuse a suffix other than .gif or .mp4 or .mp4
+    without ffmpeg (before any frame is drawn or folder made); make its folder."""
     out = Path(path)
     suffix = out.suffix.lower()
     if suffix not in FORMATS:
@@ -346,8 +350,7 @@ def check_output(path) -> Path:
         )
     if suffix == ".mp4":
         _ffmpeg()
-    if not out.parent.is_dir():
-        raise SpringlegError(f"folder {str(out.parent)!r} does not exist: create it first")
+    writable(out)
     return out
 
 
@@ -359,8 +362,8 @@ def _ffmpeg() -> str:
         return str(imageio_ffmpeg.get_ffmpeg_exe())
     except (ImportError, RuntimeError):
         raise SpringlegError(
-            "writing .mp4 needs ffmpeg: pip install 'springleg[video]' (imageio-ffmpeg), "
-            "or write a .gif"
+            "writing .mp4 needs ffmpeg: pip install 'springleg[video]' "
+            "(imageio-ffmpeg), or write a .gif"
         ) from None
 
 
@@ -387,18 +390,28 @@ def _write_gif(out: Path, frames, fps: float) -> None:
 
 
 def _write_mp4(out: Path, frames, fps: float) -> None:
-    import imageio.v3 as iio
+    import imageio_ffmpeg
 
     tmp = out.with_name(out.stem + ".part.mp4")
-    iio.imwrite(
-        tmp,
-        np.stack(list(frames)),
-        plugin="FFMPEG",
-        fps=fps,
-        codec="libx264",
-        macro_block_size=1,
-        quality=7,
-    )
+    writer = None
+    try:
+        for f in frames:
+            if writer is None:
+                h, w = f.shape[:2]
+                writer = imageio_ffmpeg.write_frames(
+                    str(tmp),
+                    (w, h),
+                    fps=fps,
+                    codec="libx264",
+                    quality=7,
+                    macro_block_size=1,
+                    ffmpeg_log_level="error",
+                )
+                writer.send(None)  # start ffmpeg
+            writer.send(np.ascontiguousarray(f))
+    finally:
+        if writer is not None:
+            writer.close()  # waits for ffmpeg and closes its pipes
     tmp.replace(out)
 
 
@@ -419,7 +432,7 @@ def animate(
     result : SimulationResult
         A run with dense samples (``springleg.simulate(..., dense=True)``).
     path : str or Path
-        ``.gif`` or ``.mp4``; its folder must exist.
+        ``.gif`` or ``.mp4``; its folder is made if absent.
     fps : float
         Frames per second of video (default 25, at most 100).
     speed : float, optional
@@ -474,9 +487,8 @@ def frame_strip(
     out = Path(path)
     if out.suffix.lower() != ".png":
         raise SpringlegError(f"a frame strip is a .png file, got {out.name!r}")
-    if not out.parent.is_dir():
-        raise SpringlegError(f"folder {str(out.parent)!r} does not exist: create it first")
     gait = Gait(result)
+    writable(out)
     span = float(gait.t[-1] - gait.t[0])
     # n frames spread over the run: the animation at one frame per n-th of it
     anim = GaitAnimation(result, fps=1.0, speed=span / n, size=size, title=title)

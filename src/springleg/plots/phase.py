@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 from springleg import _validate as v  # noqa: E402
 from springleg.engine.results import SimulationResult  # noqa: E402
 from springleg.errors import SpringlegError  # noqa: E402
-from springleg.plots._gait import Gait  # noqa: E402
+from springleg.plots._gait import Gait, writable  # noqa: E402
 
 __all__ = ["ReturnMapFigure", "format_multipliers", "phase_portraits", "return_map_figure"]
 
@@ -32,8 +32,7 @@ def _png(path) -> Path:
     out = Path(path)
     if out.suffix.lower() != ".png":
         raise SpringlegError(f"the figure is a .png file, got {out.name!r}")
-    if not out.parent.is_dir():
-        raise SpringlegError(f"folder {str(out.parent)!r} does not exist: create it first")
+    writable(out)
     return out
 
 
