@@ -479,19 +479,22 @@ def test_reproduce_interrupted_resumes_to_the_same_files(tmp_path):
     cut = tmp_path / "cut"
     run = runs.open_run(cut, runs.run_identity("reproduce", {"quick": True}, {}))
 
-    def stop_at(msg):
-        if msg.startswith("readings map: foot"):
+    def stop_at(stage, done, total):
+        if stage == reproduce.STAGES[4]:  # the foot map: after the trends and the first map
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
         reproduce.run(cut, quick=True, progress=stop_at, checkpoint=run)
     assert {"gait-1-linear.pickle", "trend-00-00.pickle"} <= set(_chunks(cut))
-    resumed: list[str] = []
+    resumed: list[tuple] = []
     run = runs.open_run(cut, runs.run_identity("reproduce", {"quick": True}, {}))
     assert run.resumed
-    reproduce.run(cut, quick=True, checkpoint=run, progress=resumed.append)
+    reproduce.run(cut, quick=True, checkpoint=run, progress=lambda *a: resumed.append(a))
+    assert {a[0] for a in resumed} == set(reproduce.STAGES)
     files = sorted(
-        p.relative_to(ref) for p in ref.rglob("*") if p.suffix in (".csv", ".json", ".toml", ".md")
+        p.relative_to(ref)
+        for p in ref.rglob("*")
+        if p.suffix in (".csv", ".json", ".toml", ".md", ".html")
     )
     assert files
     for rel in files:

@@ -281,11 +281,11 @@ def test_reproduce_outputs_spell_no_value_one_way_and_never_nan(quick_report):
                 )
     # a reading without a gait: empty fields in readings.csv, - in the report, the same rows
     readings = {r["reading"]: r for r in _csv_rows(quick_report / "readings.csv")}
-    table = next(t for t in tables if t and "1 basin" in t[0])
+    table = next(t for t in tables if t and "1 basin share (1)" in t[0])
     for row in table:
         csv_row = readings[row["reading"]]
         for n in ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both"):
-            assert (csv_row[f"{n} basin"] == "") == (row[f"{n[0]} basin"] == "-")
+            assert (csv_row[f"{n} basin"] == "") == (row[f"{n[0]} basin share (1)"] == "-")
     assert any(r["1-linear basin"] == "" for r in readings.values())
 
 
@@ -298,42 +298,67 @@ def _at_edge(x: float, lo: float, hi: float) -> bool:
 def test_reproduce_flags_stand_exactly_where_their_condition_holds(quick_report):
     """Each flag, per leg, in robustness.csv, legs.csv, optimisation.csv, summary.json and the
     report, against its condition computed from the numbers in the files."""
+    import statistics
     import tomllib
 
-    from springleg.reproduce import SHORT_STANCE
+    from springleg.reproduce import QUICK
 
     out = quick_report
     legs = {r["leg"]: r for r in _csv_rows(out / "legs.csv")}
     rob = {r["leg"]: r for r in _csv_rows(out / "robustness.csv")}
     opt = _csv_rows(out / "optimisation.csv")
     summary = json.loads((out / "summary.json").read_text())
-    fig10 = {r["leg"]: r for r in _md_tables((out / "report.md").read_text())[0]}
+    from springleg.reproduce import FRAGILE
+
+    fig10 = {
+        r["leg"]: r
+        for r in next(
+            t
+            for t in _md_tables((out / "report.md").read_text())
+            if t and "duty factor (1)" in t[0]
+        )
+    }
     box = {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}  # the report's box
     seen = set()
+    stance = {n: float(r["stance_time"]) for n, r in legs.items() if r["stance_time"]}
     for name, r in rob.items():
         cfg = tomllib.loads((out / "legs" / f"{name}.toml").read_text())
         assert "sweep_limit_deg" not in cfg["rules"]  # the range is [-phi0, phi0]
         sweep = cfg["model"]["sweep_rate"] * float(legs[name]["stance_time"])
         optima = [o for o in opt if o["leg"] == name and o["found"] == "true"]
         at_edge = [o for o in optima if any(_at_edge(float(o[k]), *lim) for k, lim in box.items())]
+        share = float(r["basin_share"])
+        others = statistics.median(v for n, v in stance.items() if n != name)
+        steps = [
+            float(r[f"step_{d}"])
+            for d in ("down", "up")
+            if float(r[f"step_{d}"]) != float(r[f"step_{d}_bound"])
+        ]
         expected = {
-            "basin_share_zero": float(r["basin_share"]) == 0.0,
+            "basin_share_zero": share == 0.0,
+            "basin_share_small": 0.0 < share <= QUICK.small_basin,
             "short_stance": sweep / (2 * math.radians(cfg["leg"]["touchdown_angle_deg"]))
-            < SHORT_STANCE,
+            < QUICK.short_stance,
+            "stance_shorter_than_others": stance[name] < QUICK.relative_stance * others,
+            "step_of_millimetres": bool(steps) and min(steps) < QUICK.small_step,
             "step_down_at_bound": float(r["step_down"]) == float(r["step_down_bound"]),
             "step_up_at_bound": float(r["step_up"]) == float(r["step_up_bound"]),
             "optimum_at_bound": bool(at_edge),
         }
         want = {k for k, v in expected.items() if v}
+        # the optimiser's own verdict, where it gives one (Optimum.settled)
+        unsettled = any(o.get("settled") == "false" for o in optima)
+        if unsettled:
+            want.add("optimum_unsettled")
         seen |= {(k, v) for k, v in expected.items()}
         assert set(filter(None, r["flags"].split("; "))) == want, name
         assert set(filter(None, legs[name]["flags"].split("; "))) == want, name
         assert set(summary["legs"][name]["flags"]) == want, name
         assert set(filter(None, fig10[name]["flags"].split(", "))) - {"-"} == want, name
-        degenerate = want & {"basin_share_zero", "short_stance"}
-        assert ("degenerate" in fig10[name]["stable"]) == bool(degenerate), name
+        fragile = want & set(FRAGILE)
+        assert ("fragile" in fig10[name]["stable"]) == bool(fragile), name
         for o in optima:
-            assert (o["flags"] == "optimum_at_bound") == (o in at_edge), (name, o["objective"])
+            assert ("optimum_at_bound" in o["flags"]) == (o in at_edge), (name, o["objective"])
     # both sides of the degenerate conditions occur in the quick run (leg 6 against 1-5)
     assert {("basin_share_zero", True), ("basin_share_zero", False)} <= seen
     assert {("short_stance", True), ("short_stance", False)} <= seen
@@ -341,6 +366,8 @@ def test_reproduce_flags_stand_exactly_where_their_condition_holds(quick_report)
         for n in ("1-linear", "2-growing-length", "3-falling-stiffness", "4-both"):
             zero = row[f"{n} basin"] != "" and float(row[f"{n} basin"]) == 0.0
             assert (row[f"{n} flags"] == "basin_share_zero") == zero
+            small = row[f"{n} basin"] != "" and 0 < float(row[f"{n} basin"]) <= QUICK.small_basin
+            assert (row[f"{n} flags"] == "basin_share_small") == small
 
 
 @pytest.mark.slow
@@ -373,35 +400,3 @@ def test_the_elastica_leg_ends_stance_by_its_own_guard_under_either_liftoff_rule
     assert runs[0].outcome.ok and runs[0].n_strides == 4
     assert set(runs[0].strides["liftoff_event"]) == {"zero-force"}
     np.testing.assert_array_equal(runs[0].strides.records, runs[1].strides.records)
-
-
-def test_figure10_title_names_each_leg_it_plots(monkeypatch):
-    """One bar per leg, and the title names exactly the legs plotted (six, with the elastica
-    leg), hatching the degenerate ones."""
-    from types import SimpleNamespace
-
-    from springleg.plots import figures
-    from springleg.reproduce import LEG_LABELS, LEG_NAMES
-
-    drawn = {}
-
-    def save(fig, path, title=None):
-        drawn["fig"], drawn["title"] = fig, title
-        return path
-
-    monkeypatch.setattr(figures, "_save", save)
-    metrics = {
-        n: SimpleNamespace(mean_speed=0.5 + i / 10, max_height=0.2, spectral_radius=0.8)
-        for i, n in enumerate(LEG_NAMES)
-    }
-    figures.figure10(metrics, "unused.png", labels=LEG_LABELS, hatched={"6-elastica"})
-    bars = drawn["fig"].axes[0].patches
-    assert len(bars) == len(LEG_NAMES) == 6
-    legs_line = drawn["title"].splitlines()[0]
-    assert legs_line == "legs: " + ", ".join(
-        f"{n.split('-')[0]} {LEG_LABELS[n]}" for n in LEG_NAMES
-    )
-    assert "6 elastica C-leg" in legs_line and "hatched" in drawn["title"]
-    assert [b.get_hatch() for b in bars] == [None] * 5 + ["//"]
-    figures.figure10(dict(list(metrics.items())[:2]), "unused.png")
-    assert drawn["title"] == "legs: 1 linear, 2 growing length"

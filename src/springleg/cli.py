@@ -437,14 +437,19 @@ def _reproduce(args) -> int:
             summary = run.result()
         else:
             with con.status("reproducing the study") as status:
+
+                def progress(stage: str, done: int, total: int) -> None:
+                    share = f" {done}/{total}" if total else ""
+                    status.update(f"{stage}{share} ({time.perf_counter() - t0:.0f} s)")
+
                 summary = reproduce.run(
                     args.out,
                     quick=args.quick,
-                    progress=lambda msg: status.update(f"{msg} ({time.perf_counter() - t0:.0f} s)"),
+                    progress=progress,
                     checkpoint=run,
                 )
             run.complete(result=summary)
-            print(f"wrote {args.out}/report.md in {time.perf_counter() - t0:.0f} s")
+            print(f"done in {time.perf_counter() - t0:.0f} s")
     for name, leg in summary["legs"].items():
         print(
             f"  leg {name}: mean speed {leg['mean_speed']:.4f} m/s, "
@@ -452,6 +457,11 @@ def _reproduce(args) -> int:
             f"{'stable' if leg['stable'] else 'unstable'}"
             + (f" (flags: {', '.join(leg['flags'])})" if leg.get("flags") else "")
         )
+    for key, ranking in summary.get("rankings", {}).items():
+        order = " > ".join(n.split("-")[0] for n in ranking["order"]) or "-"
+        print(f"  best {key.replace('_', ' ')}: {order}")
+    print(f"report: {args.out / 'report.md'}")
+    print(f"report (HTML, self-contained): {args.out / 'report.html'}")
     return 0
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from pathlib import Path
 
 import matplotlib
@@ -107,53 +108,96 @@ def stability_map_figure(ds, path: str | Path, title: str | None = None) -> Path
     cb.ax.set_yticklabels(classes)
     rho = ds["spectral_radius"].values.T
     im2 = ax2.pcolormesh(X, Y, np.log10(rho), cmap="coolwarm", vmin=-1, vmax=1, shading="nearest")
-    fig.colorbar(im2, ax=ax2, label="log10 spectral radius")
+    fig.colorbar(im2, ax=ax2, label="log10 spectral radius (1)")
     if np.any(np.isfinite(rho)) and np.nanmin(rho) < 1 < np.nanmax(rho):
         ax2.contour(X, Y, rho, levels=[1.0], colors="k", linewidths=0.8)
     for ax in (ax1, ax2):
-        ax.set_xlabel(xname)
-        ax.set_ylabel(yname)
+        ax.set_xlabel(_axis_label(ds, xname, "x_unit"))
+        ax.set_ylabel(_axis_label(ds, yname, "y_unit"))
     return _save(fig, path, title)
 
 
+def _axis_label(ds, name: str, unit_attr: str) -> str:
+    """An axis label with its unit: the coordinate's ``units`` attribute, else the map's."""
+    unit = ds[name].attrs.get("units") or ds.attrs.get(unit_attr, "")
+    return f"{name} ({unit})" if unit else name
+
+
 def figure10(
-    metrics: dict,
+    metrics: Mapping,
     path: str | Path,
     *,
-    labels: dict[str, str] | None = None,
-    hatched=(),
+    labels: Mapping[str, str] | None = None,
+    fragile: Mapping[str, str] | None = None,
 ) -> Path:
-    """The study's Figure 10 at periodic gaits: speed, maximum height, spectral radius.
+    """The study's Figure 10 at periodic gaits: mean speed, maximum height, spectral radius,
+    and the Floquet multipliers of each gait in the complex plane.
 
-    One bar per leg of ``metrics`` (names ``"N-..."``, ticks ``N``); the title names the legs
-    plotted, by ``labels`` where given.  Legs in ``hatched`` (degenerate gaits) are hatched.
+    One bar per leg of ``metrics`` (names ``"N-..."``, ticks ``N``), each bar axis from zero;
+    the title names every leg plotted (by ``labels`` where given).  Legs in ``fragile``
+    (name -> why) are hatched, marked ``!`` and listed with the reason under the title.
     """
     names = list(metrics)
     labels = labels or {}
-    fig, axes = plt.subplots(1, 3, figsize=(12, 3.8), constrained_layout=True)
+    fragile = dict(fragile or {})
+    fig, axes = plt.subplots(1, 4, figsize=(15, 4.2), constrained_layout=True)
     values = [
         ([metrics[n].mean_speed for n in names], "mean speed (m/s)"),
-        ([metrics[n].max_height for n in names], "maximum height (m)"),
-        ([metrics[n].spectral_radius for n in names], "spectral radius"),
+        ([metrics[n].max_height for n in names], "maximum (apex) height (m)"),
+        ([metrics[n].spectral_radius for n in names], "spectral radius (1)"),
     ]
-    for ax, (vals, label) in zip(axes, values, strict=True):
-        bars = ax.bar(range(len(names)), vals, color=[f"C{i}" for i in range(len(names))])
-        for bar, n in zip(bars, names, strict=True):
-            if n in hatched:
+    colours = [f"C{i}" for i in range(len(names))]
+    for ax, (vals, label) in zip(axes[:3], values, strict=True):
+        bars = ax.bar(range(len(names)), vals, color=colours)
+        for bar, n, v in zip(bars, names, vals, strict=True):
+            mark = ""
+            if n in fragile:
                 bar.set_hatch("//")
                 bar.set_edgecolor("k")
+                mark = "!"
+            ax.annotate(
+                f"{v:.3g}{mark}",
+                (bar.get_x() + bar.get_width() / 2, v),
+                ha="center",
+                va="bottom",
+                fontsize=7,
+            )
         ax.set_xticks(range(len(names)), [n.split("-")[0] for n in names])
         ax.set_xlabel("leg")
         ax.set_ylabel(label)
         ax.grid(alpha=0.3, axis="y")
-        if label == "maximum height (m)" and vals:
-            ax.set_ylim(min(vals) * 0.95, max(vals) * 1.02)
+        top = max(vals) if vals else 1.0
+        ax.set_ylim(0.0, 1.12 * top)  # every bar axis starts at zero
     axes[2].axhline(1.0, color="k", ls=":", lw=0.8)
+    ax = axes[3]
+    t = np.linspace(0.0, 2.0 * np.pi, 200)
+    ax.plot(np.cos(t), np.sin(t), color="k", lw=0.8, ls=":")
+    for i, n in enumerate(names):
+        mu = np.asarray(metrics[n].multipliers, dtype=complex).ravel()
+        ax.plot(
+            mu.real,
+            mu.imag,
+            "x" if n in fragile else "o",
+            color=colours[i],
+            label=n.split("-")[0] + ("!" if n in fragile else ""),
+        )
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.1, 1.1)
+    ax.set_ylim(-1.1, 1.1)
+    ax.set_xlabel("Re multiplier (1)")
+    ax.set_ylabel("Im multiplier (1)")
+    ax.set_title("multipliers (stable inside the unit circle)", fontsize=8)
+    # in a corner, outside the unit circle where no stable multiplier lies
+    ax.legend(fontsize=6, title="leg", title_fontsize=6, loc="lower left", ncol=3)
+    ax.grid(alpha=0.3)
     title = "legs: " + ", ".join(
         f"{n.split('-')[0]} {labels.get(n, n.partition('-')[2].replace('-', ' '))}" for n in names
     )
-    if any(n in hatched for n in names):
-        title += "\nhatched: a degenerate gait (see the report's flags)"
+    marked = [n for n in names if n in fragile]
+    if marked:
+        title += "\nhatched and marked !, a fragile gait: " + "; ".join(
+            f"{n.split('-')[0]} ({fragile[n]})" for n in marked
+        )
     return _save(fig, path, title)
 
 
@@ -171,7 +215,7 @@ def trend_maps(rows: list[dict], path: str | Path) -> Path:
         ax.pcolormesh(bs, cs, grid.T, cmap="RdYlGn", vmin=0, vmax=1, shading="nearest")
         ax.set_title(key, fontsize=9)
         ax.set_xlabel("damping b (N s/m)")
-        ax.set_ylabel("C2")
+        ax.set_ylabel("stiffness decay C2 (1)")
     return _save(fig, path, "green: the trend holds; red: it does not; blank: not all legs stable")
 
 

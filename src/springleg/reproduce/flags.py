@@ -1,0 +1,113 @@
+"""Flags: the conditions that keep a leg's result from equal standing.
+
+Two kinds.  A *fragile* gait (:data:`FRAGILE`) is stable on paper but not a gait to compare
+with the others: no or almost no start settles on it, it survives steps of millimetres only,
+or it touches the ground for a fraction of what the others do.  The rankings of the
+conclusions set such legs apart.  A *bound* flag (:data:`BOUND`) marks a value that is a
+search's limit rather than the leg's: a step survived at the top of its range (then the value
+is a lower bound), an optimum at an edge of its box, an optimum that independent searches did
+not agree on.  The value stands, with its caveat.
+
+Every flag is computed from the numbers of the result it stands beside, and the thresholds
+are the spec's (``short_stance``, ``relative_stance``, ``small_basin``, ``small_step``).
+"""
+
+from __future__ import annotations
+
+import statistics
+from collections.abc import Sequence
+
+FRAGILE = {
+    "basin_share_zero": "basin share 0",
+    "basin_share_small": "basin share near 0",
+    "short_stance": "short stance",
+    "stance_shorter_than_others": "stance far shorter than the others'",
+    "step_of_millimetres": "steps survived of millimetres",
+}
+"""Flags of a fragile (degenerate) gait, each with the words the report uses."""
+DEGENERATE = FRAGILE  # the name of version 0.1
+
+BOUND = {
+    "step_down_at_bound": "step down at its search bound",
+    "step_up_at_bound": "step up at its search bound",
+    "optimum_at_bound": "an optimum at an edge of its box",
+    "optimum_unsettled": "an optimum the searches did not settle",
+}
+"""Flags of a value at a search's bound, each with the words the report uses."""
+FLAGS = {**FRAGILE, **BOUND}
+
+
+def describe(spec) -> dict[str, str]:
+    """What each flag means, with the spec's thresholds (for the report's key)."""
+    return {
+        "basin_share_zero": "no start of the robustness grid of apex states settles on the gait",
+        "basin_share_small": f"at most {spec.small_basin:.0%} of the starts settle on it",
+        "short_stance": f"the stance sweeps less than {spec.short_stance:.0%} of the leg's "
+        "range (-phi0 to the sweep limit; the study's gaits sweep half of it or more)",
+        "stance_shorter_than_others": f"the stance lasts less than {spec.relative_stance:.0%} "
+        "of the median stance of the other legs",
+        "step_of_millimetres": f"the smaller step survived (down or up) is under "
+        f"{spec.small_step * 1000:g} mm",
+        "step_down_at_bound": "the gait survives the largest step down searched: the value is "
+        "a lower bound",
+        "step_up_at_bound": "the gait survives the largest step up searched: the value is a "
+        "lower bound",
+        "optimum_at_bound": "an optimum of the leg lies at an edge of its box: the box's "
+        "optimum, not the leg's",
+        "optimum_unsettled": "independent searches found different optima: the optimum "
+        "depends on the search grid",
+    }
+
+
+def stance_share(model, metrics) -> float:
+    """Share of the leg's range [-phi0, sweep limit] that its stance sweeps."""
+    return model.sweep_rate * metrics.stance_time / (model.leg.touchdown_angle + model.sweep_limit)
+
+
+def optimum_flags(optimum) -> tuple[str, ...]:
+    """Flags of one optimum: at an edge of its box; not settled (where the optimiser says)."""
+    if optimum is None:
+        return ()
+    out = []
+    if optimum.at_bound:
+        out.append("optimum_at_bound")
+    if getattr(optimum, "settled", True) is False:
+        out.append("optimum_unsettled")
+    return tuple(out)
+
+
+def leg_flags(spec, leg, legs: Sequence) -> tuple[str, ...]:
+    """Names of the conditions that keep ``leg``'s results from equal standing, among
+    ``legs`` (all legs of the study, for the comparison of stance times)."""
+    met, rob = leg.metrics, leg.robustness
+    if met is None:
+        return ()
+    flags = []
+    if rob is not None:
+        if rob["basin_share"] == 0:
+            flags.append("basin_share_zero")
+        elif rob["basin_share"] <= spec.small_basin:
+            flags.append("basin_share_small")
+    if stance_share(leg.model, met) < spec.short_stance:
+        flags.append("short_stance")
+    others = [o.metrics.stance_time for o in legs if o.name != leg.name and o.metrics is not None]
+    if others and met.stance_time < spec.relative_stance * statistics.median(others):
+        flags.append("stance_shorter_than_others")
+    if rob is not None:
+        measured = [rob[f"step_{d}"] for d in ("down", "up") if not rob[f"step_{d}_at_bound"]]
+        if measured and min(measured) < spec.small_step:
+            flags.append("step_of_millimetres")
+        if rob["step_down_at_bound"]:
+            flags.append("step_down_at_bound")
+        if rob["step_up_at_bound"]:
+            flags.append("step_up_at_bound")
+    for objective_flags in (optimum_flags(o) for o in leg.optima.values()):
+        for f in objective_flags:
+            if f not in flags:
+                flags.append(f)
+    return tuple(flags)
+
+
+def fragile(flags) -> list[str]:
+    """The fragile flags among ``flags``, in the report's words."""
+    return [FRAGILE[f] for f in flags if f in FRAGILE]

@@ -1,0 +1,236 @@
+"""The study's specification: every number ``springleg reproduce`` uses, in one frozen object.
+
+:data:`QUICK` and :data:`FULL` are two instances of :class:`StudySpec`: they share every
+physical number (the base gait, the legs' readings, the boxes searched) and differ only in
+resolution (grid sizes, iterations, strides of the basin runs, the executor).  The report
+quotes its numbers from the spec, never from a second copy in its text.
+
+| field | study symbol | unit |
+|---|---|---|
+| ``mass`` | M | kg |
+| ``gravity`` | g | m/s^2 |
+| ``damping`` | b | N s/m |
+| ``sweep_rate`` | C1 | rad/s |
+| ``touchdown_angle_deg`` | phi0 | deg |
+| ``stiffness`` | k (virtual leg) | N/m |
+| ``radius`` | r_l | m |
+| ``stiffness_decay`` | C2 | 1 |
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from springleg.errors import SpringlegError
+
+Range = tuple[float, float]
+"""A closed interval (low, high) in the unit of its field."""
+GridAxis = tuple[float, float, int]
+"""(low, high, number of points) of an evenly spaced grid axis."""
+
+
+def _check_range(name: str, r, *, positive: bool = False) -> None:
+    if len(r) != 2 or not all(math.isfinite(v) for v in r) or not r[0] < r[1]:
+        raise SpringlegError(f"{name} must be (low, high) with low < high, got {r!r}")
+    if positive and r[0] < 0:
+        raise SpringlegError(f"{name} must not be negative, got {r!r}")
+
+
+def _check_axis(name: str, a) -> None:
+    if len(a) != 3 or int(a[2]) != a[2] or a[2] < 2:
+        raise SpringlegError(f"{name} must be (low, high, points >= 2), got {a!r}")
+    _check_range(name, a[:2])
+
+
+@dataclass(frozen=True, kw_only=True)
+class StudySpec:
+    """Every number of the study: the base gait, the legs, the grids and the searches.
+
+    Physical fields are in SI units and the names of angles in degrees say so.  Use
+    ``dataclasses.replace(QUICK, ...)`` for a variant; the fields are validated here.
+    """
+
+    name: str
+    # ---- the base gait (the study's sec. 7): M, g, phi0, C1, r_l; k, b, C2 are readings
+    mass: float = 2.69
+    gravity: float = 9.8
+    damping: float = 10.0
+    sweep_rate: float = 4.19
+    touchdown_angle_deg: float = 20.0
+    stiffness: float = 4200.0
+    legs_in_parallel: int = 3  # the virtual leg stands for a tripod: k = 3 x 1400 N/m
+    radius: float = 0.0675
+    stiffness_decay: float = 1.0
+    start: tuple[float, float] = (0.14, 0.5)  # apex (height m, speed m/s) the gaits start at
+    # ---- leg 5: a C-leg of given material and section under the study's PRBM law
+    prbm_youngs_modulus: float = 2.0e9
+    prbm_width: float = 0.02
+    prbm_thickness: float = 0.005
+    prbm_deflection_point: float = 0.07
+    # ---- leg 6: the elastica C-leg; with leg 5's section it runs no gait (soft across its
+    # chord), so a glass-fibre composite, a thicker section and a faster motor
+    elastica_youngs_modulus: float = 2.0e10
+    elastica_width: float = 0.02
+    elastica_thickness: float = 0.0093
+    elastica_sweep_rate: float = 9.0
+    elastica_start: tuple[float, float] = (0.1215, 0.65)
+    # ---- Figure 4 and the study's gait as printed
+    figure4_strides: int = 30
+    literal_stiffness: float = 1400.0
+    literal_damping: float = 5.0
+    # ---- the study's trends over damping x C2
+    trend_damping: GridAxis = (4.0, 20.0, 3)
+    trend_decay: GridAxis = (0.25, 1.5, 3)
+    # ---- readings maps of leg 1
+    map_damping: GridAxis = (1.0, 20.0, 5)
+    map_stiffness: GridAxis = (1000.0, 6000.0, 5)
+    map_roll_speed: GridAxis = (0.0, 0.3, 4)
+    map_rest_length: GridAxis = (0.11, 0.16, 4)
+    map_executor: str = "serial"
+    # ---- the open readings one at a time
+    reading_roll_speeds: tuple[float, ...] = (0.1, 0.25)
+    reading_rest_lengths: tuple[float, ...] = (0.12, 0.15)
+    readings_grid: int = 5
+    readings_strides: int = 50
+    # ---- basins (readings and robustness): apex heights from the touchdown height + offset
+    # to the top, speeds over their range
+    basin_height_offset: float = 0.002
+    basin_height_top: float = 0.3
+    basin_speeds: Range = (0.1, 1.5)
+    # ---- per-leg optimisation of what the robot controls
+    opt_touchdown_angle_deg: Range = (10.0, 35.0)
+    opt_sweep_rate: Range = (2.0, 10.0)
+    opt_grid: int = 4
+    opt_maxiter: int = 10
+    opt_starts: int = 2
+    stability_search: str = "local"  # "global": differential evolution before the refinement
+    stability_generations: int = 15
+    # ---- robustness at each leg's gait
+    robustness_grid: int = 6
+    robustness_strides: int = 60
+    step_strides: int = 30
+    # ---- what makes a result fragile (springleg.reproduce.flags)
+    short_stance: float = 0.25  # share of the leg's range [-phi0, sweep limit] a stance sweeps
+    relative_stance: float = 1.0 / 3.0  # stance time under this share of the others' median
+    small_basin: float = 0.05  # basin share at or under this: near 0
+    small_step: float = 0.005  # m: a step survived under this is of millimetres
+
+    def __post_init__(self) -> None:
+        for f in ("mass", "gravity", "sweep_rate", "stiffness", "radius", "elastica_sweep_rate"):
+            v = getattr(self, f)
+            if not (math.isfinite(v) and v > 0):
+                raise SpringlegError(f"{f} must be a positive finite number, got {v!r}")
+        for f in ("damping", "stiffness_decay", "literal_damping"):
+            v = getattr(self, f)
+            if not (math.isfinite(v) and v >= 0):
+                raise SpringlegError(f"{f} must be a finite number >= 0, got {v!r}")
+        if not 0 < self.touchdown_angle_deg < 90:
+            raise SpringlegError(
+                f"touchdown_angle_deg must lie in (0, 90), got {self.touchdown_angle_deg!r}"
+            )
+        for f in ("trend_damping", "trend_decay", "map_damping", "map_stiffness"):
+            _check_axis(f, getattr(self, f))
+        for f in ("map_roll_speed", "map_rest_length"):
+            _check_axis(f, getattr(self, f))
+        for f in ("basin_speeds", "opt_touchdown_angle_deg", "opt_sweep_rate"):
+            _check_range(f, getattr(self, f), positive=True)
+        for f in (
+            "figure4_strides",
+            "readings_grid",
+            "readings_strides",
+            "opt_grid",
+            "opt_maxiter",
+            "opt_starts",
+            "stability_generations",
+            "robustness_grid",
+            "robustness_strides",
+            "step_strides",
+            "legs_in_parallel",
+        ):
+            v = getattr(self, f)
+            if int(v) != v or v < 1:
+                raise SpringlegError(f"{f} must be a whole number >= 1, got {v!r}")
+        if self.map_executor not in ("serial", "threads", "processes"):
+            raise SpringlegError(
+                f"map_executor must be serial, threads or processes, got {self.map_executor!r}"
+            )
+        if self.stability_search not in ("local", "global"):
+            raise SpringlegError(
+                f"stability_search must be 'local' or 'global', got {self.stability_search!r}"
+            )
+        for f in ("short_stance", "relative_stance", "small_basin"):
+            v = getattr(self, f)
+            if not 0 <= v < 1:
+                raise SpringlegError(f"{f} must lie in [0, 1), got {v!r}")
+
+    @property
+    def quick(self) -> bool:
+        """True for the coarse instance (the CLI's ``--quick``)."""
+        return self.name == "quick"
+
+    @property
+    def touchdown_angle(self) -> float:
+        """phi0 in rad."""
+        return math.radians(self.touchdown_angle_deg)
+
+    @property
+    def one_leg_stiffness(self) -> float:
+        """k of one leg of the tripod (N/m): the study's number."""
+        return self.stiffness / self.legs_in_parallel
+
+    @property
+    def bounds(self) -> dict[str, Range]:
+        """The optimisation's box over the robot's controls."""
+        return {
+            "touchdown_angle_deg": self.opt_touchdown_angle_deg,
+            "sweep_rate": self.opt_sweep_rate,
+        }
+
+
+QUICK = StudySpec(name="quick")
+"""The coarse study (``springleg reproduce --quick``): seconds, not minutes."""
+
+FULL = dataclasses.replace(
+    QUICK,
+    name="full",
+    trend_damping=(4.0, 20.0, 7),
+    trend_decay=(0.25, 1.5, 6),
+    map_damping=(1.0, 20.0, 12),
+    map_stiffness=(1000.0, 6000.0, 12),
+    map_roll_speed=(0.0, 0.3, 10),
+    map_rest_length=(0.11, 0.16, 10),
+    map_executor="processes",
+    readings_grid=10,
+    readings_strides=100,
+    opt_grid=8,
+    opt_maxiter=40,
+    opt_starts=3,
+    stability_search="global",
+    robustness_grid=15,
+    robustness_strides=100,
+)
+"""The study at full resolution (``springleg reproduce``)."""
+
+RESOLUTION_FIELDS = frozenset(
+    {
+        "name",
+        "trend_damping",
+        "trend_decay",
+        "map_damping",
+        "map_stiffness",
+        "map_roll_speed",
+        "map_rest_length",
+        "map_executor",
+        "readings_grid",
+        "readings_strides",
+        "opt_grid",
+        "opt_maxiter",
+        "opt_starts",
+        "stability_search",
+        "robustness_grid",
+        "robustness_strides",
+    }
+)
+"""The fields in which :data:`QUICK` and :data:`FULL` may differ: resolution, not physics."""

@@ -1,0 +1,382 @@
+"""The study as spec, computation and renderer: its contracts.
+
+The spec's two instances differ in resolution only; the computation writes nothing; the
+report's numbers are the result's (its tables parsed back); its HTML is self-contained; its
+conclusions follow the data (a result changed changes them); every numeric column has a unit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from types import SimpleNamespace
+
+import pytest
+
+from springleg.analysis.metrics import GaitMetrics
+from springleg.errors import SpringlegError
+from springleg.reproduce import (
+    FULL,
+    QUICK,
+    STUDY_LEGS,
+    LegMedia,
+    LegResult,
+    StudyResult,
+    compute,
+    conclude,
+    render_html,
+    render_markdown,
+    write_figures,
+)
+from springleg.reproduce.render import COLUMNS, Figure, report_blocks
+from springleg.reproduce.spec import RESOLUTION_FIELDS
+
+# the smallest study that runs every stage: seconds, for the contracts of its parts
+TINY = dataclasses.replace(
+    QUICK,
+    name="tiny",
+    trend_damping=(4.0, 20.0, 2),
+    trend_decay=(0.25, 1.5, 2),
+    map_damping=(1.0, 20.0, 2),
+    map_stiffness=(1000.0, 6000.0, 2),
+    map_roll_speed=(0.0, 0.3, 2),
+    map_rest_length=(0.11, 0.16, 2),
+    readings_grid=2,
+    readings_strides=20,
+    opt_grid=2,
+    opt_maxiter=2,
+    opt_starts=1,
+    robustness_grid=3,
+    robustness_strides=30,
+    figure4_strides=5,
+)
+
+
+# ---------------------------------------------------------------- the spec
+def test_quick_and_full_differ_in_resolution_only():
+    fields = {f.name for f in dataclasses.fields(QUICK)}
+    differ = {f for f in fields if getattr(QUICK, f) != getattr(FULL, f)}
+    assert differ <= RESOLUTION_FIELDS
+    # every resolution field but the generations is finer in FULL, none is the same
+    assert differ == RESOLUTION_FIELDS
+    for name in ("opt_grid", "opt_maxiter", "robustness_grid", "readings_grid"):
+        assert getattr(FULL, name) > getattr(QUICK, name)
+    assert QUICK.quick and not FULL.quick
+    assert QUICK.one_leg_stiffness * QUICK.legs_in_parallel == QUICK.stiffness
+
+
+@pytest.mark.parametrize(
+    ("change", "match"),
+    [
+        ({"mass": -1.0}, "mass"),
+        ({"trend_damping": (20.0, 4.0, 3)}, "trend_damping"),
+        ({"opt_grid": 0}, "opt_grid"),
+        ({"map_executor": "gpu"}, "map_executor"),
+        ({"small_basin": 1.5}, "small_basin"),
+        ({"touchdown_angle_deg": 95.0}, "touchdown_angle_deg"),
+    ],
+)
+def test_a_bad_spec_is_refused_with_the_field_named(change, match):
+    with pytest.raises(SpringlegError, match=match):
+        dataclasses.replace(QUICK, **change)
+
+
+# ---------------------------------------------------------------- compute
+@pytest.fixture(scope="module")
+def tiny():
+    return compute(TINY)
+
+
+def test_compute_writes_nothing(tmp_path, monkeypatch):
+    """No file is written without a checkpoint: every writer of the package refuses."""
+    import matplotlib.figure
+
+    from springleg.io import runs
+
+    def refuse(*a, **k):
+        raise AssertionError("compute wrote a file")
+
+    monkeypatch.setattr(runs, "write_bytes", refuse)
+    monkeypatch.setattr(runs, "put", refuse)
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", refuse)
+    monkeypatch.chdir(tmp_path)
+    stages = []
+    result = compute(TINY, progress=lambda stage, done, total: stages.append((stage, done, total)))
+    assert list(tmp_path.iterdir()) == []
+    assert isinstance(result, StudyResult)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        result.spec = QUICK
+    # progress: per stage, from 0 to its total, never beyond
+    by_stage: dict[str, list] = {}
+    for stage, done, total in stages:
+        by_stage.setdefault(stage, []).append((done, total))
+    for stage, calls in by_stage.items():
+        assert calls[0][0] == 0 and calls[-1][0] == calls[-1][1] > 0, stage
+        assert all(0 <= d <= t for d, t in calls), stage
+
+
+# ---------------------------------------------------------------- the renderer
+def _md_tables(text: str) -> list[list[dict]]:
+    tables, lines = [], text.splitlines()
+    for i, line in enumerate(lines):
+        if line.startswith("| ") and i + 1 < len(lines) and lines[i + 1].startswith("|---"):
+            head = [c.strip() for c in line.strip("|").split("|")]
+            rows = []
+            for body in lines[i + 2 :]:
+                if not body.startswith("|"):
+                    break
+                rows.append(
+                    dict(zip(head, [c.strip() for c in body.strip("|").split("|")], strict=True))
+                )
+            tables.append(rows)
+    return tables
+
+
+def _number(cell: str) -> float:
+    return float(cell.removeprefix(">= ").removesuffix(" (search bound)"))
+
+
+def _close(cell: str, value: float) -> bool:
+    if abs(value) < 1e-9:
+        return abs(_number(cell)) < 1e-9
+    return _number(cell) == pytest.approx(value, rel=5e-4)
+
+
+def test_report_tables_hold_the_results_numbers(tiny):
+    tables = _md_tables(render_markdown(tiny))
+    h = {k: (f"{w} ({u})" if u else w) for k, (w, u) in COLUMNS.items()}
+    fig10 = next(t for t in tables if t and h["duty_factor"] in t[0])
+    assert [r["leg"] for r in fig10] == [leg.name for leg in tiny.legs]
+    for row, leg in zip(fig10, tiny.legs, strict=True):
+        m = leg.metrics
+        for key in (
+            "mean_speed",
+            "apex_speed",
+            "max_height",
+            "spectral_radius",
+            "cost_of_transport",
+            "duty_factor",
+            "stance_time",
+            "stride_length",
+            "law_work",
+        ):
+            assert _close(row[h[key]], getattr(m, key)), (leg.name, key)
+        flags = set(filter(None, row["flags"].split(", "))) - {"-"}
+        assert flags == set(leg.flags)
+    rob = next(t for t in tables if t and h["step_up"] in t[0])
+    for row in rob:
+        r = tiny.leg(row["leg"]).robustness
+        for key in ("step_down", "step_up", "basin_share"):
+            assert _close(row[h[key]], r[key]), (row["leg"], key)
+        assert ("search bound" in row[h["step_up"]]) == r["step_up_at_bound"]
+    opt = next(t for t in tables if t and h["sweep_rate"] in t[0])
+    for row in opt:
+        o = tiny.leg(row["leg"]).optima[row["objective"]]
+        if o is None:
+            assert row[h["mean_speed"]] == "-"
+            continue
+        assert _close(row[h["sweep_rate"]], o.controls["sweep_rate"])
+        assert _close(row[h["mean_speed"]], o.metrics.mean_speed)
+
+
+def test_every_numeric_column_names_its_unit(tiny):
+    """A cell that is a number stands in a column whose header ends in (unit)."""
+    unit = re.compile(r"\([^()]+\)$")
+    for table in _md_tables(render_markdown(tiny)):
+        for row in table:
+            for head, cell in row.items():
+                try:
+                    _number(cell)
+                except ValueError:
+                    continue
+                assert unit.search(head), (head, cell)
+
+
+def test_mean_and_apex_speed_are_named_apart(tiny):
+    heads = {h for t in _md_tables(render_markdown(tiny)) for h in (t[0] if t else {})}
+    assert {"mean speed (m/s)", "apex speed (m/s)"} <= heads
+    assert "speed" not in heads and "mean_speed" not in heads
+
+
+def test_html_is_self_contained_and_embeds_every_figure(tiny, tmp_path):
+    import base64
+
+    write_figures(tiny, tmp_path)
+    strip, gif = tmp_path / "strip.png", tmp_path / "gait.gif"
+    strip.write_bytes((tmp_path / "figure10.png").read_bytes())
+    gif.write_bytes(b"GIF89a-not-a-real-animation")
+    media = {"1-linear": LegMedia(animation=gif, strip=strip)}
+    page = render_html(tiny, tmp_path, media=media)
+    srcs = re.findall(r'src="([^"]*)"', page)
+    text = re.sub(r'src="data:[^"]*"', "", page)  # base64 may hold any run of / and letters
+    assert not re.search(r"(?i)(https?:|src=|href=|<link|<script|@import|url\()", text)
+    assert srcs and all(s.startswith("data:") for s in srcs)
+    figs = [b.file for b in report_blocks(tiny) if isinstance(b, Figure)]
+    assert len(figs) >= 6
+    for name in figs:
+        assert base64.b64encode((tmp_path / name).read_bytes()).decode() in page, name
+    assert "data:image/gif;base64," + base64.b64encode(gif.read_bytes()).decode() in page
+    # the Markdown links the figures and the leg's frame strip, relative to the folder
+    md = render_markdown(tiny, out=tmp_path, media=media)
+    for name in figs:
+        assert f"]({name})" in md
+    assert "](strip.png)" in md
+
+
+# ---------------------------------------------------------------- conclusions
+def _metrics(speed, cost=0.2, rho=0.7, **kw):
+    base = {
+        "mean_speed": speed,
+        "apex_speed": speed,
+        "max_height": 0.2,
+        "stance_time": 0.09,
+        "flight_time": 0.2,
+        "stride_time": 0.29,
+        "duty_factor": 0.3,
+        "stride_length": speed * 0.29,
+        "motor_work": 0.5,
+        "law_work": 0.0,
+        "actuator_work": 0.5,
+        "damper_loss": 0.5,
+        "cost_of_transport": cost,
+        "multipliers": (complex(rho, 0.0),),
+        "spectral_radius": rho,
+        "stable": rho < 1,
+    }
+    base.update(kw)
+    return GaitMetrics(**base)
+
+
+def _rob(share, up=0.05):
+    return {
+        "step_down": 1.0,
+        "step_down_bound": 1.0,
+        "step_down_at_bound": True,
+        "step_up": up,
+        "step_up_bound": 0.2,
+        "step_up_at_bound": False,
+        "basin_share": share,
+    }
+
+
+def _result(speeds, *, flags=None, rows=()):
+    flags = flags or {}
+    legs = tuple(
+        LegResult(
+            name=n,
+            model=None,
+            fixed_point=None,
+            metrics=_metrics(v),
+            optima={},
+            robustness=_rob(0.9),
+            flags=tuple(flags.get(n, ())),
+        )
+        for n, v in zip(STUDY_LEGS, speeds, strict=True)
+    )
+    return StudyResult(
+        spec=QUICK,
+        figure4=None,
+        figure4_literal=None,
+        legs=legs,
+        trend_rows=(),
+        readings_map=None,
+        foot_map=None,
+        reading_rows=tuple(rows),
+    )
+
+
+def _row(label, speeds):
+    row = {"reading": label}
+    for n, v in zip(STUDY_LEGS, speeds, strict=True):
+        row.update({f"{n} stable": True, f"{n} mean_speed": v, f"{n} basin": 0.9})
+    return row
+
+
+def test_the_fastest_leg_is_ranked_first_and_a_change_of_data_changes_it():
+    r = conclude(_result([0.5, 0.55, 0.7, 0.6])).ranking("mean_speed")
+    assert r.order == ("3-falling-stiffness", "4-both", "2-growing-length", "1-linear")
+    lead = r.statements[1]
+    assert "Leg 3" in lead and "leg 4" in lead and "0.1 m/s" in lead and "16.7%" in lead
+    r2 = conclude(_result([0.8, 0.55, 0.7, 0.6])).ranking("mean_speed")
+    assert r2.order[0] == "1-linear"
+    assert r2.statements != r.statements
+
+
+def test_a_fragile_leg_is_set_apart_with_its_reason():
+    res = _result([0.5, 0.55, 0.9, 0.6], flags={"3-falling-stiffness": ["basin_share_zero"]})
+    r = conclude(res).ranking("mean_speed")
+    assert "3-falling-stiffness" not in r.order and r.order[0] == "4-both"
+    assert "basin share 0" in r.apart["3-falling-stiffness"]
+    # a bound flag is a caveat, not a reason to set the leg apart
+    res = _result([0.5, 0.55, 0.9, 0.6], flags={"3-falling-stiffness": ["step_down_at_bound"]})
+    assert conclude(res).ranking("mean_speed").order[0] == "3-falling-stiffness"
+
+
+def test_the_order_across_readings_is_counted_from_the_readings():
+    base = [0.5, 0.55, 0.7, 0.6]
+    rows = [
+        _row("base readings", base),
+        _row("a", [0.4, 0.45, 0.6, 0.5]),
+        _row("b", [0.9, 0.45, 0.6, 0.5]),
+    ]
+    r = conclude(_result(base, rows=rows)).ranking("mean_speed")
+    assert (r.readings_held, r.readings_compared) == (1, 2)
+    text = next(s for s in r.statements if s.startswith("Under the open readings"))
+    assert "holds under 1 of 2" in text and "b: 1 > 3 > 4 > 2" in text
+    assert "leg 3 stays first under 1 of 2" in text
+
+
+def test_the_features_verdict_follows_the_two_by_two_design():
+    """Legs 3 and 4 (falling stiffness) faster than 1 and 2: the feature helps speed; made
+    slower, it hurts."""
+    fast = conclude(_result([0.5, 0.5, 0.7, 0.7]))
+    text = next(s for s in fast.answer if s.startswith("A falling stiffness"))
+    assert "better mean speed 0.5 -> 0.7 m/s" in text
+    slow = conclude(_result([0.7, 0.7, 0.5, 0.5]))
+    text = next(s for s in slow.answer if s.startswith("A falling stiffness"))
+    assert "worse mean speed 0.7 -> 0.5 m/s" in text
+
+
+def test_statements_carry_no_value_that_is_not_finite():
+    res = _result([0.5, 0.55, 0.7, 0.6])
+    for r in conclude(res).rankings:
+        for s in r.statements:
+            assert not re.search(r"(?i)\b(nan|inf)\b", s), s
+    assert math.isfinite(conclude(res).ranking("robustness").values["1-linear"])
+
+
+def test_figure10_marks_fragile_legs_and_starts_its_bars_at_zero(monkeypatch):
+    from springleg.plots import figures
+    from springleg.reproduce import LEG_LABELS, LEG_NAMES
+
+    drawn = {}
+
+    def save(fig, path, title=None):
+        drawn["fig"], drawn["title"] = fig, title
+        return path
+
+    monkeypatch.setattr(figures, "_save", save)
+    metrics = {
+        n: SimpleNamespace(
+            mean_speed=0.5 + i / 10,
+            max_height=0.2 + i / 100,
+            spectral_radius=0.8,
+            multipliers=(0.8 + 0j,),
+        )
+        for i, n in enumerate(LEG_NAMES)
+    }
+    figures.figure10(
+        metrics, "unused.png", labels=LEG_LABELS, fragile={"6-elastica": "basin share 0"}
+    )
+    axes = drawn["fig"].axes
+    legs_line, marks = drawn["title"].splitlines()
+    assert legs_line == "legs: " + ", ".join(
+        f"{n.split('-')[0]} {LEG_LABELS[n]}" for n in LEG_NAMES
+    )
+    assert "6 (basin share 0)" in marks
+    for ax in axes[:3]:
+        assert ax.get_ylim()[0] == 0.0
+        assert re.search(r"\(.+\)$", ax.get_ylabel())
+        assert [b.get_hatch() for b in ax.patches] == [None] * 5 + ["//"]
+    assert len(axes[3].lines) >= len(LEG_NAMES)  # the unit circle and each leg's multipliers
