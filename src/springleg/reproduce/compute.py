@@ -208,7 +208,7 @@ def _reading_gait(spec: StudySpec, model) -> dict:
     """Stability, speed, height, cost, spectral radius and basin share of ``model``'s gait."""
     fp, met = gait(model, spec.start)
     if met is None:  # a second start: just above the touchdown height
-        fp, met = gait(model, (model.touchdown_height + 0.02, spec.start[1]))
+        fp, met = gait(model, (model.touchdown_height + spec.second_start_offset, spec.start[1]))
     nan = float("nan")
     if met is None:
         return {

@@ -128,7 +128,7 @@ def _stable_cell(stable, flags) -> str:
         return "-"
     why = fragile(flags)
     if stable and why:
-        return f"yes ({', '.join(why)}: fragile)"
+        return "yes (fragile: see flags)"
     return cell(bool(stable))
 
 

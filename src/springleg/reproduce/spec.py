@@ -64,6 +64,9 @@ class StudySpec:
     radius: float = 0.0675
     stiffness_decay: float = 1.0
     start: tuple[float, float] = (0.14, 0.5)  # apex (height m, speed m/s) the gaits start at
+    # m: where a reading's gait is not found from ``start``, a second start this far above the
+    # touchdown height
+    second_start_offset: float = 0.02
     # ---- leg 5: a C-leg of given material and section under the study's PRBM law
     prbm_youngs_modulus: float = 2.0e9
     prbm_width: float = 0.02
