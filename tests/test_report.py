@@ -380,3 +380,25 @@ def test_figure10_marks_fragile_legs_and_starts_its_bars_at_zero(monkeypatch):
         assert re.search(r"\(.+\)$", ax.get_ylabel())
         assert [b.get_hatch() for b in ax.patches] == [None] * 5 + ["//"]
     assert len(axes[3].lines) >= len(LEG_NAMES)  # the unit circle and each leg's multipliers
+
+
+def test_the_reports_ranking_is_the_results_order(tiny):
+    """The ranked line of the report names the compared legs in the order of their values."""
+    conc = conclude(tiny)
+    md = render_markdown(tiny)
+    assert all(len(r.order) >= 2 for r in conc.rankings)  # legs 1-5 compared, 6 set apart
+    for r in conc.rankings:
+        if r.objective.key == "robustness" or len(r.order) < 2:
+            continue
+        vals = [r.objective.value(tiny.leg(n)) for n in r.order]
+        assert vals == sorted(vals, reverse=r.objective.higher_is_better), r.objective.key
+        assert r.statements[0] in md
+        for n in r.order:
+            leg = tiny.leg(n)
+            assert leg.metrics.stable and not set(leg.flags) & {
+                "basin_share_zero",
+                "basin_share_small",
+                "short_stance",
+                "stance_shorter_than_others",
+                "step_of_millimetres",
+            }

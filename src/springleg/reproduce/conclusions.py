@@ -308,8 +308,16 @@ def _readings_statement(obj: Objective, order, result: StudyResult):
         first_kept += there_first == study[0]
     if not compared:
         return "None of the open readings gives stable gaits to all of these legs.", 0, 0
+    others = [n for n in order if n not in STUDY_LEGS]
     s = (
-        f"Under the open readings (legs {', '.join(map(_short, study))}, each reading alone): "
+        f"Under the open readings (legs {', '.join(map(_short, study))}, each reading alone"
+        + (
+            f"; leg{'s' if len(others) > 1 else ''} {', '.join(map(_short, others))} "
+            "not run under them"
+            if others
+            else ""
+        )
+        + "): "
         f"the order {' > '.join(map(_short, study))} holds under {held} of {compared} "
         f"readings with stable gaits for all of them, and leg {_short(study[0])} stays first "
         f"under {first_kept} of {compared}"
