@@ -42,6 +42,8 @@ from springleg.reproduce.spec import FULL, QUICK, StudySpec
 from springleg.reproduce.write import summary, write_figures, write_files, write_report
 
 SHORT_STANCE = QUICK.short_stance
+SEEDS = {"6-elastica": QUICK.elastica_start}
+"""Starts of the legs whose gait is not found from ``QUICK.start`` (version 0.1's name)."""
 
 MediaSource = Mapping[str, LegMedia] | Callable[[StudyResult, Path], Mapping[str, LegMedia]]
 """Per-leg media for the report, or a callable that makes them from the result into a folder."""
@@ -98,6 +100,7 @@ __all__ = [
     "LEG_NAMES",
     "QUICK",
     "READINGS",
+    "SEEDS",
     "SHORT_STANCE",
     "STAGES",
     "STUDY_LEGS",
