@@ -540,7 +540,13 @@ def compute(
                 *_basin_grid(spec, model, spec.robustness_grid),
                 strides=spec.robustness_strides,
             )
-            down = step_tolerance(model, fp, "down", strides=spec.step_strides)
+            down = step_tolerance(
+                model,
+                fp,
+                "down",
+                strides=spec.step_strides,
+                max_down=spec.step_down_heights * model.touchdown_height,
+            )
             up = step_tolerance(model, fp, "up", strides=spec.step_strides)
             return {
                 "leg": name,

@@ -488,7 +488,8 @@ def report_blocks(result: StudyResult, *, media: Mapping[str, LegMedia] | None =
         Para(
             f"Largest step down / up survived over {spec.step_strides} strides "
             '(">= ... (search bound)" where the gait survives the top of the search range: '
-            "ten touchdown heights down, the apex height above the touchdown height up; "
+            f"{spec.step_down_heights:g} touchdown heights down, the apex height above the "
+            "touchdown height up; "
             "`step_down_at_bound` and `step_up_at_bound` in `robustness.csv`), and the share "
             f"of a {g} x {g} grid of apex states (height x speed) that converges to the gait "
             f"within {spec.robustness_strides} strides."

@@ -114,6 +114,7 @@ class StudySpec:
     robustness_grid: int = 6
     robustness_strides: int = 60
     step_strides: int = 30
+    step_down_heights: float = 10.0  # steps down searched up to this many touchdown heights
     # ---- what makes a result fragile (springleg.reproduce.flags)
     short_stance: float = 0.25  # share of the leg's range [-phi0, sweep limit] a stance sweeps
     relative_stance: float = 1.0 / 3.0  # stance time under this share of the others' median
