@@ -17,7 +17,7 @@ demo: $(VENV)/.installed
 	$(VENV)/bin/springleg reproduce --out $(OUT)/reproduce
 	$(VENV)/bin/springleg simulate examples/edubot.toml --out $(OUT)/edubot-literal
 	$(VENV)/bin/springleg simulate examples/edubot-tripod.toml --out $(OUT)/edubot-tripod
-	@echo "outputs in $(OUT)/: reproduce/report.md (the study redone), edubot-literal (its gait as given), edubot-tripod (a gait that runs)"
+	@echo "outputs in $(OUT)/: reproduce/report.md and report.html (the study redone), edubot-literal (its gait as given), edubot-tripod (a gait that runs)"
 
 # the whole suite, then the fast suite compiled for a generic x86-64 CPU: other instructions
 # give other last bits, which no test may depend on

@@ -120,6 +120,11 @@ def _num(v: float) -> str:
     return "0" if abs(v) < NOISE else f"{v:.3g}"
 
 
+def _share(v: float) -> str:
+    """A share as a percentage, one decimal (a basin grid of 15 x 15 steps by 0.44%)."""
+    return f"{v:.1%}"
+
+
 def _cap(s: str) -> str:
     return s[:1].upper() + s[1:]
 
@@ -280,8 +285,8 @@ def _robust_reason(a, b) -> str:
     else:
         decided = "they tie on basin share and step up"
     return (
-        f"{_leg(a.name)}: {ra['basin_share']:.0%} of the starts settle on its gait, steps "
-        f"{steps(ra)}; {_leg(b.name)}: {rb['basin_share']:.0%}, steps {steps(rb)}; {decided}."
+        f"{_cap(_leg(a.name))}: {_share(ra['basin_share'])} of the starts settle on its gait, steps "
+        f"{steps(ra)}; {_leg(b.name)}: {_share(rb['basin_share'])}, steps {steps(rb)}; {decided}."
     )
 
 
@@ -351,7 +356,7 @@ def rank(obj: Objective, result: StudyResult) -> Ranking:
     if not order:
         statements.append("No leg has a stable gait of equal standing to rank.")
         return Ranking(obj, (), values, apart, tuple(statements))
-    fmt = (lambda v: f"{v:.0%}") if obj.key == "robustness" else _num
+    fmt = _share if obj.key == "robustness" else _num
     statements.append(
         "Ranked, best first: " + ", ".join(f"{_leg(n)} {fmt(values[n])}{unit}" for n in order) + "."
     )
@@ -361,7 +366,7 @@ def rank(obj: Objective, result: StudyResult) -> Ranking:
         rel = _pct(values[a], values[b])
         if obj.key == "robustness":
             statements.append(
-                f"{_cap(_leg(a))} ties with {_leg(b)} on basin share ({values[a]:.0%})."
+                f"{_cap(_leg(a))} ties with {_leg(b)} on basin share ({_share(values[a])})."
                 if d == 0
                 else f"{_cap(_leg(a))} leads {_leg(b)} by {d * 100:.3g} percentage points of "
                 "basin share."
@@ -411,6 +416,8 @@ def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
         ("a growing rest length", "legs 2 and 4 against 1 and 3", (two, four), (one, three)),
         ("a falling stiffness", "legs 3 and 4 against 1 and 2", (three, four), (one, two)),
     )
+    # a basin share counts starts of a grid: a difference under one start is none
+    resolution = 1.0 / result.spec.robustness_grid**2
     verdicts, details = [], []
     for label, which, with_, without in features:
 
@@ -441,6 +448,8 @@ def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
             ("basin share", basin, True, "", False),
         ):
             d = pair[0] - pair[1]
+            if key == "basin share" and abs(d) < resolution:
+                d = 0.0  # less than one start of the grid: no difference the grid can tell
             if math.isfinite(d):
                 effects.append(
                     (key, d, (d > 0) == higher if d != 0 else None, change(pair, unit, pct))
@@ -520,7 +529,7 @@ def conclude(result: StudyResult) -> Conclusions:
     for r in rankings:
         if r.order:
             v = r.values[r.order[0]]
-            v_s = f"{v:.0%}" if r.objective.key == "robustness" else _num(v)
+            v_s = _share(v) if r.objective.key == "robustness" else _num(v)
             unit = "" if r.objective.unit == "1" else f" {r.objective.unit}"
             firsts.append(f"{r.objective.name.split(' (')[0]}: {_leg(r.order[0])}, {v_s}{unit}")
     if firsts:
