@@ -402,3 +402,53 @@ def test_the_reports_ranking_is_the_results_order(tiny):
                 "stance_shorter_than_others",
                 "step_of_millimetres",
             }
+
+
+def _flag_leg(name, *, share=0.9, stance=0.09, down=1.0, up=0.05, optima=None):
+    model = SimpleNamespace(
+        sweep_rate=4.19,
+        sweep_limit=math.radians(20),
+        leg=SimpleNamespace(touchdown_angle=math.radians(20)),
+    )
+    rob = {**_rob(share, up), "step_down": down, "step_down_at_bound": down == 1.0}
+    return LegResult(
+        name=name,
+        model=model,
+        fixed_point=None,
+        metrics=_metrics(0.5, stance_time=stance),
+        optima=optima or {},
+        robustness=rob,
+    )
+
+
+def test_each_flag_stands_exactly_where_its_condition_holds():
+    from springleg.reproduce.flags import leg_flags
+
+    spec = QUICK
+    fine = [_flag_leg(n) for n in STUDY_LEGS[:3]]
+
+    def flags(leg):
+        return set(leg_flags(spec, leg, [*fine, leg]))
+
+    assert flags(_flag_leg("x")) == {"step_down_at_bound"}
+    assert "basin_share_zero" in flags(_flag_leg("x", share=0.0))
+    assert "basin_share_small" in flags(_flag_leg("x", share=spec.small_basin))
+    assert not {"basin_share_small", "basin_share_zero"} & flags(
+        _flag_leg("x", share=spec.small_basin + 0.01)
+    )
+    # a stance under a third of the others' median: short against them, and short of its range
+    short = flags(_flag_leg("x", stance=0.09 * spec.relative_stance * 0.99))
+    assert {"stance_shorter_than_others", "short_stance"} <= short
+    assert "stance_shorter_than_others" not in flags(_flag_leg("x", stance=0.09 * 0.34))
+    # steps: the smaller measured step under small_step; a bound value does not count
+    assert "step_of_millimetres" in flags(_flag_leg("x", up=0.9 * spec.small_step))
+    assert "step_of_millimetres" not in flags(_flag_leg("x", up=1.1 * spec.small_step))
+    # optima: at an edge of the box; not settled where the optimiser says so
+    edge = SimpleNamespace(at_bound={"sweep_rate": "high"}, settled=True)
+    loose = SimpleNamespace(at_bound={}, settled=False)
+    inside = SimpleNamespace(at_bound={})  # an optimiser that does not measure it
+    assert flags(_flag_leg("x", optima={"mean_speed": edge})) >= {"optimum_at_bound"}
+    assert "optimum_unsettled" in flags(_flag_leg("x", optima={"stability": loose}))
+    assert not {"optimum_at_bound", "optimum_unsettled"} & flags(
+        _flag_leg("x", optima={"stability": inside, "mean_speed": None})
+    )
