@@ -452,3 +452,29 @@ def test_each_flag_stands_exactly_where_its_condition_holds():
     assert not {"optimum_at_bound", "optimum_unsettled"} & flags(
         _flag_leg("x", optima={"stability": inside, "mean_speed": None})
     )
+
+
+def test_an_unsettled_optimum_is_shown_with_its_alternatives():
+    """Where the optimiser says independent searches disagree, the report names the optimum
+    and each other candidate; where it does not measure it, the column says so (-)."""
+    other = SimpleNamespace(
+        controls={"touchdown_angle_deg": 21.3, "sweep_rate": 9.8}, metrics=_metrics(1.2, rho=0.3)
+    )
+    o = SimpleNamespace(
+        objective="stability",
+        controls={"touchdown_angle_deg": 34.7, "sweep_rate": 2.0},
+        metrics=_metrics(0.13, rho=0.25),
+        at_bound={"sweep_rate": "low"},
+        settled=False,
+        alternatives=(other,),
+    )
+    res = _result([0.5, 0.55, 0.7, 0.6])
+    legs = (dataclasses.replace(res.legs[0], optima={"stability": o}), *res.legs[1:])
+    res = dataclasses.replace(res, legs=legs)
+    from springleg.reproduce.render import _unsettled_notes, optimisation_rows
+
+    (note,) = _unsettled_notes(res)
+    assert "touchdown angle 34.7 deg" in note and "touchdown angle 21.3 deg" in note
+    assert "spectral radius 0.3" in note
+    row = next(r for r in optimisation_rows(res) if r["leg"] == "1-linear" and r["found"])
+    assert row["settled"] is False and "optimum_unsettled" in row["flags"]

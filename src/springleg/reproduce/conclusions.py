@@ -285,8 +285,9 @@ def _robust_reason(a, b) -> str:
     else:
         decided = "they tie on basin share and step up"
     return (
-        f"{_cap(_leg(a.name))}: {_share(ra['basin_share'])} of the starts settle on its gait, steps "
-        f"{steps(ra)}; {_leg(b.name)}: {_share(rb['basin_share'])}, steps {steps(rb)}; {decided}."
+        f"{_cap(_leg(a.name))}: {_share(ra['basin_share'])} of the starts settle on its gait, "
+        f"steps {steps(ra)}; {_leg(b.name)}: {_share(rb['basin_share'])}, steps "
+        f"{steps(rb)}; {decided}."
     )
 
 

@@ -230,6 +230,41 @@ def optimisation_rows(result: StudyResult) -> list[dict]:
     return rows
 
 
+def _controls_text(controls: Mapping[str, float]) -> str:
+    units = {"touchdown_angle_deg": "deg", "sweep_rate": "rad/s"}
+    return ", ".join(
+        f"{COLUMNS.get(k, (k, ''))[0]} {v:.4g} {units.get(k, '')}".rstrip()
+        for k, v in controls.items()
+    )
+
+
+def _candidate_text(c) -> str:
+    m = getattr(c, "metrics", None)
+    text = _controls_text(c.controls)
+    if m is not None:
+        text += (
+            f" (mean speed {m.mean_speed:.4g} m/s, cost of transport "
+            f"{m.cost_of_transport:.4g}, spectral radius {m.spectral_radius:.4g})"
+        )
+    return text
+
+
+def _unsettled_notes(result: StudyResult) -> list[str]:
+    """Per optimum that independent searches did not agree on (``Optimum.settled`` False,
+    where the optimiser measures it), the optimum and its ``alternatives``."""
+    notes = []
+    for leg in result.legs:
+        for objective, o in leg.optima.items():
+            if o is None or getattr(o, "settled", True) is not False:
+                continue
+            others = getattr(o, "alternatives", ())
+            notes.append(
+                f"{leg.name}, {objective}: {_controls_text(o.controls)}"
+                + ("; also " + "; ".join(_candidate_text(c) for c in others) if others else "")
+            )
+    return notes
+
+
 def robustness_rows(result: StudyResult) -> list[dict]:
     """One row per leg with a gait: the steps it survives and its basin share."""
     rows = []
@@ -472,6 +507,15 @@ def report_blocks(result: StudyResult, *, media: Mapping[str, LegMedia] | None =
         ),
         _table(OPT_KEYS, opt_rows),
     ]
+    unsettled = _unsettled_notes(result)
+    if unsettled:
+        blocks += [
+            Para(
+                "Optima the searches did not settle (flag `optimum_unsettled`): the optimum "
+                "reported, then the other distinct candidates the independent starts ended at."
+            ),
+            Bullets(tuple(unsettled)),
+        ]
 
     # ---- robustness
     rob_rows = [
