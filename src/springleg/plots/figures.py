@@ -187,8 +187,8 @@ def figure10(
     ax.set_xlabel("Re multiplier (1)")
     ax.set_ylabel("Im multiplier (1)")
     ax.set_title("multipliers (stable inside the unit circle)", fontsize=8)
-    # in a corner, outside the unit circle where no stable multiplier lies
-    ax.legend(fontsize=6, title="leg", title_fontsize=6, loc="lower left", ncol=3)
+    # beside the plane: no multiplier hidden under it
+    ax.legend(fontsize=7, title="leg", title_fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1))
     ax.grid(alpha=0.3)
     title = "legs: " + ", ".join(
         f"{n.split('-')[0]} {labels.get(n, n.partition('-')[2].replace('-', ' '))}" for n in names
