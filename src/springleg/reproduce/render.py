@@ -304,7 +304,8 @@ def _conclusions(result: StudyResult, conc: Conclusions) -> list:
         Para(
             "Each objective at the legs' periodic gaits of the base readings; legs without a "
             "stable gait, or with a fragile one (see the flags below), are set apart.  Every "
-            "sentence is computed from the tables of this report."
+            "sentence is computed from the study's result: its numbers stand in the tables "
+            "below and in `legs.csv`, `robustness.csv` and `readings.csv`."
         ),
     ]
     for r in conc.rankings:
