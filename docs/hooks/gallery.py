@@ -52,21 +52,23 @@ COMMANDS = [
         "The pseudo-rigid-body C-leg's radial stiffness (the study's Fig. 8) against the elastica.",
     ),
     (
+        "animate",
+        "springleg animate examples/edubot-rolling.toml --out {out}/gait.gif --duration 2 "
+        "--fps 15 --size 640x320",
+        "A run animated: the body, the leg as it is (here the C-leg's half circle rolling on "
+        "the ground), the contact, and the leg force and angle against time.",
+    ),
+    (
+        "gait-plots",
+        "springleg gait-plots examples/edubot-tripod.toml --strides 10 --out {out}",
+        "Phase portraits of a run and the apex return map through its periodic gait.",
+    ),
+    (
         "reproduce",
         "springleg reproduce --quick --out {out}",
         "The study redone (the quick grids); tutorial 5 reads this run's report.",
     ),
 ]
-
-# ANIMATION: the place for `springleg animate` (section 2 of issue 13), filled in at merge:
-# add its entry to COMMANDS (e.g. ("animate", "springleg animate examples/edubot-tripod.toml
-# --out {out}/gait.gif", "...")) and captions for the files it writes, then delete this note
-# and the placeholder text below.
-ANIMATION_PLACEHOLDER = (
-    "## springleg animate\n\n"
-    '!!! note "To come"\n'
-    "    The animation of a gait (`springleg animate`) is added here when it is merged.\n"
-)
 
 # every figure the commands write, by folder/name: what a reader sees in it
 CAPTIONS = {
@@ -77,6 +79,11 @@ CAPTIONS = {
     "stability-map/map.png": "stable, unstable, no gait and fell across the grid",
     "leg-stiffness/leg-stiffness.png": "stiffness against slider position and through stance, "
     "PRBM and elastica",
+    "animate/gait.gif": "three strides of the rolling C-leg in 2 s at 15 frames a second",
+    "gait-plots/phase-portraits.png": "height against vertical speed, and leg length against "
+    "its rate in stance, stride by stride",
+    "gait-plots/return-map.png": "the apex return map's slices through the fixed point, the "
+    "diagonal, the run's strides and the multipliers",
     "reproduce/figure4.png": "Figure 4 for leg 1 at the study's gait read as a tripod",
     "reproduce/figure4-literal.png": "Figure 4 for the study's gait exactly as printed "
     "(it does not run)",
@@ -167,5 +174,4 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
                 parts.append(f"{video}\n\n*{name}*: {caption}\n")
             else:
                 parts.append(f"![{caption}](gallery/{name})\n\n*{name}*: {caption}\n")
-    parts.append(ANIMATION_PLACEHOLDER)
     return markdown.replace(MARKER, "\n".join(parts))

@@ -392,7 +392,7 @@ def _write_gif(out: Path, frames, fps: float) -> None:
 def _write_mp4(out: Path, frames, fps: float) -> None:
     import imageio_ffmpeg
 
-    tmp = out.with_name(out.stem + ".part.mp4")
+    tmp = out.with_name(out.stem + ".part" + out.suffix)  # ffmpeg reads the format from it
     writer = None
     try:
         for f in frames:
@@ -477,10 +477,35 @@ def frame_strip(
     columns: int | None = None,
     title: str | None = None,
 ) -> Path:
-    """A PNG of ``frames`` frames of the animation, evenly spread over the run, in a grid
-    (``columns`` per row, default 3): the animation for a Markdown report.
+    """A PNG of frames of the animation, evenly spread over the run, in a grid: the
+    animation for a Markdown report.
 
-    Each frame is drawn at ``size`` (pixels) and scaled to half of it in the strip.
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with dense samples (``springleg.simulate(..., dense=True)``).
+    path : str or Path
+        A .png file; its folder is made if absent.
+    frames : int
+        Frames in the strip, 1 to 48 (default 6), at times t0 + k T / frames of the run's
+        span T.
+    size : (int, int)
+        Pixels (width, height) each frame is drawn at (default (960, 480)); the strip holds
+        each at half that size.
+    columns : int, optional
+        Frames per row (default 3, or ``frames`` when fewer).
+    title : str, optional
+        First line of each frame's title; the leg and the run's outcome follow it.
+
+    Returns
+    -------
+    Path
+        The file written.
+
+    Raises
+    ------
+    SpringlegError
+        A suffix other than .png, a result without dense samples, ``frames`` out of range.
     """
     n = v.whole("frames", frames, 1, 48, "(frames in the strip)")
     cols = n if n < 3 else 3 if columns is None else v.whole("columns", columns, 1, 12)

@@ -52,9 +52,19 @@ def phase_portraits(result: SimulationResult, path: str | Path, *, title: str | 
     Left: height y (m) against vertical speed vy (m/s), flight dotted, stance solid.  Right:
     leg length r (m) against its rate r' (m/s) in stance (the hip-to-foot line).
 
+    Parameters
+    ----------
+    result : SimulationResult
+        A run with dense samples (``springleg.simulate(..., dense=True)``).
+    path : str or Path
+        A .png file; its folder is made if absent.
+    title : str, optional
+        First line of the title; the run's outcome follows it.
+
     Returns
     -------
     Path
+        The file written.
     """
     out = _png(path)
     gait = Gait(result)
@@ -129,7 +139,7 @@ def return_map_figure(
     ----------
     model : ConservativeSLIP or ClockDrivenSLIP
     path : str or Path
-        A .png file in an existing folder.
+        A .png file; its folder is made if absent.
     guess : (float, float), optional
         Apex (height m, speed m/s) to start the fixed-point search from; default the first
         apex of ``result``, which is then required.
@@ -142,6 +152,8 @@ def return_map_figure(
         kept above the touchdown height).
     settings : SolverSettings, optional
         Settings of the map and the search (default ``analysis_settings()``).
+    title : str, optional
+        First line of the title; the fixed point and its multipliers follow it.
 
     Returns
     -------
