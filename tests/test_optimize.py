@@ -147,17 +147,26 @@ def test_leg1_stability_optimum_agrees_from_the_quick_and_full_grids_or_says_uns
     dominant Floquet multiplier changes sign along a curve in the box (a line of deadbeat
     gaits beside a period-doubling boundary): both searches must reach a spectral radius
     near 0, and either agree or say that they could not settle the controls."""
-    from springleg.reproduce import START, leg_models
+    from springleg.reproduce import FULL, QUICK, leg_models
 
-    model = leg_models()["1-linear"]
-    box = {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}
-    kw = {"search": "global", "generations": 15}
-    quick = optimise_gaits(
-        model, START, ("stability",), box, grid=4, starts=2, maxiter=30, restarts=0, **kw
-    )["stability"]
-    full = optimise_gaits(
-        model, START, ("stability",), box, grid=8, starts=3, maxiter=40, restarts=2, **kw
-    )["stability"]
+    model = leg_models(QUICK)["1-linear"]
+    box = QUICK.bounds
+    assert box == FULL.bounds == {"touchdown_angle_deg": (10.0, 35.0), "sweep_rate": (2.0, 10.0)}
+    quick, full = (
+        optimise_gaits(
+            model,
+            spec.start,
+            ("stability",),
+            box,
+            grid=spec.opt_grid,
+            starts=spec.opt_starts,
+            maxiter=spec.stability_maxiter,
+            search=spec.stability_search,
+            restarts=spec.stability_restarts,
+            generations=spec.stability_generations,
+        )["stability"]
+        for spec in (QUICK, FULL)
+    )
     for o in (quick, full):
         assert o.metrics.stable and o.metrics.spectral_radius < 0.01
         assert not o.at_bound
