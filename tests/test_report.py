@@ -478,3 +478,25 @@ def test_an_unsettled_optimum_is_shown_with_its_alternatives():
     assert "spectral radius 0.3" in note
     row = next(r for r in optimisation_rows(res) if r["leg"] == "1-linear" and r["found"])
     assert row["settled"] is False and "optimum_unsettled" in row["flags"]
+
+
+def test_the_report_media_animate_each_legs_periodic_gait(tiny, tmp_path):
+    """One GIF and one strip per leg with a gait; the GIF's frames span the two strides of
+    its run from the fixed point (the gait's period twice, slowed and at the stated frame
+    rate)."""
+    from PIL import Image
+
+    from springleg.reproduce.media import FPS, SIZE, SPEED, STRIDES, gait_media
+
+    calls = []
+    media = gait_media(lambda stage, done, total: calls.append((done, total)))(tiny, tmp_path)
+    with_gait = [leg for leg in tiny.legs if leg.metrics is not None]
+    assert sorted(media) == sorted(leg.name for leg in with_gait)
+    assert calls[0] == (0, len(with_gait)) and calls[-1] == (len(with_gait),) * 2
+    for leg in with_gait:
+        with Image.open(media[leg.name].animation) as gif:
+            assert gif.size == SIZE
+            frames = gif.n_frames
+        period = leg.metrics.stride_time
+        assert abs(frames - STRIDES * period / SPEED * FPS) <= 1, (leg.name, frames, period)
+        assert media[leg.name].strip.stat().st_size > 0
