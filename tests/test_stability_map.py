@@ -24,12 +24,19 @@ def test_map_classes_and_executors_agree(human, tmp_path):
     x, y = Axis("touchdown_angle_deg", 18.0, 26.0, 5), Axis("stiffness", 16000.0, 24000.0, 3)
     calls = []
     a = stability_map(
-        human, (1.0, 5.0), x, y, executor="serial", mesh=30, progress=lambda: calls.append(1)
+        human,
+        (1.0, 5.0),
+        x,
+        y,
+        executor="serial",
+        mesh=30,
+        progress=lambda *call: calls.append(call),
     )
     b = stability_map(human, (1.0, 5.0), x, y, executor="processes", workers=2, mesh=30)
     c = stability_map(human, (1.0, 5.0), x, y, executor="dask", workers=2, mesh=30)
     d = stability_map(human, (1.0, 5.0), x, y, executor="threads", workers=2, mesh=30)
-    assert len(calls) == x.num
+    # the progress protocol: rows 0 .. x.num of the one stage, each counted once
+    assert calls == [("stability map rows", i, x.num) for i in range(x.num + 1)]
     for other in (b, c, d):
         xr.testing.assert_identical(a, other)
     cls = a["class"].values

@@ -1,10 +1,16 @@
 """Command line.
 
-``springleg simulate CONFIG.toml [--strides N] [--json] [--out DIR]``
+``springleg simulate CONFIG.toml [--strides N] [--set SECTION.KEY=VALUE] [--json] [--out DIR]``
 ``springleg fixed-point CONFIG.toml [--json] [--section apex|touchdown]``
 ``springleg fixed-points CONFIG.toml [--box LO:HI[,LO:HI]] [--mesh N] [--json]``
 ``springleg continue CONFIG.toml --param NAME --from A --to B [--out DIR] [--json]``
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
+
+Every command that reads a config takes ``--set SECTION.KEY=VALUE`` (repeatable), applied
+over the file and checked as its keys are; a key that has no effect is named on stderr (one
+line, ``springleg: warning: ...``).  The long commands show their stages with a percentage
+and the time left on stderr (:class:`ProgressBars`), when it is a terminal or with
+``--progress``.
 
 A thin layer: it parses, calls the library, and maps errors to exit codes (``EPILOG``: 0 a
 result, 1 no periodic gait found, 2 bad input with one line on stderr, 130/143 interrupted
@@ -104,6 +110,162 @@ _OUT_EPILOG = (
 )
 
 
+class ProgressBars:
+    """Long work's ``progress(stage, done, total)`` calls (``springleg._progress``) as bars on
+    stderr: one line per stage with its bar, percentage, count and the time left.
+
+    A stage starts at the first call that names it (the stage before it is then complete);
+    ``total`` 0 is a stage of unknown length (a pulsing bar, no percentage).  Use it as a
+    context manager around the work; it draws nothing unless ``enabled``.
+
+    Parameters
+    ----------
+    enabled : bool, optional
+        Draw the bars (default: when stderr is a terminal).
+    console : rich.console.Console, optional
+        Where to draw (default: stderr).
+    get_time : callable, optional
+        The clock the rates and the time left are measured with, in s (default
+        ``time.monotonic``); a test gives its own.
+
+    Examples
+    --------
+    >>> with ProgressBars(enabled=False) as bars:
+    ...     bars("mesh search", 0, 40)
+    ...     bars("mesh search", 40, 40)
+    """
+
+    def __init__(self, *, enabled: bool | None = None, console=None, get_time=None) -> None:
+        import time
+
+        from rich.console import Console
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TaskProgressColumn,
+            TextColumn,
+            TimeRemainingColumn,
+        )
+
+        self.console = Console(stderr=True) if console is None else console
+        self.enabled = self.console.is_terminal if enabled is None else bool(enabled)
+        self._bars = Progress(
+            TextColumn("{task.description}"),
+            BarColumn(bar_width=24),
+            TaskProgressColumn(),
+            MofNCompleteColumn(),
+            TimeRemainingColumn(),
+            TextColumn("left"),
+            console=self.console,
+            transient=True,
+            get_time=time.monotonic if get_time is None else get_time,
+        )
+        self._tasks: dict[str, int] = {}
+        self._stage: str | None = None
+
+    def __call__(self, stage: str, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        task = self._tasks.get(stage)
+        if task is None:
+            if self._stage is not None:  # the stage before is over
+                before = self._tasks[self._stage]
+                self._bars.update(before, completed=self._bars.tasks[before].total or 1)
+            task = self._tasks[stage] = self._bars.add_task(stage, total=total or None)
+        self._bars.update(task, completed=done, total=total or None)
+        self._stage = stage
+
+    def say(self, message: str) -> None:
+        """A stage of unknown length named ``message`` (the string progress of old callers)."""
+        self(message, 0, 0)
+
+    def text(self) -> str:
+        """The bars as plain text, as drawn now (for logs and tests)."""
+        from rich.console import Console
+
+        out = Console(width=100, color_system=None, force_terminal=False, record=True)
+        with out.capture():
+            out.print(self._bars.make_tasks_table(self._bars.tasks))
+        return out.export_text()
+
+    def __enter__(self) -> ProgressBars:
+        if self.enabled:
+            self._bars.start()
+        return self
+
+    def __exit__(self, *exc) -> None:
+        if self.enabled:
+            self._bars.stop()
+
+
+def _bars(args) -> ProgressBars:
+    """The progress bars of a command: asked for by --progress, else on a terminal, never
+    in --json mode."""
+    if getattr(args, "progress", False):
+        return ProgressBars(enabled=True)
+    return ProgressBars(enabled=None if not getattr(args, "json", False) else False)
+
+
+def _load(args):
+    """The command's config with its --set overrides; each key that has no effect named on
+    stderr (a warning, not an error)."""
+    from springleg.io.config import load_config
+
+    cfg = load_config(args.config, overrides=args.overrides)
+    for note in cfg.warnings:
+        _say(f"warning: {note}")
+    return cfg
+
+
+def _run_keys(args, keys: tuple[str, ...]) -> tuple[str, ...]:
+    """The arguments that name a run: ``keys``, and the --set overrides when there are any
+    (a run without them keeps the name it had before --set existed)."""
+    return (*keys, "overrides") if args.overrides else keys
+
+
+_SET_HELP = (
+    "replace or add one key of the config before it is checked, VALUE a TOML value "
+    "(--set leg.radius=0.08 --set model.damping_mode=velocity); repeatable (default: none)"
+)
+_PROGRESS_HELP = (
+    "show the stages with a percentage and the time left on stderr even when it is not a "
+    "terminal (default: only on a terminal, and never with --json)"
+)
+_JSON_HELP = "print one JSON object on stdout instead of text (default: text)"
+
+
+def _config_args(parser: argparse.ArgumentParser, what: str = "TOML config file") -> None:
+    """The config argument and the --set overrides of it, for every command that reads one."""
+    parser.add_argument("config", help=what)
+    parser.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="SECTION.KEY=VALUE",
+        help=_SET_HELP,
+    )
+
+
+def _parameter_list() -> str:
+    """The parameter names a map axis or a branch takes, from the analyses' own table."""
+    from springleg.analysis.parameters import LEVEL_FIELDS, PARAMETERS
+
+    rows = [(name, unit) for name, unit in PARAMETERS.items() if name not in LEVEL_FIELDS]
+    rows.insert(1, ("touchdown_angle_deg", "deg"))
+    lines = [f"  {name:<22}{unit}" for name, unit in rows]
+    lines += [
+        f"  {name:<22}{unit}, the conservative model's energy level"
+        if name == "energy"
+        else f"  {name:<22}{unit}, apex speed at height l0 on the conservative model's energy level"
+        for name, unit in LEVEL_FIELDS.items()
+    ]
+    return "parameters (name, unit; a leg parameter must be one of the config's leg laws):\n" + (
+        "\n".join(lines)
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(
         prog="springleg",
@@ -116,7 +278,7 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser(
         "simulate", help="run strides from a config's initial state", epilog=_OUT_EPILOG
     )
-    s.add_argument("config", help="TOML config file")
+    _config_args(s)
     s.add_argument(
         "--strides",
         type=_whole(MAX_STRIDES),
@@ -124,80 +286,110 @@ def build_parser() -> argparse.ArgumentParser:
         help=f"strides to run, at most {MAX_STRIDES:,} ({MAX_DENSE_STRIDES:,} with --out) "
         "(default: [run] strides, or 50)",
     )
-    s.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    s.add_argument("--json", action="store_true", help=_JSON_HELP)
     s.add_argument(
         "--out",
         type=_out_dir,
         default=None,
-        help="folder for strides.csv, trajectory.csv and figure4.png",
+        help="folder for strides.csv, trajectory.csv and figure4.png (default: none, no files)",
     )
     s.add_argument("--force", action="store_true", help=_FORCE_HELP)
 
     f = sub.add_parser("fixed-point", help="the periodic gait nearest the config's initial state")
-    f.add_argument("config")
-    f.add_argument("--json", action="store_true")
-    f.add_argument("--section", choices=("apex", "touchdown"), default="apex")
+    _config_args(f)
+    f.add_argument("--json", action="store_true", help=_JSON_HELP)
+    f.add_argument(
+        "--section",
+        choices=("apex", "touchdown"),
+        default="apex",
+        help="Poincare section of the return map (default: apex)",
+    )
     f.add_argument(
         "--jacobian",
         choices=("exact", "fd"),
         default="exact",
-        help="multipliers from saltation matrices (exact) or finite differences",
+        help="multipliers from saltation matrices (exact) or finite differences (fd) "
+        "(default: exact)",
     )
 
     fs = sub.add_parser("fixed-points", help="every periodic gait in a box (mesh search)")
-    fs.add_argument("config")
+    _config_args(fs)
     fs.add_argument(
         "--box",
         default=None,
-        help="apex heights LO:HI (conservative, at the config's energy) or "
-        "LO:HI,LO:HI for (height, speed); default: the physical range",
+        help="apex heights LO:HI in m (conservative, at the config's energy) or "
+        "LO:HI,LO:HI for (height in m, speed in m/s) (default: the physical range)",
     )
     fs.add_argument(
         "--mesh",
         type=_whole(MAX_MESH_POINTS),
         default=40,
-        help=f"points per coordinate of the box, >= 3 (at most {MAX_MESH_POINTS:,} points in all)",
+        help=f"points per coordinate of the box, >= 3, at most {MAX_MESH_POINTS:,} points in "
+        "all (default: 40)",
     )
-    fs.add_argument("--json", action="store_true")
+    fs.add_argument("--json", action="store_true", help=_JSON_HELP)
+    fs.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
 
     c = sub.add_parser(
         "continue",
         help="follow a branch of periodic gaits along a parameter",
-        epilog=_RUN_EPILOG % "branch points",
+        epilog=_parameter_list() + "\n\n" + _RUN_EPILOG % "branch points",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    c.add_argument("config")
+    _config_args(c)
     c.add_argument(
         "--param",
         required=True,
-        help="parameter name, e.g. stiffness, speed, touchdown_angle_deg, sweep_rate, damping",
+        help="the parameter to follow (names and units: the list below)",
     )
-    c.add_argument("--from", dest="start", type=float, required=True)
-    c.add_argument("--to", dest="stop", type=float, required=True)
+    c.add_argument(
+        "--from",
+        dest="start",
+        type=float,
+        required=True,
+        help="where the branch starts, in the parameter's unit",
+    )
+    c.add_argument(
+        "--to",
+        dest="stop",
+        type=float,
+        required=True,
+        help="where it ends, in the parameter's unit",
+    )
     c.add_argument(
         "--max-points",
         type=_whole(MAX_BRANCH_POINTS),
         default=300,
-        help=f"most points of the branch (at most {MAX_BRANCH_POINTS:,}; default 300)",
+        help=f"most points of the branch, at most {MAX_BRANCH_POINTS:,} (default: 300)",
     )
     c.add_argument(
-        "--out", type=_out_dir, default=None, help="folder for branch.csv and branch.png"
+        "--out",
+        type=_out_dir,
+        default=None,
+        help="folder for branch.csv and branch.png (default: none, no files)",
     )
     c.add_argument("--force", action="store_true", help=_FORCE_HELP)
-    c.add_argument("--json", action="store_true")
+    c.add_argument("--json", action="store_true", help=_JSON_HELP)
+    c.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
 
     m = sub.add_parser(
         "stability-map",
         help="fixed points and their class over a 2-D grid",
-        epilog=_RUN_EPILOG % "rows of the map",
+        epilog=_parameter_list() + "\n\n" + _RUN_EPILOG % "rows of the map",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    m.add_argument("config")
+    _config_args(m)
     m.add_argument(
-        "--x", required=True, help=f"NAME=START:STOP:NUM, NUM at most {MAX_AXIS_POINTS:,}"
+        "--x",
+        required=True,
+        help="the first axis, NAME=START:STOP:NUM, START and STOP in the parameter's unit "
+        f"(names and units: the list below), NUM at most {MAX_AXIS_POINTS:,}",
     )
     m.add_argument(
         "--y",
         required=True,
-        help=f"NAME=START:STOP:NUM (at most {MAX_GRID_POINTS:,} grid points in all)",
+        help="the second axis, NAME=START:STOP:NUM in the parameter's unit, at most "
+        f"{MAX_GRID_POINTS:,} grid points in all",
     )
     m.add_argument("--out", type=_out_dir, required=True, help="folder for map.nc and map.png")
     m.add_argument("--force", action="store_true", help=_FORCE_HELP)
@@ -205,75 +397,113 @@ def build_parser() -> argparse.ArgumentParser:
         "--mesh",
         type=_whole(MAX_MESH_POINTS),
         default=24,
-        help="apex heights in each conservative mesh search (>= 3)",
+        help="apex heights in each conservative mesh search, >= 3 (default: 24)",
     )
     m.add_argument(
         "--jacobian",
         choices=("fd", "exact"),
         default="fd",
-        help="multipliers by finite differences (fast) or saltation matrices",
+        help="multipliers by finite differences (fd, fast) or saltation matrices (exact) "
+        "(default: fd)",
     )
     m.add_argument(
-        "--executor", choices=("threads", "processes", "serial", "dask"), default="threads"
+        "--executor",
+        choices=("threads", "processes", "serial", "dask"),
+        default="threads",
+        help="where the rows run (default: threads)",
     )
-    m.add_argument("--workers", type=_positive_int, default=None)
+    m.add_argument(
+        "--workers",
+        type=_positive_int,
+        default=None,
+        help="threads or processes (default: all cores)",
+    )
+    m.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
 
     e = sub.add_parser("elastica", help="large deflection of a (curved) cantilever, unit length")
-    e.add_argument("--curvature", type=float, required=True, help="K0 = length / initial radius")
+    e.add_argument(
+        "--curvature",
+        type=float,
+        required=True,
+        help="K0 = length / initial radius (dimensionless, 0 to 2 pi)",
+    )
     e.add_argument(
         "--load-index",
         type=float,
         required=True,
-        help="P = F L^2 / (E I), end force perpendicular to the clamp direction; "
-        f"|P| at most {MAX_LOAD_INDEX:g}",
+        help="P = F L^2 / (E I) (dimensionless), end force perpendicular to the clamp "
+        f"direction; |P| at most {MAX_LOAD_INDEX:g}",
     )
-    e.add_argument("--json", action="store_true")
+    e.add_argument("--json", action="store_true", help=_JSON_HELP)
 
     r = sub.add_parser("prbm", help="pseudo-rigid-body parameters fitted to the elastica")
     g = r.add_mutually_exclusive_group(required=True)
-    g.add_argument("--curvature", type=float, help="K0 = length / initial radius")
+    g.add_argument(
+        "--curvature",
+        type=float,
+        default=None,
+        help="K0 = length / initial radius (dimensionless) (default: none, give it or --table)",
+    )
     g.add_argument(
         "--table",
-        help=f"START:STOP:NUM curvatures: a table (CSV on stdout), NUM at most "
-        f"{MAX_TABLE_POINTS:,}",
+        default=None,
+        help="START:STOP:NUM curvatures (dimensionless): a table (CSV on stdout), NUM at most "
+        f"{MAX_TABLE_POINTS:,} (default: none, give it or --curvature)",
     )
     r.add_argument(
         "--tolerance",
         type=float,
         default=0.005,
-        help="relative tip error allowed over the validity range (default 0.005)",
+        help="relative tip error allowed over the validity range (dimensionless) (default: 0.005)",
     )
     r.add_argument(
         "--direction",
         type=int,
         choices=(1, -1),
         default=1,
-        help="sign of the end force (1: towards the side the beam curves to)",
+        help="sign of the end force, 1 towards the side the beam curves to (default: 1)",
     )
-    r.add_argument("--json", action="store_true")
+    r.add_argument("--json", action="store_true", help=_JSON_HELP)
 
     ls = sub.add_parser(
         "leg-stiffness",
         help="PRBM C-leg stiffness: slider (Fig. 8) and stance",
         epilog=_OUT_EPILOG,
     )
-    ls.add_argument("config", help="a config whose [leg] has stiffness_law = 'prbm'")
-    ls.add_argument("--out", type=_out_dir, required=True)
+    _config_args(ls, "a config whose [leg] has stiffness_law = 'prbm'")
+    ls.add_argument(
+        "--out",
+        type=_out_dir,
+        required=True,
+        help="folder for slider.csv, stance.csv, elastica-stance.csv and leg-stiffness.png",
+    )
     ls.add_argument("--force", action="store_true", help=_FORCE_HELP)
     ls.add_argument(
         "--measured",
         type=Path,
         default=None,
-        help="CSV with columns slider,k (positions 0-10) to fit E I to",
+        help="CSV with columns slider (positions 0-10) and k (N/m) to fit E I to "
+        "(default: none, no fit)",
     )
     ls.add_argument(
         "--angle-deg",
         type=float,
         default=0.0,
-        help="leg angle of the slider curve (default 0: vertical)",
+        help="leg angle of the slider curve, deg from the vertical (default: 0)",
     )
-    ls.add_argument("--slider-from", type=float, default=None, help="d at position 0 (m)")
-    ls.add_argument("--slider-to", type=float, default=None, help="d at position 10 (m)")
+    ls.add_argument(
+        "--slider-from",
+        type=float,
+        default=None,
+        help="point of deflection d at slider position 0, m (default: the first valid d)",
+    )
+    ls.add_argument(
+        "--slider-to",
+        type=float,
+        default=None,
+        help="d at slider position 10, m (default: the last valid d, short of the contact arc)",
+    )
+    ls.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
 
     q = sub.add_parser(
         "reproduce",
@@ -281,8 +511,14 @@ def build_parser() -> argparse.ArgumentParser:
         epilog=_RUN_EPILOG % "steps of the study",
     )
     q.add_argument("--quick", action="store_true", help="coarser grids, under a minute")
-    q.add_argument("--out", type=_out_dir, default=Path("out/reproduce"))
+    q.add_argument(
+        "--out",
+        type=_out_dir,
+        default=Path("out/reproduce"),
+        help="folder for the report and its files (default: out/reproduce)",
+    )
     q.add_argument("--force", action="store_true", help=_FORCE_HELP)
+    q.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
     return p
 
 
@@ -309,12 +545,11 @@ def _leg_stiffness(args) -> int:
     import numpy as np
 
     from springleg.analysis import legstiffness as ls
-    from springleg.io.config import load_config
     from springleg.io.runs import check_out
     from springleg.legs import PRBMLeg
 
     check_out(args.out)
-    cfg = load_config(args.config)
+    cfg = _load(args)
     leg = cfg.model.leg
     if not isinstance(leg, PRBMLeg):
         raise SpringlegError(
@@ -323,26 +558,37 @@ def _leg_stiffness(args) -> int:
         )
     if not math.isfinite(args.angle_deg) or abs(args.angle_deg) >= 90:
         raise SpringlegError(f"--angle-deg must lie in (-90, 90), got {short(args.angle_deg)}")
-    run_keys = ("angle_deg", "slider_from", "slider_to")
+    run_keys = _run_keys(args, ("angle_deg", "slider_from", "slider_to"))
     run_inputs = {"config": args.config, "measured": args.measured}
     _check_run(args, "leg-stiffness", run_keys, run_inputs)
     phi = math.radians(args.angle_deg)
-    pos, d = ls.slider_positions(leg, args.slider_from, args.slider_to)
-    k_slider = ls.stiffness_vs_deflection(leg, d, phi)
-    phis = np.linspace(-leg.touchdown_angle, cfg.model.sweep_limit, 41)
-    k_stance = ls.stiffness_vs_angle(leg, phis)
-    # the same leg as an elastica, held by the slider at the same point (beyond the study)
-    k_slider_el = ls.elastica_stiffness_vs_deflection(leg, d, phi)
-    k_stance_el = ls.elastica_stiffness_vs_deflection(leg, leg.deflection_point, phis)
-    fit = measured = None
-    if args.measured is not None:
-        mpos, mk = _read_measured(args.measured)
-        md = np.interp(mpos, pos, d)
-        fit = ls.fit_bending_stiffness(leg, md, mk, phi)
-        measured = (np.array(mpos), np.array(mk))
-    el = ls.elastica_stance(
-        leg, phis, np.linspace(0.0, 0.2 * leg.radius, 5), clamp=leg.deflection_point
-    )
+    measured_rows = None if args.measured is None else _read_measured(args.measured)
+    with _bars(args) as bars:
+        curves = "stiffness curves (PRBM, elastica)"
+        bars(curves, 0, 3)
+        pos, d = ls.slider_positions(leg, args.slider_from, args.slider_to)
+        k_slider = ls.stiffness_vs_deflection(leg, d, phi)
+        phis = np.linspace(-leg.touchdown_angle, cfg.model.sweep_limit, 41)
+        k_stance = ls.stiffness_vs_angle(leg, phis)
+        bars(curves, 1, 3)
+        # the same leg as an elastica, held by the slider at the same point (beyond the study)
+        k_slider_el = ls.elastica_stiffness_vs_deflection(leg, d, phi)
+        bars(curves, 2, 3)
+        k_stance_el = ls.elastica_stiffness_vs_deflection(leg, leg.deflection_point, phis)
+        bars(curves, 3, 3)
+        fit = measured = None
+        if measured_rows is not None:
+            mpos, mk = measured_rows
+            md = np.interp(mpos, pos, d)
+            fit = ls.fit_bending_stiffness(leg, md, mk, phi)
+            measured = (np.array(mpos), np.array(mk))
+        el = ls.elastica_stance(
+            leg,
+            phis,
+            np.linspace(0.0, 0.2 * leg.radius, 5),
+            clamp=leg.deflection_point,
+            progress=bars,
+        )
     with _out_run(args, "leg-stiffness", run_keys, run_inputs) as run:
         _write_leg_stiffness(
             run, pos, d, phis, k_slider, k_slider_el, k_stance, k_stance_el, el, fit, measured
@@ -424,11 +670,8 @@ def _write_leg_stiffness(
 def _reproduce(args) -> int:
     import time
 
-    from rich.console import Console
-
     from springleg import reproduce
 
-    con = Console(stderr=True)
     t0 = time.perf_counter()
     # the chunks are the study's own objects: a change of their layout is a different run
     args.checkpoint_format = reproduce.CHECKPOINT_FORMAT
@@ -436,12 +679,9 @@ def _reproduce(args) -> int:
         if run.finished:
             summary = run.result()
         else:
-            with con.status("reproducing the study") as status:
+            with _bars(args) as bars:
                 summary = reproduce.run(
-                    args.out,
-                    quick=args.quick,
-                    progress=lambda msg: status.update(f"{msg} ({time.perf_counter() - t0:.0f} s)"),
-                    checkpoint=run,
+                    args.out, quick=args.quick, progress=bars.say, checkpoint=run
                 )
             run.complete(result=summary)
             print(f"wrote {args.out}/report.md in {time.perf_counter() - t0:.0f} s")
@@ -538,64 +778,82 @@ def _dumps(doc) -> str:
 
 # a terminal table shows at most this many strides: the first and the last half of them
 TABLE_ROWS = 40
+TABLE_WIDTH = 80  # the stride table fits a terminal of this many columns
+
+# the stride table: (header with its unit, the strides column, its format); SI but times in
+# ms, four decimals in m, m/s and J (0.1 mm, 0.1 mm/s, 0.1 mJ): --json gives every digit
+_STRIDE_COLUMNS = (
+    ("apex height\n(m)", "apex_height", "{:.4f}"),
+    ("apex speed\n(m/s)", "apex_speed", "{:.4f}"),
+    ("energy\n(J)", "energy", "{:.4f}"),
+    ("stance\n(ms)", "stance_time", "{:.1f}"),
+    ("flight\n(ms)", "flight_time", "{:.1f}"),
+)
+_MS = ("stance_time", "flight_time")
 
 
-def _table(result) -> None:
-    from rich.console import Console
+def _plural(n: int, word: str, words: str | None = None) -> str:
+    """``n`` and the word, plural unless ``n`` is one: "1 stride", "3 strides"."""
+    return f"{n:,} {word if n == 1 else (words or word + 's')}"
+
+
+def stride_table(result):
+    """The strides of a run as a rich Table that fits ``TABLE_WIDTH`` columns (at most
+    ``TABLE_ROWS`` strides: the first and the last half of them)."""
+    from rich import box
     from rich.table import Table
 
     n = result.n_strides
     shown = list(range(n))
     if n > TABLE_ROWS:
         shown = shown[: TABLE_ROWS // 2] + shown[-TABLE_ROWS // 2 :]
-    t = Table(title=f"{result.model.type_name} SLIP, {n} stride{'' if n == 1 else 's'}")
-    for col in (
-        "stride",
-        "apex height (m)",
-        "apex speed (m/s)",
-        "energy (J)",
-        "stance (s)",
-        "flight (s)",
-        "stance ended by",
-    ):
-        t.add_column(col, justify="right")
+    t = Table(
+        title=f"{result.model.type_name} SLIP, {_plural(n, 'stride')}",
+        box=box.SIMPLE_HEAD,
+        pad_edge=False,
+    )
+    t.add_column("stride", justify="right", no_wrap=True)
+    for header, _, _ in _STRIDE_COLUMNS:
+        t.add_column(header, justify="right", no_wrap=True)
+    t.add_column("stance\nended by", justify="left", no_wrap=True)
     for k, i in enumerate(shown):
         if k == TABLE_ROWS // 2 and n > TABLE_ROWS:
-            t.add_row("...", *[""] * 6)
+            t.add_row("...", *[""] * (len(_STRIDE_COLUMNS) + 1))
         r = result.strides.row(i)
-        t.add_row(
-            str(i + 1),
-            f"{r['apex_height']:.6f}",
-            f"{r['apex_speed']:.6f}",
-            f"{r['energy']:.6f}",
-            f"{r['stance_time']:.5f}",
-            f"{r['flight_time']:.5f}",
-            r["liftoff_event"],
-        )
-    # piped or captured output has no terminal width: wide enough that no number is cut
-    con = Console() if sys.stdout.isatty() else Console(width=120)
-    con.print(t)
+        cells = [
+            fmt.format(r[key] * (1e3 if key in _MS else 1.0)) for _, key, fmt in _STRIDE_COLUMNS
+        ]
+        t.add_row(str(i + 1), *cells, r["liftoff_event"])
+    return t
+
+
+def _table(result) -> None:
+    from rich.console import Console
+
+    # piped or captured output has no terminal width: the table's own
+    con = Console() if sys.stdout.isatty() else Console(width=TABLE_WIDTH)
+    con.print(stride_table(result))
+    n = result.n_strides
     if n > TABLE_ROWS:
         con.print(
-            f"strides {TABLE_ROWS // 2 + 1} to {n - TABLE_ROWS // 2} ({n - TABLE_ROWS} strides) "
-            "not shown: --json or --out give every stride"
+            f"strides {TABLE_ROWS // 2 + 1} to {n - TABLE_ROWS // 2} "
+            f"({_plural(n - TABLE_ROWS, 'stride')}) not shown: --json or --out give every stride"
         )
     con.print(f"outcome: [bold]{result.outcome.label}[/bold] ({result.outcome.message})")
 
 
 def _simulate(args) -> int:
     from springleg.engine.simulate import simulate
-    from springleg.io.config import load_config
 
     if args.out is not None:
         from springleg.io.runs import check_out
 
         check_out(args.out)
-    cfg = load_config(args.config)
+    cfg = _load(args)
     n = args.strides or cfg.strides
     args.strides = n  # the run is named by the strides run, however they were given
     if args.out is not None:
-        _check_run(args, "simulate", ("strides",), {"config": args.config})
+        _check_run(args, "simulate", _run_keys(args, ("strides",)), {"config": args.config})
     result = simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=args.out is not None)
     if args.out is not None:
         from springleg.io.output import write_strides_csv, write_trajectory_csv
@@ -603,7 +861,8 @@ def _simulate(args) -> int:
         from springleg.plots.figures import apex_series, figure4
 
         title = Path(args.config).name
-        with _out_run(args, "simulate", ("strides",), {"config": args.config}) as run:
+        keys = _run_keys(args, ("strides",))
+        with _out_run(args, "simulate", keys, {"config": args.config}) as run:
             # a rerun over its own finished folder rewrites the same bytes
             put(run.path("strides.csv"), lambda tmp: write_strides_csv(result, tmp))
             put(run.path("trajectory.csv"), lambda tmp: write_trajectory_csv(result, tmp))
@@ -683,9 +942,8 @@ def _fmt_mult(mults) -> str:
 
 def _fixed_point(args) -> int:
     from springleg.analysis.fixedpoints import find_fixed_point
-    from springleg.io.config import load_config
 
-    cfg = load_config(args.config)
+    cfg = _load(args)
     fp = find_fixed_point(
         cfg.model,
         _guess(cfg),
@@ -738,28 +996,35 @@ def _parse_box(text: str | None, model, guess):
     dim = model.section_dimension
     if len(box) != dim:
         raise SpringlegError(
-            f"--box needs {dim} range(s) for the {model.type_name} model, got {len(box)}"
+            f"--box needs {_plural(dim, 'range')} for the {model.type_name} model, got {len(box)}"
         )
     return box
 
 
 def _fixed_points(args) -> int:
     from springleg.analysis.fixedpoints import find_fixed_points
-    from springleg.io.config import load_config
 
-    cfg = load_config(args.config)
+    cfg = _load(args)
     guess = _guess(cfg)
     energy = None
     if cfg.model.section.energy_level:
         energy = cfg.model.energy(0, guess[0], guess[1], 0)
     box = _parse_box(args.box, cfg.model, guess)
-    fps = find_fixed_points(
-        cfg.model, box, mesh=args.mesh, energy=energy, settings=cfg.analysis_settings()
-    )
+    with _bars(args) as bars:
+        fps = find_fixed_points(
+            cfg.model,
+            box,
+            mesh=args.mesh,
+            energy=energy,
+            settings=cfg.analysis_settings(),
+            progress=bars,
+        )
     if args.json:
         print(_dumps({"box": box, "energy": energy, "fixed_points": [p.to_dict() for p in fps]}))
         return 0
-    print(f"{len(fps)} fixed point(s) in the box" + (f" at {energy:.6g} J" if energy else ""))
+    print(
+        f"{_plural(len(fps), 'fixed point')} in the box" + (f" at {energy:.6g} J" if energy else "")
+    )
     for p in fps:
         print(
             f"  apex {p.apex_height:.9g} m, {p.apex_speed:.9g} m/s; multipliers "
@@ -770,13 +1035,12 @@ def _fixed_points(args) -> int:
 
 def _continue(args) -> int:
     from springleg.analysis.continuation import check_branch, continue_branch
-    from springleg.io.config import load_config
 
     if args.out is not None:
         from springleg.io.runs import check_out
 
         check_out(args.out)
-    cfg = load_config(args.config)
+    cfg = _load(args)
     for v in (args.start, args.stop):
         if not math.isfinite(v):
             raise SpringlegError(f"--from and --to must be finite numbers, got {short(v)}")
@@ -786,14 +1050,15 @@ def _continue(args) -> int:
     opts = {"max_points": args.max_points, "settings": cfg.analysis_settings()}
     # every argument checked before any work, and before --force empties a run folder
     check_branch(*call, **opts)
-    if args.out is None:
-        doc = _branch_doc(args, continue_branch(*call, **opts))
-    else:
-        doc = _continue_into(args, call, opts)
+    with _bars(args) as bars:
+        if args.out is None:
+            doc = _branch_doc(args, continue_branch(*call, **opts, progress=bars))
+        else:
+            doc = _continue_into(args, call, opts, bars)
     if args.json:
         print(_dumps(doc))
     else:
-        print(f"{doc['points']} points along {args.param}: {doc['message']}")
+        print(f"{_plural(doc['points'], 'point')} along {args.param}: {doc['message']}")
         print(f"folds: {_fmt_at(doc['folds'])}; period doublings: {_fmt_at(doc['flips'])}")
         if args.out is not None:
             print(f"wrote {args.out}/branch.csv" + (", branch.png" if doc["points"] else ""))
@@ -810,7 +1075,7 @@ def _branch_doc(args, br) -> dict:
     }
 
 
-def _continue_into(args, call: tuple, opts: dict) -> dict:
+def _continue_into(args, call: tuple, opts: dict, bars: ProgressBars) -> dict:
     """``continue --out``: one chunk per branch point (the whole continuation state, exact),
     so that a resumed run follows the branch an uninterrupted one would."""
     from springleg.analysis.continuation import continue_branch
@@ -818,7 +1083,7 @@ def _continue_into(args, call: tuple, opts: dict) -> dict:
     from springleg.io.tables import write_branch_csv
     from springleg.plots.figures import branch_figure
 
-    keys = ("param", "start", "stop", "max_points")
+    keys = _run_keys(args, ("param", "start", "stop", "max_points"))
     with _out_run(args, "continue", keys, {"config": args.config}) as run:
         if run.finished:
             return run.result()
@@ -829,12 +1094,13 @@ def _continue_into(args, call: tuple, opts: dict) -> dict:
                 break  # a resumed branch goes on from the last of the contiguous points
             points.append(point)
         if points:
-            _say(f"resuming {args.out}: {len(points)} branch points done")
+            _say(f"resuming {args.out}: {_plural(len(points), 'branch point')} done")
         br = continue_branch(
             *call,
             **opts,
             resume=points or None,
             on_point=lambda i, point: run.save_arrays(f"point-{i:06d}", point),
+            progress=bars,
         )
         put(run.path("branch.csv"), lambda tmp: write_branch_csv(br, tmp))
         if len(br):
@@ -846,9 +1112,6 @@ def _continue_into(args, call: tuple, opts: dict) -> dict:
 
 
 def _stability_map(args) -> int:
-    from rich.progress import Progress
-
-    from springleg.io.config import load_config
     from springleg.io.runs import check_out, put
     from springleg.io.tables import write_netcdf
     from springleg.plots.figures import stability_map_figure
@@ -856,7 +1119,7 @@ def _stability_map(args) -> int:
     from springleg.sweeps.stability import check_map, stability_map
 
     check_out(args.out)
-    cfg = load_config(args.config)
+    cfg = _load(args)
     xa, ya = parse_axis(args.x), parse_axis(args.y)
     # every argument checked before the run folder is opened (--force empties it)
     call = (cfg.model, _guess(cfg), xa, ya)
@@ -871,7 +1134,7 @@ def _stability_map(args) -> int:
     # axes by value, so that 1e4 and 10000 name the same run
     args.x_axis = [xa.name, xa.start, xa.stop, xa.num]
     args.y_axis = [ya.name, ya.start, ya.stop, ya.num]
-    keys = ("x_axis", "y_axis", "mesh", "jacobian")
+    keys = _run_keys(args, ("x_axis", "y_axis", "mesh", "jacobian"))
     with _out_run(args, "stability-map", keys, {"config": args.config}) as run:
         already = run.finished
         if already:
@@ -884,14 +1147,12 @@ def _stability_map(args) -> int:
                 if row is not None:
                     done[int(name[4:-4])] = row
             if done:
-                _say(f"resuming {args.out}: {len(done)} of {xa.num} rows done")
-            with Progress(transient=True) as bar:
-                task = bar.add_task(f"stability map {xa.num} x {ya.num}", total=xa.num)
-                bar.advance(task, len(done))
+                _say(f"resuming {args.out}: {len(done)} of {_plural(xa.num, 'row')} done")
+            with _bars(args) as bars:
                 ds = stability_map(
                     *call,
                     **opts,
-                    progress=lambda: bar.advance(task),
+                    progress=bars,
                     done=done,
                     on_row=lambda i, row: run.save_arrays(f"row-{i:05d}", row),
                 )

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from springleg import _validate
+from springleg._progress import Progress, report
 from springleg._solvers import CONVERGED, ResidualTest
 from springleg.analysis.fixedpoints import ACCEPT_FLOOR, _multipliers, find_fixed_point
 from springleg.analysis.jacobian import fd_jacobian
@@ -186,6 +187,10 @@ def check_branch(
     return start, stop, max_points, guess
 
 
+STAGE = "continuation"  # the stage continue_branch reports its progress under
+PER_MILLE = 1000
+
+
 def continue_branch(
     model,
     guess,
@@ -200,6 +205,7 @@ def continue_branch(
     settings=None,
     resume: Sequence[dict] | None = None,
     on_point: Callable[[int, dict], None] | None = None,
+    progress: Progress | None = None,
 ) -> Branch:
     """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
 
@@ -217,6 +223,11 @@ def continue_branch(
     recorded by an interrupted run of the same call, continues from the last of them and
     gives exactly the branch of an uninterrupted run (the start's fixed point and tangent are
     found again, a cheap step, and then replaced by the record).
+
+    ``progress(stage, done, total)`` (``springleg._progress``) reports, as each point is
+    accepted, the share of [start, stop] covered so far in thousandths (stage
+    ``"continuation"``, total 1000; the farthest parameter reached, since the branch can turn
+    back at a fold), and 1000 when the branch ends.
     """
     start, stop, max_points, guess = check_branch(
         model,
@@ -302,6 +313,16 @@ def continue_branch(
         ended = len(params) > 1 and not lo - 1e-12 * span <= p <= hi + 1e-12 * span
     elif on_point is not None:
         on_point(0, _point(p, x, mults[0], t, ds, sx))
+    say = report(progress)
+    reach = 0.0
+
+    def advance() -> None:
+        nonlocal reach
+        reach = max(reach, min(1.0, abs(p - start) / span))
+        share = max(reach, len(params) / max_points)
+        say(STAGE, min(PER_MILLE, round(PER_MILLE * share)), PER_MILLE)
+
+    advance()
     message = ""  # set below once the folds are known, unless the loop says why it ended
     while not ended and len(params) < max_points:
         u = np.concatenate([x, [p]]) / scale
@@ -353,11 +374,13 @@ def continue_branch(
         ds = min(ds * 1.3, 0.1)
         if on_point is not None:
             on_point(len(params) - 1, _point(p, x, mults[-1], t, ds, sx))
+        advance()
         if not lo - 1e-12 * span <= p <= hi + 1e-12 * span:
             break
     else:
         if not ended:
             message = "reached the point limit"
+    say(STAGE, PER_MILLE, PER_MILLE)
     P = np.array(params)
     X = np.array(states)
     Mu = np.array(mults, dtype=complex)

@@ -26,6 +26,7 @@ import numpy as np
 from scipy.optimize import elementwise
 
 from springleg import _validate as v
+from springleg._progress import Progress, report
 from springleg._solvers import CONVERGED, ResidualTest
 from springleg.analysis.jacobian import fd_jacobian, fd_jacobians, saltation_jacobian
 from springleg.analysis.returnmap import MapSet, ReturnMap
@@ -589,6 +590,7 @@ def find_fixed_points(
     tol: float = 1e-10,
     jacobian: str = "exact",
     settings=None,
+    progress: Progress | None = None,
 ) -> list[FixedPoint]:
     """Every fixed point found in ``box`` by a mesh search (the study's method).
 
@@ -596,6 +598,9 @@ def find_fixed_points(
     energy level, apex heights (section "apex") or touchdown vy (section "touchdown"); else
     (height, speed) or (vx, vy).  Returns the distinct converged fixed points, sorted.
     ``mesh`` points per coordinate, at most ``MAX_MESH_POINTS`` (10^6) in all.
+    ``progress(stage, done, total)`` (``springleg._progress``): the mesh points mapped
+    (stage ``"mesh search"``, in rows of the mesh), then the candidates refined
+    (``"refine candidates"``).
     """
     _check_common(model, jacobian, settings, tol)
     kw = {"settings": settings} if settings is not None else {}
@@ -610,13 +615,25 @@ def find_fixed_points(
         "(springleg.limits.MAX_MESH_POINTS)",
     )
     mesh = int(mesh)
+    say = report(progress)
     if rmap.dim == 1:
-        return _search_1d(MapSet((rmap,)), box.reshape(1, 2), mesh, tol, jacobian)[0]
+        say(MESH_STAGE, 0, 1)
+        found = _search_1d(MapSet((rmap,)), box.reshape(1, 2), mesh, tol, jacobian)[0]
+        say(MESH_STAGE, 1, 1)
+        return found
     g0 = np.linspace(box[0, 0], box[0, 1], mesh)
     g1 = np.linspace(box[1, 0], box[1, 1], mesh)
     X0, X1 = np.meshgrid(g0, g1, indexing="ij")
     pts = np.column_stack([X0.ravel(), X1.ravel()])
-    px, _ = rmap.batch(pts)
+    # the mesh mapped in blocks of rows (each point's map depends on that point only), so
+    # that progress can count them
+    block = max(1, MESH_BLOCK_POINTS // mesh) * mesh
+    parts = []
+    say(MESH_STAGE, 0, len(pts))
+    for lo in range(0, len(pts), block):
+        parts.append(rmap.batch(pts[lo : lo + block])[0])
+        say(MESH_STAGE, min(lo + block, len(pts)), len(pts))
+    px = np.concatenate(parts)
     F = (px - pts).reshape(mesh, mesh, 2)
     # the cells whose corners bracket zero in both coordinates (all corners defined)
     corners = np.stack([F[:-1, :-1], F[1:, :-1], F[:-1, 1:], F[1:, 1:]])
@@ -626,5 +643,13 @@ def find_fixed_points(
     centres = np.column_stack([0.5 * (g0[i] + g0[i + 1]), 0.5 * (g1[j] + g1[j + 1])])
     # Newton from every candidate at once, each with its own stop rule
     maps = MapSet((rmap,))
+    say(REFINE_STAGE, 0, 1)
     X, ok, _, _ = _newton_batch(maps, np.zeros(len(i), dtype=np.int64), centres, tol, 40)
-    return _fixed_points(maps, np.zeros(int(ok.sum()), dtype=np.int64), X[ok], tol, jacobian)[0]
+    found = _fixed_points(maps, np.zeros(int(ok.sum()), dtype=np.int64), X[ok], tol, jacobian)
+    say(REFINE_STAGE, 1, 1)
+    return found[0]
+
+
+MESH_STAGE = "mesh search"  # the stages find_fixed_points reports its progress under
+REFINE_STAGE = "refine candidates"
+MESH_BLOCK_POINTS = 400  # mesh points per batched call: a progress step of the 2-D search

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from springleg._progress import Progress
 from springleg.errors import SpringlegError
 from springleg.legs import PRBMLeg
 from springleg.legs.cleg import effective_stiffness
@@ -134,10 +135,18 @@ class ElasticaStance:
 
 
 def elastica_stance(
-    leg: PRBMLeg, phis: np.ndarray, compressions: np.ndarray, clamp: float = 0.0
+    leg: PRBMLeg,
+    phis: np.ndarray,
+    compressions: np.ndarray,
+    clamp: float = 0.0,
+    *,
+    progress: Progress | None = None,
 ) -> ElasticaStance:
     """Stiffness, coupling and where the bending concentrates, over leg angles ``phis``
-    (rad) and chord-wise compressions (m, >= 0) of the hip, from the elastica directly."""
+    (rad) and chord-wise compressions (m, >= 0) of the hip, from the elastica directly.
+
+    ``progress(stage, done, total)`` (``springleg._progress``): the Newton iterations of the
+    two batched solves, stages ``"elastica contact"`` and ``"elastica stiffness"``."""
     from springleg.legs.elastica_cleg import (
         chord_forces,
         leg_rotation,
@@ -149,9 +158,11 @@ def elastica_stance(
     ph, cm = np.meshgrid(np.asarray(phis, float), np.asarray(compressions, float), indexing="ij")
     psi = leg_rotation(ph)
     d_r = -cm / rl
-    sol = solve_displaced(psi.ravel(), d_r.ravel(), 0.0 * d_r.ravel(), clamp=clamp / rl)
+    sol = solve_displaced(
+        psi.ravel(), d_r.ravel(), 0.0 * d_r.ravel(), clamp=clamp / rl, progress=progress
+    )
     f_r, f_t = chord_forces(sol)
-    K = stiffness_matrices(psi, d_r, 0.0, clamp / rl) * _scale(leg)
+    K = stiffness_matrices(psi, d_r, 0.0, clamp / rl, progress=progress) * _scale(leg)
     fs = leg.bending_stiffness / rl**2
     return ElasticaStance(
         leg_angle=ph,

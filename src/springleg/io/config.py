@@ -18,6 +18,11 @@ Schema (SI units; angles in degrees only where the key ends in ``_deg``)::
 Every key is optional except ``model.type``, ``model.mass``, ``leg.touchdown_angle_deg``,
 ``leg.stiffness``, ``initial.speed`` (and ``sweep_rate`` for the clock-driven model), and keys
 that a law needs.  An unknown key is an error (with the nearest known key suggested).
+
+Overrides (``SECTION.KEY=VALUE``, the command line's ``--set``) replace or add one key of the
+file before it is checked, exactly as if the file said so.  A key that is accepted but changes
+nothing (``radius`` beside ``rest_length`` of a straight leg, ...) is not an error: the
+:class:`Config` lists it in ``warnings`` (the rules are :data:`NO_EFFECT`).
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import difflib
 import math
 import os
 import tomllib
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -282,7 +288,8 @@ class Config:
 
     ``solver`` holds the keys the file's ``[solver]`` table gives (``settings`` fills the rest
     with the simulation defaults); :meth:`analysis_settings` combines them with the tighter
-    defaults of the return-map analyses.
+    defaults of the return-map analyses.  ``warnings``: one line per key that is accepted but
+    has no effect (:data:`NO_EFFECT`), for the caller to show.
     """
 
     model: ConservativeSLIP | ClockDrivenSLIP
@@ -291,6 +298,7 @@ class Config:
     strides: int = 50
     source: str = "<config>"
     solver: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
+    warnings: tuple[str, ...] = ()
 
     def analysis_settings(self) -> SolverSettings:
         """Settings for fixed points, continuation and maps: the analyses' defaults
@@ -328,7 +336,7 @@ def _check_type(where: str, value: Any, kind: str) -> Any:
     return value
 
 
-def _tables(doc: dict) -> dict[str, dict[str, Any]]:
+def _tables(doc: dict, overridden: frozenset = frozenset()) -> dict[str, dict[str, Any]]:
     out: dict[str, dict[str, Any]] = {name: {} for name in SCHEMA}
     for name, table in doc.items():
         if name not in SCHEMA:
@@ -341,9 +349,11 @@ def _tables(doc: dict) -> dict[str, dict[str, Any]]:
         for key, value in table.items():
             if key not in SCHEMA[name]:
                 raise ConfigError(
-                    f"unknown key '{v.name(key)}' in [{name}]{_suggest(key, SCHEMA[name])}"
+                    f"unknown key '{v.name(key)}' in [{name}]{_suggest(key, SCHEMA[name])}; "
+                    f"[{name}] keys are " + ", ".join(SCHEMA[name])
                 )
-            out[name][key] = _check_type(f"[{name}] {key}", value, SCHEMA[name][key])
+            where = f"[{name}] {key}" + (" (from --set)" if (name, key) in overridden else "")
+            out[name][key] = _check_type(where, value, SCHEMA[name][key])
     return out
 
 
@@ -432,9 +442,222 @@ def _build(t: dict) -> Config:
     )
 
 
-def parse_config(text: str, source: str = "<config>") -> Config:
-    """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line)."""
+def _override_items(overrides) -> list[str]:
+    if isinstance(overrides, str) or not isinstance(overrides, Sequence):
+        raise ConfigError(
+            f"overrides must be a sequence of 'SECTION.KEY=VALUE' strings, got {v.short(overrides)}"
+        )
+    for item in overrides:
+        if not isinstance(item, str):
+            raise ConfigError(
+                f"an override must be a 'SECTION.KEY=VALUE' string, got {v.short(item)}"
+            )
+    return list(overrides)
+
+
+def parse_override(text: str) -> tuple[str, str, Any]:
+    """(section, key, value) of one ``SECTION.KEY=VALUE`` override.
+
+    VALUE is read as a TOML value (``0.08``, ``true``, ``"c-leg"``); a bare word that is not
+    one (``c-leg``) is taken as that string.  The section and key must be the schema's; the
+    value is checked later, with the file's keys.
+
+    Raises
+    ------
+    ConfigError
+        When the item is not of that form, or names an unknown table or key (the message lists
+        the valid ones).
+    """
+    target, sep, raw = text.partition("=")
+    section, dot, key = target.strip().partition(".")
+    item = v.short(text)
+    if not (sep and dot and section and key):
+        raise ConfigError(f"--set {item} must read SECTION.KEY=VALUE, e.g. leg.radius=0.08")
+    if section not in SCHEMA:
+        raise ConfigError(
+            f"--set {item}: unknown table [{v.name(section)}]{_suggest(section, SCHEMA)}; "
+            "tables are " + ", ".join(SCHEMA)
+        )
+    if key not in SCHEMA[section]:
+        raise ConfigError(
+            f"--set {item}: unknown key '{v.name(key)}' in [{section}]"
+            f"{_suggest(key, SCHEMA[section])}; [{section}] keys are " + ", ".join(SCHEMA[section])
+        )
+    raw = raw.strip()
+    try:
+        doc = tomllib.loads(f"value = {raw}")
+    except (tomllib.TOMLDecodeError, RecursionError):
+        doc = None
+    if doc is None or set(doc) != {"value"}:
+        if not raw or any(c in raw for c in "\n\r\"'[]{}=#"):
+            raise ConfigError(
+                f"--set {item}: VALUE must be a TOML value (a number, true or false, or a "
+                'quoted "string")'
+            )
+        return section, key, raw  # a bare word: the string it spells
+    return section, key, doc["value"]
+
+
+@dataclass(frozen=True)
+class NoEffect:
+    """A key the reader accepts that changes nothing in the case ``when`` describes.
+
+    ``when(tables, model)`` is given the checked tables (``{"leg": {...}, ...}``, the values
+    as the file and the overrides give them) and the model built from them.
+    """
+
+    section: str
+    key: str
+    when: Callable[[dict, Any], bool]
+    reason: str
+
+
+def _undamped(t: dict, model) -> bool:
+    return isinstance(model, ConservativeSLIP) or model.damping == 0.0
+
+
+def _law_key_rules() -> tuple[NoEffect, ...]:
+    """A stiffness-law key of another law than the leg's (accepted at its neutral 0)."""
+    return tuple(
+        NoEffect(
+            "leg",
+            key,
+            lambda t, m, users=tuple(users): t["leg"].get("stiffness_law", "constant") not in users,
+            "only stiffness_law " + " or ".join(f"'{u}'" for u in users) + " reads it",
+        )
+        for key, users in _law_keys().items()
+    )
+
+
+NO_EFFECT: tuple[NoEffect, ...] = (
+    NoEffect(
+        "leg",
+        "radius",
+        lambda t, m: (
+            "rest_length" in t["leg"] and isinstance(m.leg, SpringLeg) and m.leg.radius is None
+        ),
+        "rest_length sets the straight leg's length (radius is read by rest_length_law "
+        "'c-leg' or 'c-leg-toe' and the beam legs)",
+    ),
+    NoEffect(
+        "leg",
+        "rest_length",
+        lambda t, m: m.leg.radius is not None,
+        "a C-leg's rest length is 2 radius (eq. 5), set by radius",
+    ),
+    *_law_key_rules(),
+    NoEffect(
+        "leg",
+        "foot_motion",
+        lambda t, m: m.leg.contact_stance,
+        "the elastica leg always rolls",
+    ),
+    NoEffect(
+        "leg",
+        "foot_motion",
+        lambda t, m: not m.leg.contact_stance and m.leg.radius is None,
+        "a straight leg's foot can only slide ('roll' needs a C-leg rest length)",
+    ),
+    NoEffect(
+        "leg",
+        "foot_motion",
+        lambda t, m: m.leg.radius is not None and isinstance(m, ConservativeSLIP),
+        "the conservative model's foot can only slide ('roll' needs the clock-driven model)",
+    ),
+    NoEffect(
+        "leg",
+        "roll_speed",
+        lambda t, m: m.leg.contact_stance,
+        "the elastica leg rolls by itself (roll_speed is 0)",
+    ),
+    NoEffect(
+        "leg",
+        "roll_speed",
+        lambda t, m: m.leg.rolls and not m.leg.contact_stance,
+        "a rolling foot moves at r_l times the leg's rate (roll_speed applies to "
+        "foot_motion 'slide')",
+    ),
+    NoEffect(
+        "model",
+        "damping_mode",
+        lambda t, m: isinstance(m, ClockDrivenSLIP) and m.damping == 0.0,
+        "there is no damper (damping = 0)",
+    ),
+    NoEffect(
+        "model",
+        "damping_mode",
+        lambda t, m: m.leg.contact_stance and m.damping != 0.0,
+        "the elastica leg damps its chord-wise deflection rate ('radial' only)",
+    ),
+    NoEffect(
+        "model",
+        "centripetal",
+        lambda t, m: isinstance(m, ClockDrivenSLIP) and m.sweep_rate == 0.0,
+        "the leg does not turn in stance (sweep_rate = 0), so the r phi'^2 term is zero",
+    ),
+    NoEffect(
+        "rules",
+        "liftoff",
+        lambda t, m: _undamped(t, m) and not m.leg.contact_stance,
+        "with no damper the leg force is the spring's alone, zero exactly at rest length: "
+        "'rest-length' and 'zero-force' end stance at the same instant",
+    ),
+    NoEffect(
+        "solver",
+        "atol",
+        lambda t, m: t["solver"].get("fixed_step") is not None,
+        "fixed_step turns the error control off",
+    ),
+    NoEffect(
+        "solver",
+        "rtol",
+        lambda t, m: (
+            t["solver"].get("fixed_step") is not None
+            and t["solver"].get("method", "auto") != "auto"
+        ),
+        "fixed_step turns the error control off (and method is given, so rtol does not choose it)",
+    ),
+    NoEffect(
+        "solver",
+        "max_step",
+        lambda t, m: t["solver"].get("fixed_step") is not None,
+        "fixed_step sets every stance step",
+    ),
+)
+"""Every rule by which an accepted key changes nothing; :func:`no_effect_warnings` reads it."""
+
+
+def no_effect_warnings(tables: dict, model, overridden: frozenset = frozenset()) -> list[str]:
+    """One line per key of ``tables`` that :data:`NO_EFFECT` says changes nothing for
+    ``model``; ``overridden`` holds the (section, key) pairs given by ``--set``."""
+    notes = []
+    for rule in NO_EFFECT:
+        if rule.key in tables[rule.section] and rule.when(tables, model):
+            origin = " (from --set)" if (rule.section, rule.key) in overridden else ""
+            notes.append(f"[{rule.section}] {rule.key}{origin} has no effect: {rule.reason}")
+    return notes
+
+
+def parse_config(text: str, source: str = "<config>", *, overrides: Sequence[str] = ()) -> Config:
+    """Build a :class:`Config` from TOML text; raises :class:`ConfigError` (one line).
+
+    Parameters
+    ----------
+    text : str
+        The TOML document.
+    source : str
+        Where it came from, named in messages.
+    overrides : sequence of str
+        ``SECTION.KEY=VALUE`` items (the command line's ``--set``), applied in order over the
+        file's keys before anything is checked; see :func:`parse_override`.
+
+    Returns
+    -------
+    Config
+        With ``warnings`` listing the keys (of the file or the overrides) that have no effect.
+    """
     label = v.path(source)
+    sets = [parse_override(item) for item in _override_items(overrides)]
     if not isinstance(text, str):
         raise ConfigError(f"{label}: the config must be TOML text, got {type(text).__name__}")
     try:
@@ -446,15 +669,25 @@ def parse_config(text: str, source: str = "<config>") -> Config:
             f"{label}: not a usable config: arrays or tables nested too deeply to read "
             "(no key takes nested values)"
         ) from None
+    for section, key, value in sets:
+        table = doc.setdefault(section, {})
+        if isinstance(table, dict):  # else _tables says the table is not one
+            table[key] = value
+    overridden = frozenset((section, key) for section, key, _ in sets)
     try:
-        cfg = _build(_tables(doc))
+        tables = _tables(doc, overridden)
+        cfg = _build(tables)
     except ConfigError as exc:
         raise ConfigError(f"{label}: {exc}") from None
-    return dataclasses.replace(cfg, source=source)
+    notes = tuple(f"{label}: {note}" for note in no_effect_warnings(tables, cfg.model, overridden))
+    return dataclasses.replace(cfg, source=source, warnings=notes)
 
 
-def load_config(path: str | Path) -> Config:
-    """Read and validate a TOML config file; raises :class:`ConfigError` (one line)."""
+def load_config(path: str | Path, *, overrides: Sequence[str] = ()) -> Config:
+    """Read and validate a TOML config file; raises :class:`ConfigError` (one line).
+
+    ``overrides``: ``SECTION.KEY=VALUE`` items applied over the file (:func:`parse_config`).
+    """
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError(f"the config path must be a str or Path, got {v.short(path)}")
     p = Path(path)
@@ -469,7 +702,7 @@ def load_config(path: str | Path) -> Config:
         raise ConfigError(
             f"{label}: cannot read it ({exc.__class__.__name__}): check the file"
         ) from None
-    return parse_config(text, str(p))
+    return parse_config(text, str(p), overrides=overrides)
 
 
 def dump_config(model, initial, *, comment: str = "") -> str:

@@ -50,6 +50,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from springleg._progress import Progress, report
+
 PI = math.pi
 TWO_PI = 2.0 * math.pi
 
@@ -193,6 +195,8 @@ def solve_contact(
     tol: float = 1e-11,
     max_iter: int = 30,
     clamp: float = 0.0,
+    progress: Progress | None = None,
+    stage: str = "elastica contact",
 ) -> ContactSolution:
     """Solve the contact problem for arrays ``psi``, ``hip_x``, ``hip_y`` (r_l = 1, E I = 1).
 
@@ -201,8 +205,11 @@ def solve_contact(
     started from ``guess`` (rows fx, fy, q) in one step.  RK4 with ``n_steps`` steps: the
     truncation error is about (pi / n_steps)^4.  ``clamp`` (arc length from the hip, r_l = 1)
     holds the leg rigid between the hip and the clamp, as the slider of a variable-stiffness
-    leg does; the elastic part runs from the clamp to the contact.
+    leg does; the elastic part runs from the clamp to the contact.  ``progress(stage, done,
+    total)`` (``springleg._progress``) counts the Newton iterations, ``max_iter`` per step of
+    the continuation (a step that converges early counts whole).
     """
+    say = report(progress)
     psi = np.atleast_1d(np.asarray(psi, dtype=float))
     hx = np.broadcast_to(np.asarray(hip_x, dtype=float), psi.shape).astype(float)
     hy = np.broadcast_to(np.asarray(hip_y, dtype=float), psi.shape).astype(float)
@@ -215,20 +222,23 @@ def solve_contact(
         stages = [1.0]
     ok = np.ones(psi.shape, dtype=bool)
     eps = 1e-7
-    for lam in stages:
+    total = len(stages) * max_iter
+    say(stage, 0, total)
+    for k, lam in enumerate(stages):
         tx = x0 + lam * (hx - x0)
         ty = y0 + lam * (hy - y0)
         done = np.zeros(psi.shape, dtype=bool)
         best = np.full(psi.shape, np.inf)
         stalls = np.zeros(psi.shape, dtype=int)
-        for _ in range(max_iter):
+        for it in range(max_iter):
+            say(stage, k * max_iter + it, total)
             r = _residual(psi, tx, ty, z, n_steps, clamp)
             norm = np.max(np.abs(r), axis=0)
             # the residual is a position and an angle of a leg of unit radius: scale 1.
             # Stagnation at the rounding floor (no halving in STALLS iterations, within
             # ACCEPT x tol) counts as converged; it depends on the processor's last bits
-            progress = norm < 0.5 * best
-            stalls = np.where(progress, 0, stalls + 1)
+            halved = norm < 0.5 * best
+            stalls = np.where(halved, 0, stalls + 1)
             best = np.minimum(best, np.where(np.isfinite(norm), norm, np.inf))
             done |= (norm < tol) | ((stalls >= STALLS) & (norm <= ACCEPT * tol))
             if np.all(done | ~ok):
@@ -248,6 +258,7 @@ def solve_contact(
             z = z + scale * dz
             ok &= np.all(np.isfinite(z), axis=0)
         ok &= done
+        say(stage, (k + 1) * max_iter, total)
     x, y, th, m_clamp, energy, s_peak = _integrate(z[0], z[1], z[2], n_steps, True, clamp)
     hx_, hy_, _ = _rigid_root(x, y, th, clamp)
     fx_, fy_ = z[0], z[1]
@@ -302,12 +313,15 @@ def chord_forces(sol: ContactSolution) -> tuple[np.ndarray, np.ndarray]:
     return sol.fx * erx + sol.fy * ery, sol.fx * etx + sol.fy * ety
 
 
-def stiffness_matrices(psi, d_r=0.0, d_t=0.0, clamp=0.0, h: float = 1e-4) -> np.ndarray:
+def stiffness_matrices(
+    psi, d_r=0.0, d_t=0.0, clamp=0.0, h: float = 1e-4, *, progress: Progress | None = None
+) -> np.ndarray:
     """Tangent stiffness K (..., 2, 2), chord frame, units E I / r_l^3, at each leg rotation
     ``psi`` and hip displacement (d_r, d_t): K[i, j] = -d f_i / d d_j over (radial,
     tangential).  K[0, 0] is the radial stiffness, K[1, 1] the tangential one, K[0, 1] and
     K[1, 0] their coupling (equal, for a conservative leg).  Central differences of the
-    elastica with step ``h``; ``clamp``: the slider's arc length from the hip (r_l = 1)."""
+    elastica with step ``h``; ``clamp``: the slider's arc length from the hip (r_l = 1);
+    ``progress``: as for :func:`solve_contact` (stage ``"elastica stiffness"``)."""
     psi, d_r, d_t, clamp = np.broadcast_arrays(
         *(np.asarray(a, float) for a in (psi, d_r, d_t, clamp))
     )
@@ -319,7 +333,7 @@ def stiffness_matrices(psi, d_r=0.0, d_t=0.0, clamp=0.0, h: float = 1e-4) -> np.
     dr = np.repeat(d_r.ravel(), 4) + np.tile(off_r, n)
     dt = np.repeat(d_t.ravel(), 4) + np.tile(off_t, n)
     cl = np.repeat(clamp.ravel(), 4)
-    sol = solve_displaced(p, dr, dt, clamp=cl)
+    sol = solve_displaced(p, dr, dt, clamp=cl, progress=progress, stage="elastica stiffness")
     f_r, f_t = (f.reshape(n, 4) for f in chord_forces(sol))
     K = np.empty((n, 2, 2))
     K[:, 0, 0] = -(f_r[:, 0] - f_r[:, 1]) / (2 * h)

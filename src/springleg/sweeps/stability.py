@@ -29,6 +29,7 @@ import numpy as np
 import xarray as xr
 
 from springleg import _validate
+from springleg._progress import Progress, report
 from springleg.analysis.fixedpoints import (
     find_fixed_point,
     find_fixed_point_batch,
@@ -50,6 +51,7 @@ from springleg.limits import MAX_GRID_POINTS, MAX_MESH_POINTS
 from springleg.sweeps.grid import Axis
 
 CLASSES = ("stable", "unstable", "none", "fell")
+STAGE = "stability map rows"  # the stage this module reports its progress under
 EXECUTORS = ("threads", "serial", "processes", "dask")
 # grid points searched together by the in-process executors: enough states per batched call to
 # keep both threads busy, few enough that progress is reported every few rows
@@ -377,7 +379,7 @@ def check_map(
     jacobian: str = "fd",
     executor: str = "threads",
     workers: int | None = None,
-    progress: Callable[[], None] | None = None,
+    progress: Progress | None = None,
     settings=None,
 ):
     """Check the arguments of :func:`stability_map` before any work (a caller that is about
@@ -446,7 +448,7 @@ def stability_map(
     jacobian: str = "fd",
     executor: str = "threads",
     workers: int | None = None,
-    progress: Callable[[], None] | None = None,
+    progress: Progress | None = None,
     settings=None,
     done: Mapping[int, Mapping[str, np.ndarray]] | None = None,
     on_row: Callable[[int, dict], None] | None = None,
@@ -475,7 +477,9 @@ def stability_map(
     workers : int, optional
         Threads or processes (default: all cores).
     progress : callable, optional
-        Called once per finished row.
+        ``progress("stability map rows", done, x.num)`` (the protocol of
+        ``springleg._progress``) at the start, counting rows recorded in ``done``, and once
+        per finished row.
     settings : SolverSettings, optional
         Engine settings of the maps (default ``returnmap.analysis_settings()``).
     done : mapping, optional
@@ -506,9 +510,7 @@ def stability_map(
         settings=settings,
     )
     # compile (or load) the kernels here, so forked workers start warm
-    warm = ReturnMap(
-        model, energy=level if model.section.energy_level else None, settings=settings
-    )
+    warm = ReturnMap(model, energy=level if model.section.energy_level else None, settings=settings)
     warm(warm.from_apex(guess)[0])
     rows = {int(i): dict(row) for i, row in (done or {}).items() if 0 <= int(i) < x.num}
     tasks = [
@@ -517,12 +519,14 @@ def stability_map(
         if i not in rows
     ]
 
+    say = report(progress)
+    say(STAGE, len(rows), x.num)
+
     def finished(i, row):
         rows[i] = row
         if on_row is not None:
             on_row(i, row)
-        if progress:
-            progress()
+        say(STAGE, len(rows), x.num)
 
     _run_rows(tasks, executor, workers, finished)
 
