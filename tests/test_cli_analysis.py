@@ -94,12 +94,14 @@ def test_fixed_point_json_gives_the_gait_metrics(capsys, tripod_config):
 def test_fixed_point_none_found_exits_1_with_json(capsys):
     code, out, err = _run(capsys, "fixed-point", str(EXAMPLES / "edubot.toml"), "--json")
     doc = json.loads(out)
-    assert code == 1 and doc["converged"] is False and err == ""
+    assert code == 1 and doc["converged"] is False
+    # no error on stderr: only the file's keys that have no effect, each named once
+    assert all(line.startswith("springleg: warning: ") for line in err.splitlines())
 
 
 def test_fixed_points_table_and_json(capsys):
     code, out, _ = _run(capsys, "fixed-points", HUMAN)
-    assert code == 0 and "2 fixed point(s)" in out
+    assert code == 0 and "2 fixed points in the box" in out
     code, out, _ = _run(
         capsys, "fixed-points", HUMAN, "--json", "--box", "0.93:1.2", "--mesh", "20"
     )

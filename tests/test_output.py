@@ -92,7 +92,8 @@ def test_table_shows_the_ends_of_a_long_run_and_says_so(capsys):
     assert code == 0
     half = TABLE_ROWS // 2
     assert f"strides {half + 1} to {n - half} ({n - TABLE_ROWS} strides) not shown" in out
-    labels = [line.split("│")[1].strip() for line in out.splitlines() if line.count("│") > 2]
+    rows = [line.split() for line in out.splitlines()]
+    labels = [r[0] for r in rows if r and (r[0].isdigit() or r == ["..."])]
     shown = list(range(1, half + 1)) + list(range(n - half + 1, n + 1))
     assert labels == [str(i) for i in shown[:half]] + ["..."] + [str(i) for i in shown[half:]]
     assert "…" not in out  # no number is cut short

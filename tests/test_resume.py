@@ -420,7 +420,10 @@ def test_interrupted_before_any_chunk_leaves_no_files(tmp_path, capsys, monkeypa
     out = tmp_path / "o"
     assert _sim(tmp_path, out, "--strides", "2") == 130
     # simulate records no chunks: a rerun redoes it, so no resume is promised
-    assert capsys.readouterr().err == "springleg: interrupted\n"
+    *warnings, last = capsys.readouterr().err.splitlines()
+    assert last == "springleg: interrupted"
+    # before it only the config's keys that have no effect (the tripod's radius)
+    assert all(line.startswith("springleg: warning: ") for line in warnings)
     assert not out.exists()
     monkeypatch.undo()
     assert _sim(tmp_path, out, "--strides", "2") == 0

@@ -182,12 +182,13 @@ class ProgressBars:
 
     def text(self) -> str:
         """The bars as plain text, as drawn now (for logs and tests)."""
+        import io
+
         from rich.console import Console
 
-        out = Console(width=100, color_system=None, force_terminal=False, record=True)
-        with out.capture():
-            out.print(self._bars.make_tasks_table(self._bars.tasks))
-        return out.export_text()
+        out = Console(file=io.StringIO(), width=100, color_system=None, force_terminal=False)
+        out.print(self._bars.make_tasks_table(self._bars.tasks))
+        return out.file.getvalue()
 
     def __enter__(self) -> ProgressBars:
         if self.enabled:
@@ -201,7 +202,8 @@ class ProgressBars:
 
 def _bars(args) -> ProgressBars:
     """The progress bars of a command: asked for by --progress, else on a terminal, never
-    in --json mode."""
+    in --json mode.  The work starts: the config's warnings are shown first."""
+    _flush_warnings()
     if getattr(args, "progress", False):
         return ProgressBars(enabled=True)
     return ProgressBars(enabled=None if not getattr(args, "json", False) else False)
@@ -213,9 +215,19 @@ def _load(args):
     from springleg.io.config import load_config
 
     cfg = load_config(args.config, overrides=args.overrides)
-    for note in cfg.warnings:
-        _say(f"warning: {note}")
+    _WARNINGS.extend(cfg.warnings)
     return cfg
+
+
+# The config's warnings wait until the command's input is checked: shown when its work
+# starts (or it ends), dropped when bad input stops it, whose message is then the one line.
+_WARNINGS: list[str] = []
+
+
+def _flush_warnings() -> None:
+    for note in _WARNINGS:
+        _say(f"warning: {note}")
+    _WARNINGS.clear()
 
 
 def _run_keys(args, keys: tuple[str, ...]) -> tuple[str, ...]:
@@ -854,6 +866,7 @@ def _simulate(args) -> int:
     args.strides = n  # the run is named by the strides run, however they were given
     if args.out is not None:
         _check_run(args, "simulate", _run_keys(args, ("strides",)), {"config": args.config})
+    _flush_warnings()  # the input is checked: the run starts
     result = simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=args.out is not None)
     if args.out is not None:
         from springleg.io.output import write_strides_csv, write_trajectory_csv
@@ -1230,11 +1243,15 @@ def main(argv: list[str] | None = None) -> int:
             if args.command is None:
                 parser.print_help()
                 return 2
-            return COMMANDS[args.command](args)
+            _WARNINGS.clear()
+            code = COMMANDS[args.command](args)
+            _flush_warnings()
+            return code
     except _UsageError as exc:
         print(f"springleg: error: {_one_line(exc)} (see 'springleg --help')", file=sys.stderr)
         return 2
     except SpringlegError as exc:
+        _WARNINGS.clear()
         print(f"springleg: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt as exc:
