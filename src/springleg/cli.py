@@ -116,7 +116,8 @@ class ProgressBars:
 
     A stage starts at the first call that names it (the stage before it is then complete);
     ``total`` 0 is a stage of unknown length (a pulsing bar, no percentage).  Use it as a
-    context manager around the work; it draws nothing unless ``enabled``.
+    context manager around the work; it draws nothing unless ``enabled``.  Where the console
+    is not a terminal (a log), each tenth of a stage is one plain line instead of a live bar.
 
     Parameters
     ----------
@@ -163,6 +164,7 @@ class ProgressBars:
         )
         self._tasks: dict[str, int] = {}
         self._stage: str | None = None
+        self._logged: dict[str, int] = {}  # the tenths of each stage written to a log
 
     def __call__(self, stage: str, done: int, total: int) -> None:
         if not self.enabled:
@@ -175,6 +177,25 @@ class ProgressBars:
             task = self._tasks[stage] = self._bars.add_task(stage, total=total or None)
         self._bars.update(task, completed=done, total=total or None)
         self._stage = stage
+        if not self.console.is_terminal:
+            self._log(stage)
+
+    def _log(self, stage: str) -> None:
+        task = self._bars.tasks[self._tasks[stage]]
+        tenth = int(10 * task.percentage / 100) if task.total else 0
+        if self._logged.get(stage, -1) >= tenth:
+            return
+        self._logged[stage] = tenth
+        self.console.print(self.line(stage), highlight=False, soft_wrap=True)
+
+    def line(self, stage: str) -> str:
+        """One plain line for ``stage``: its percentage, count and time left."""
+        task = self._bars.tasks[self._tasks[stage]]
+        if not task.total:
+            return f"{stage}: started"
+        left = task.time_remaining
+        eta = "" if left is None else f", {_clock(left)} left"
+        return f"{stage}: {task.percentage:.0f}% ({task.completed:.0f}/{task.total:.0f}){eta}"
 
     def say(self, message: str) -> None:
         """A stage of unknown length named ``message`` (the string progress of old callers)."""
@@ -198,6 +219,12 @@ class ProgressBars:
     def __exit__(self, *exc) -> None:
         if self.enabled:
             self._bars.stop()
+
+
+def _clock(seconds: float) -> str:
+    """Seconds as H:MM:SS (rich's TimeRemainingColumn's form)."""
+    m, sec = divmod(int(math.ceil(seconds)), 60)
+    return f"{m // 60}:{m % 60:02d}:{sec:02d}"
 
 
 def _bars(args) -> ProgressBars:
