@@ -347,7 +347,7 @@ def test_stability_map_help_lists_the_parameters(capsys):
     assert set(PARAMETERS) | {"touchdown_angle_deg"} <= names
     for name, unit in listed:
         if name in PARAMETERS:
-            assert unit.strip() == PARAMETERS[name]
+            assert unit.split(" (")[0].strip() == PARAMETERS[name]
 
 
 # ---------------------------------------------------------------- progress

@@ -26,6 +26,7 @@ import contextlib
 import json
 import math
 import sys
+import textwrap
 from pathlib import Path
 
 from springleg import __version__
@@ -293,11 +294,13 @@ def _parameter_list() -> str:
 
     rows = [(name, unit) for name, unit in PARAMETERS.items() if name not in LEVEL_FIELDS]
     rows.insert(1, ("touchdown_angle_deg", "deg"))
-    lines = [f"  {name:<22}{unit}" for name, unit in rows]
+    lines = [
+        f"  {name:<22}{unit}" + (" (dimensionless)" if unit == "1" else "") for name, unit in rows
+    ]
     lines += [
         f"  {name:<22}{unit}, the conservative model's energy level"
         if name == "energy"
-        else f"  {name:<22}{unit}, apex speed at height l0 on the conservative model's energy level"
+        else f"  {name:<22}{unit}, apex speed at height l0 on that level"
         for name, unit in LEVEL_FIELDS.items()
     ]
     return "parameters (name, unit; a leg parameter must be one of the config's leg laws):\n" + (
@@ -372,7 +375,7 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser(
         "continue",
         help="follow a branch of periodic gaits along a parameter",
-        epilog=_parameter_list() + "\n\n" + _RUN_EPILOG % "branch points",
+        epilog=_parameter_list() + "\n\n" + textwrap.fill(_RUN_EPILOG % "branch points", 79),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     _config_args(c)
@@ -414,7 +417,7 @@ def build_parser() -> argparse.ArgumentParser:
     m = sub.add_parser(
         "stability-map",
         help="fixed points and their class over a 2-D grid",
-        epilog=_parameter_list() + "\n\n" + _RUN_EPILOG % "rows of the map",
+        epilog=_parameter_list() + "\n\n" + textwrap.fill(_RUN_EPILOG % "rows of the map", 79),
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     _config_args(m)
