@@ -508,3 +508,13 @@ def test_progress_asked_for_writes_plain_lines_to_a_log(capsys):
     # and without it, nothing but the config's warning (no terminal)
     code, _, err = _run(capsys, *argv)
     assert code == 0 and all(x.startswith("springleg: warning") for x in err.splitlines())
+
+
+def test_simulate_reports_strides_and_its_result_does_not_depend_on_it():
+    cfg = load_config(EXAMPLES / "human.toml")
+    calls = []
+    a = sl.simulate(cfg.model, cfg.initial, 300, progress=lambda *c: calls.append(c))
+    b = sl.simulate(cfg.model, cfg.initial, 300)
+    assert calls[0] == ("strides", 0, 300) and calls[-1] == ("strides", 300, 300)
+    assert len(calls) > 2  # chunks of 64, 128, ... strides
+    np.testing.assert_array_equal(a.strides["apex_height"], b.strides["apex_height"])

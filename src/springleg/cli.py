@@ -336,6 +336,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="folder for strides.csv, trajectory.csv and figure4.png (default: none, no files)",
     )
     s.add_argument("--force", action="store_true", help=_FORCE_HELP)
+    s.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
 
     f = sub.add_parser("fixed-point", help="the periodic gait nearest the config's initial state")
     _config_args(f)
@@ -896,8 +897,15 @@ def _simulate(args) -> int:
     args.strides = n  # the run is named by the strides run, however they were given
     if args.out is not None:
         _check_run(args, "simulate", _run_keys(args, ("strides",)), {"config": args.config})
-    _flush_warnings()  # the input is checked: the run starts
-    result = simulate(cfg.model, cfg.initial, n, settings=cfg.settings, dense=args.out is not None)
+    with _bars(args) as bars:  # the input is checked: the run starts
+        result = simulate(
+            cfg.model,
+            cfg.initial,
+            n,
+            settings=cfg.settings,
+            dense=args.out is not None,
+            progress=bars,
+        )
     if args.out is not None:
         from springleg.io.output import write_strides_csv, write_trajectory_csv
         from springleg.io.runs import put

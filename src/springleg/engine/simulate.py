@@ -8,6 +8,7 @@ import numpy as np
 
 from springleg import _validate as v
 from springleg._kernels import layout as L
+from springleg._progress import Progress, report
 from springleg.engine.initial import InitialState
 from springleg.engine.kernels import run_strides, specialisation
 from springleg.engine.outcomes import Outcome
@@ -24,6 +25,7 @@ _PHASES = {L.PHASE_FLIGHT: "flight", L.PHASE_STANCE: "stance"}
 _FIRST_CHUNK = 64
 _MAX_CHUNK = 65_536
 _CHUNK_SECONDS = 0.1
+STAGE = "strides"  # the stage simulate reports its progress under
 
 
 def simulate(
@@ -33,6 +35,7 @@ def simulate(
     *,
     settings: SolverSettings | None = None,
     dense: bool = False,
+    progress: Progress | None = None,
 ) -> SimulationResult:
     """Simulate ``strides`` apex-to-apex strides of ``model`` from ``initial``.
 
@@ -46,6 +49,9 @@ def simulate(
     settings : SolverSettings, optional
     dense : bool
         Also return dense samples (every stance step, flight every ``sample_dt``).
+    progress : callable, optional
+        ``progress("strides", done, strides)`` (``springleg._progress``) at the start and
+        after each chunk of strides the kernel runs.
 
     Returns
     -------
@@ -103,6 +109,8 @@ def simulate(
     pieces = []
     section, done, h, chunk = initial.section_code, 0, 0.0, _FIRST_CHUNK
     code = L.OUT_STRIDE_LIMIT
+    say = report(progress)
+    say(STAGE, 0, n)
     while done < n:
         # the kernel runs a chunk of strides at a time, so that Ctrl-C (KeyboardInterrupt,
         # raised when control returns to Python) lands between chunks; each chunk goes on
@@ -123,6 +131,7 @@ def simulate(
                     fam, law, method, P, T, S, section, z0, k, rec[done:], buf, final, h
                 )
         done += k_done
+        say(STAGE, done, n)
         if dense:
             # a chunk that ran to its end closes with the apex, where the next one starts
             last = code != L.OUT_STRIDE_LIMIT or done >= n

@@ -516,13 +516,22 @@ def _undamped(t: dict, model) -> bool:
     return isinstance(model, ConservativeSLIP) or model.damping == 0.0
 
 
+def _not_read_by(users: list[str]) -> Callable[[dict, Any], bool]:
+    """True where the config's stiffness law is none of ``users``."""
+
+    def when(t: dict, model: Any) -> bool:
+        return t["leg"].get("stiffness_law", "constant") not in users
+
+    return when
+
+
 def _law_key_rules() -> tuple[NoEffect, ...]:
     """A stiffness-law key of another law than the leg's (accepted at its neutral 0)."""
     return tuple(
         NoEffect(
             "leg",
             key,
-            lambda t, m, users=tuple(users): t["leg"].get("stiffness_law", "constant") not in users,
+            _not_read_by(users),
             "only stiffness_law " + " or ".join(f"'{u}'" for u in users) + " reads it",
         )
         for key, users in _law_keys().items()
