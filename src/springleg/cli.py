@@ -174,7 +174,8 @@ class ProgressBars:
         if task is None:
             if self._stage is not None:  # the stage before is over
                 before = self._tasks[self._stage]
-                self._bars.update(before, completed=self._bars.tasks[before].total or 1)
+                end = self._bars.tasks[before].total or 1
+                self._bars.update(before, total=end, completed=end)
             task = self._tasks[stage] = self._bars.add_task(stage, total=total or None)
         self._bars.update(task, completed=done, total=total or None)
         self._stage = stage
