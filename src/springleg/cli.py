@@ -842,8 +842,20 @@ def _plural(n: int, word: str, words: str | None = None) -> str:
 
 
 def stride_table(result):
-    """The strides of a run as a rich Table that fits ``TABLE_WIDTH`` columns (at most
-    ``TABLE_ROWS`` strides: the first and the last half of them)."""
+    """The strides of a run as a table that fits ``TABLE_WIDTH`` (80) columns.
+
+    Parameters
+    ----------
+    result : SimulationResult
+        The run; at most ``TABLE_ROWS`` of its strides are shown, the first and the last
+        half of them, with a row "..." between.
+
+    Returns
+    -------
+    rich.table.Table
+        Stride number, apex height (m), apex speed (m/s), energy (J), stance and flight
+        time (ms) and the event that ended stance; units in the headers.
+    """
     from rich import box
     from rich.table import Table
 

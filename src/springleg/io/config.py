@@ -637,8 +637,22 @@ NO_EFFECT: tuple[NoEffect, ...] = (
 
 
 def no_effect_warnings(tables: dict, model, overridden: frozenset = frozenset()) -> list[str]:
-    """One line per key of ``tables`` that :data:`NO_EFFECT` says changes nothing for
-    ``model``; ``overridden`` holds the (section, key) pairs given by ``--set``."""
+    """The keys of a config that change nothing, by the rules of :data:`NO_EFFECT`.
+
+    Parameters
+    ----------
+    tables : dict
+        The checked tables of the config (``{"leg": {"radius": 0.0675, ...}, ...}``).
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model built from them.
+    overridden : frozenset, optional
+        The (section, key) pairs that ``--set`` gave, named "(from --set)".
+
+    Returns
+    -------
+    list of str
+        One line per such key: ``"[leg] radius has no effect: <reason>"``.
+    """
     notes = []
     for rule in NO_EFFECT:
         if rule.key in tables[rule.section] and rule.when(tables, model):
