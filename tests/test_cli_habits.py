@@ -518,3 +518,14 @@ def test_simulate_reports_strides_and_its_result_does_not_depend_on_it():
     assert calls[0] == ("strides", 0, 300) and calls[-1] == ("strides", 300, 300)
     assert len(calls) > 2  # chunks of 64, 128, ... strides
     np.testing.assert_array_equal(a.strides["apex_height"], b.strides["apex_height"])
+
+
+def test_bars_on_a_terminal_only_and_never_in_json_mode_unless_asked():
+    from springleg.cli import _bars
+
+    terminal = Console(file=io.StringIO(), force_terminal=True)
+    assert ProgressBars(console=terminal).enabled is True
+    assert ProgressBars(console=Console(file=io.StringIO())).enabled is False
+    assert _bars(argparse.Namespace(json=True, progress=False)).enabled is False
+    assert _bars(argparse.Namespace(json=True, progress=True)).enabled is True
+    assert _bars(argparse.Namespace(json=False, progress=True)).enabled is True
