@@ -214,13 +214,18 @@ class ProgressBars:
         return out.file.getvalue()
 
     def __enter__(self) -> ProgressBars:
-        if self.enabled:
+        if self._live:
             self._bars.start()
         return self
 
     def __exit__(self, *exc) -> None:
-        if self.enabled:
+        if self._live:
             self._bars.stop()
+
+    @property
+    def _live(self) -> bool:
+        """Live bars on a terminal; a log gets the plain lines only."""
+        return self.enabled and self.console.is_terminal
 
 
 def _clock(seconds: float) -> str:
