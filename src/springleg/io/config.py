@@ -288,8 +288,25 @@ class Config:
 
     ``solver`` holds the keys the file's ``[solver]`` table gives (``settings`` fills the rest
     with the simulation defaults); :meth:`analysis_settings` combines them with the tighter
-    defaults of the return-map analyses.  ``warnings``: one line per key that is accepted but
-    has no effect (:data:`NO_EFFECT`), for the caller to show.
+    defaults of the return-map analyses.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The ``[model]`` and ``[leg]`` tables.
+    initial : InitialState
+        The ``[initial]`` table: where a run starts.
+    settings : SolverSettings
+        The engine settings of a simulation (``[solver]`` over the defaults).
+    strides : int
+        ``[run] strides``, the strides of ``simulate`` (default 50).
+    source : str
+        Where the config came from (its path), for messages.
+    solver : mapping
+        The keys the ``[solver]`` table gave, as written.
+    warnings : tuple of str
+        One line per key that is accepted but has no effect (:data:`NO_EFFECT`), for the
+        caller to show.
     """
 
     model: ConservativeSLIP | ClockDrivenSLIP
@@ -667,9 +684,9 @@ def parse_config(text: str, source: str = "<config>", *, overrides: Sequence[str
     Parameters
     ----------
     text : str
-        The TOML document.
+        The TOML text of a config.
     source : str
-        Where it came from, named in messages.
+        Its name in messages (a path).
     overrides : sequence of str
         ``SECTION.KEY=VALUE`` items (the command line's ``--set``), applied in order over the
         file's keys before anything is checked; see :func:`parse_override`.
@@ -678,6 +695,12 @@ def parse_config(text: str, source: str = "<config>", *, overrides: Sequence[str
     -------
     Config
         With ``warnings`` listing the keys (of the file or the overrides) that have no effect.
+
+    Raises
+    ------
+    ConfigError
+        Text that is not TOML, an unknown key, a missing or impossible value, a malformed
+        override.
     """
     label = v.path(source)
     sets = [parse_override(item) for item in _override_items(overrides)]
@@ -709,7 +732,21 @@ def parse_config(text: str, source: str = "<config>", *, overrides: Sequence[str
 def load_config(path: str | Path, *, overrides: Sequence[str] = ()) -> Config:
     """Read and validate a TOML config file; raises :class:`ConfigError` (one line).
 
-    ``overrides``: ``SECTION.KEY=VALUE`` items applied over the file (:func:`parse_config`).
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The config file (UTF-8 TOML).
+    overrides : sequence of str
+        ``SECTION.KEY=VALUE`` items applied over the file (:func:`parse_config`).
+
+    Returns
+    -------
+    Config
+
+    Raises
+    ------
+    ConfigError
+        A missing or unreadable file, or what :func:`parse_config` refuses.
     """
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError(f"the config path must be a str or Path, got {v.short(path)}")
@@ -729,7 +766,22 @@ def load_config(path: str | Path, *, overrides: Sequence[str] = ()) -> Config:
 
 
 def dump_config(model, initial, *, comment: str = "") -> str:
-    """TOML text that :func:`load_config` reads back into ``model`` and ``initial``."""
+    """TOML text that :func:`load_config` reads back into ``model`` and ``initial``.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+        The model and its leg.
+    initial : InitialState
+        The initial state.
+    comment : str
+        Lines written as ``#`` comments at the top.
+
+    Returns
+    -------
+    str
+        The config's TOML text.
+    """
     import math as _m
 
     def val(x):
