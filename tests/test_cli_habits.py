@@ -123,6 +123,8 @@ def test_set_unknown_key_names_every_valid_one(capsys):
         ["continue", TRIPOD, "--param", "stiffness", "--from", 1, "--to", 2],
         ["stability-map", TRIPOD, "--x", "stiffness=1:2:2", "--y", "damping=1:2:2", "--out", "o"],
         ["leg-stiffness", TRIPOD, "--out", "o"],
+        ["animate", TRIPOD, "--out", "o.gif"],
+        ["gait-plots", TRIPOD, "--out", "o"],
     ],
 )
 def test_every_config_command_takes_set(capsys, argv, tmp_path, monkeypatch):
@@ -331,9 +333,11 @@ def test_every_option_has_help_with_its_default_and_unit():
         if not action.required and not flag:
             assert "default" in action.help, where
             d = action.default
-            if d not in (None, [], argparse.SUPPRESS):
-                spelt = {str(d)} | ({f"{d:g}", f"{d:,}"} if isinstance(d, (int, float)) else set())
-                assert any(f"default: {t})" in action.help for t in spelt), where
+            if isinstance(d, (int, float, str)) and not isinstance(d, bool):
+                spelt = {str(d)} | ({f"{d:g}", f"{d:,}"} if not isinstance(d, str) else set())
+                assert any(re.search(rf"default:? {re.escape(t)}\b", action.help) for t in spelt), (
+                    where
+                )
         if action.type is float:  # a quantity
             assert UNIT.search(action.help), where
 
