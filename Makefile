@@ -38,7 +38,7 @@ lint: $(VENV)/.installed
 # cannot read, a tutorial cell that raises or a gallery command that fails stops the build.
 # The tutorials and the gallery's commands run as it builds (about a minute on 2 cores)
 docs: $(VENV)/.installed
-	$(VENV)/bin/mkdocs build --strict --quiet
+	NO_MKDOCS_2_WARNING=1 $(VENV)/bin/mkdocs build --strict --quiet
 
 bench: $(VENV)/.installed
 	$(PY) benchmarks/run.py

@@ -314,5 +314,7 @@ def test_gallery_shows_every_figure_the_tool_names():
     for path in (ROOT / "src" / "springleg").rglob("*.py"):
         named.update(_FIGURE_NAME.findall(path.read_text()))
     assert len(named) >= 10, sorted(named)
+    # a name formed per item (an f-string field) is shown by a pattern caption ("*")
+    named = {re.sub(r"\{[^}]*\}", "*", n) for n in named}
     shown = {c.rsplit("/", 1)[-1] for c in hook.CAPTIONS}
     assert sorted(named - shown) == [], "figures the gallery does not show"

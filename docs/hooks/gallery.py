@@ -11,6 +11,7 @@ study) to keep the build short.
 
 from __future__ import annotations
 
+import fnmatch
 import os
 import shlex
 import shutil
@@ -91,7 +92,21 @@ CAPTIONS = {
     "reproduce/trends.png": "the study's trends checked across damping and C2",
     "reproduce/readings_map.png": "which readings of the study give stable gaits",
     "reproduce/readings_map_foot.png": "the same, for the readings of the foot's slide",
+    # one per leg of the study: a pattern, and the page shows the first leg's
+    "reproduce/media/*.gif": "a leg of the study at its periodic gait (one animation per leg, "
+    "embedded in report.html)",
+    "reproduce/media/*-frames.png": "one stride of a leg's periodic gait in eight frames (one "
+    "strip per leg, in report.md)",
 }
+
+
+def caption_of(name: str) -> str | None:
+    """The caption of figure ``name`` (folder/file): its own, or its pattern's."""
+    if name in CAPTIONS:
+        return name
+    matches = [k for k in CAPTIONS if "*" in k and fnmatch.fnmatchcase(name, k)]
+    # the longest pattern is the most specific ("*-frames.png" before "*.png")
+    return max(matches, key=len) if matches else None
 
 _made: dict[str, list[str]] = {}
 
@@ -137,8 +152,8 @@ def _run_all() -> None:
             _made[folder], seconds = run.result()
             print(f"gallery: {folder} in {seconds:.1f} s", file=sys.stderr)
     every = [f for names in _made.values() for f in names]
-    missing = sorted(set(every) - set(CAPTIONS))
-    stale = sorted(set(CAPTIONS) - set(every))
+    missing = sorted(f for f in every if caption_of(f) is None)
+    stale = sorted(set(CAPTIONS) - {caption_of(f) for f in every})
     if missing:
         raise PluginError(f"gallery: figures without a caption in CAPTIONS: {missing}")
     if stale:
@@ -167,8 +182,14 @@ def on_page_markdown(markdown: str, page, config, files) -> str:
     for folder, command, what in COMMANDS:
         shown = command.format(out=(OUT / folder).as_posix())
         parts.append(f"## springleg {command.split()[1]}\n\n{what}\n\n```sh\n{shown}\n```\n")
+        shown_patterns = set()
         for name in _made[folder]:
-            caption = CAPTIONS[name]
+            key = caption_of(name)
+            if "*" in key:
+                if key in shown_patterns:
+                    continue
+                shown_patterns.add(key)
+            caption = CAPTIONS[key]
             if name.endswith(".mp4"):
                 video = f'<video controls src="gallery/{name}"></video>'
                 parts.append(f"{video}\n\n*{name}*: {caption}\n")

@@ -563,6 +563,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     q.add_argument("--quick", action="store_true", help="coarser grids, under a minute")
     q.add_argument(
+        "--no-animations",
+        action="store_true",
+        help="leave out the animation and the strip of frames of each leg's gait "
+        "(default: in media/, embedded in the report)",
+    )
+    q.add_argument(
         "--out",
         type=_out_dir,
         default=Path("out/reproduce"),
@@ -818,7 +824,14 @@ def _reproduce(args) -> int:
             summary = run.result()
         else:
             with _bars(args) as bars:
-                summary = reproduce.run(args.out, quick=args.quick, progress=bars, checkpoint=run)
+                media = None
+                if not args.no_animations:
+                    from springleg.reproduce.media import gait_media
+
+                    media = gait_media(bars)
+                summary = reproduce.run(
+                    args.out, quick=args.quick, progress=bars, checkpoint=run, media=media
+                )
             run.complete(result=summary)
             print(f"done in {time.perf_counter() - t0:.0f} s")
     for name, leg in summary["legs"].items():
