@@ -48,7 +48,8 @@ def figure4(result: SimulationResult, path: str | Path, title: str | None = None
     ax2.axhline(result.model.touchdown_height, color="k", ls=":", lw=0.8, label="touchdown height")
     ax2.set_ylabel("vertical position y (m)")
     ax2.legend(loc="lower right", fontsize=8)
-    note = f"{result.outcome.label}: {result.outcome.message} ({result.n_strides} strides)"
+    n = result.n_strides
+    note = f"{result.outcome.label}: {result.outcome.message} ({n} stride{'' if n == 1 else 's'})"
     return _save(fig, path, (title + "\n" if title else "") + note)
 
 
@@ -68,6 +69,16 @@ def apex_series(result: SimulationResult, path: str | Path, title: str | None = 
     return _save(fig, path, title)
 
 
+def _parameter_label(name: str) -> str:
+    """A named parameter (``springleg.analysis.parameters``) with its unit."""
+    from springleg.analysis.parameters import PARAMETERS
+
+    if name.endswith("_deg"):
+        return f"{name} (deg)"
+    unit = PARAMETERS.get(name)
+    return f"{name} ({unit})" if unit else name
+
+
 def branch_figure(branch, path: str | Path, title: str | None = None) -> Path:
     """Apex height and spectral radius along a branch; stable solid, unstable dashed."""
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(10, 3.8), constrained_layout=True)
@@ -76,7 +87,7 @@ def branch_figure(branch, path: str | Path, title: str | None = None) -> Path:
     stable = branch.stable
     for ax, yv, label in (
         (ax1, branch.apex_height, "apex height (m)"),
-        (ax2, rho, "spectral radius"),
+        (ax2, rho, "spectral radius (1)"),
     ):
         ax.plot(p, np.where(stable, yv, np.nan), "-", color="C0", label="stable")
         ax.plot(p, np.where(~stable, yv, np.nan), "--", color="C3", label="unstable")
@@ -84,7 +95,7 @@ def branch_figure(branch, path: str | Path, title: str | None = None) -> Path:
             ax.plot(p[i], yv[i], "ks", ms=6, label="fold" if i == branch.folds[0] else None)
         for i in branch.flips:
             ax.plot(p[i], yv[i], "m^", ms=6, label="flip" if i == branch.flips[0] else None)
-        ax.set_xlabel(branch.name)
+        ax.set_xlabel(_parameter_label(branch.name))
         ax.set_ylabel(label)
         ax.grid(alpha=0.3)
     ax2.axhline(1.0, color="k", lw=0.8, ls=":")
@@ -241,7 +252,7 @@ def leg_stiffness_figure(
         ax1.plot(measured[0], measured[1], "ks", label="measured")
         if scale is not None:
             ax1.plot(pos, scale * np.asarray(k_slider), "--", label="PRBM, fitted E I")
-    ax1.set_xlabel("slider position")
+    ax1.set_xlabel("slider position (setting 0-10 along the leg, 1)")
     ax1.set_ylabel("radial stiffness k (N/m)")
     ax1.legend(fontsize=8)
     ax2.plot(np.degrees(phis), k_stance, "-", label="PRBM")
