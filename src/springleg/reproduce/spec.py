@@ -110,7 +110,7 @@ class StudySpec:
     opt_starts: int = 2
     # stability: a second, interleaved grid, and differential evolution runs where restarts > 0
     stability_search: str = "global"
-    stability_maxiter: int = 30
+    stability_maxiter: int = 20
     stability_restarts: int = 0
     stability_generations: int = 15
     # ---- robustness at each leg's gait
