@@ -7,6 +7,7 @@
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
 ``springleg animate CONFIG.toml --out gait.gif [--strides N] [--fps F] [--duration S]``
 ``springleg gait-plots CONFIG.toml --out DIR``
+``springleg identify STRIDES.csv [...] --config CONFIG.toml --fit NAMES [--out DIR] [--json]``
 
 A thin layer: it parses, calls the library, and maps errors to exit codes (``EPILOG``: 0 a
 result, 1 no periodic gait found, 2 bad input with one line on stderr, 130/143 interrupted
@@ -286,6 +287,7 @@ def build_parser() -> argparse.ArgumentParser:
     q.add_argument("--out", type=_out_dir, default=Path("out/reproduce"))
     q.add_argument("--force", action="store_true", help=_FORCE_HELP)
     _add_gait_commands(sub)
+    _add_identify_command(sub)
     return p
 
 
@@ -373,6 +375,196 @@ def _add_gait_commands(sub) -> None:
         default=20,
         help="strides of the run drawn in the portraits and on the map (default 20)",
     )
+
+
+def _add_identify_command(sub) -> None:
+    """``identify``: template parameters fitted to strides (springleg.analysis.identify)."""
+    d = sub.add_parser(
+        "identify",
+        help="fit template parameters to observed strides (apex-to-apex map, least squares)",
+        description="Fit the named parameters of the config's template to the strides of one "
+        "or more strides.csv files (one run each, the columns 'springleg simulate --out' "
+        "writes): the template predicts each stride's next apex from the observed one.  "
+        "Prints each estimate with its standard error and whether the data pin it down, and "
+        "the multipliers of the observed motion beside the template's.",
+        epilog="Writes fit.json, estimates.csv and apex-map.png into --out.  " + _OUT_EPILOG,
+    )
+    d.add_argument("strides", nargs="+", type=Path, help="strides.csv file(s), one run each")
+    d.add_argument(
+        "--config",
+        required=True,
+        help="TOML config of the template: its values start the fit, the rest stay fixed",
+    )
+    d.add_argument(
+        "--fit",
+        required=True,
+        help="comma-separated parameters, e.g. stiffness,damping,touchdown_angle_deg,sweep_rate "
+        "(units: N/m, N s/m, deg, rad/s; also rest_length, radius (m), stiffness_decay, "
+        "roll_speed (m/s), mass (kg), youngs_modulus (Pa), deflection_point (m))",
+    )
+    d.add_argument(
+        "--terms",
+        default="apex",
+        help="residual terms: apex, optionally with stride_time and stance_time (default: apex)",
+    )
+    d.add_argument(
+        "--scale",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="residual scale of a term: apex_height (m), apex_speed (m/s), stride_time, "
+        "stance_time (s); default 0.001 each; repeat for several",
+    )
+    d.add_argument(
+        "--bounds",
+        action="append",
+        default=[],
+        metavar="NAME=LO:HI",
+        help="search bounds of a parameter in its unit (default: a factor 20 on stiffness, 3 on "
+        "lengths, damping 0 to 20x the start, touchdown angle 1 to 80 deg); repeat for several",
+    )
+    d.add_argument("--starts", type=_whole(100), default=4, help="starts of the search (default 4)")
+    d.add_argument("--seed", type=int, default=0, help="seed of the starts (default 0)")
+    d.add_argument("--out", type=_out_dir, default=None, help="folder for the fit's files")
+    d.add_argument("--force", action="store_true", help=_FORCE_HELP)
+    d.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+
+
+def _pairs(options: list[str], what: str, parse) -> dict:
+    """``NAME=VALUE`` options as a dict (one-line error for a malformed one)."""
+    out = {}
+    for text in options:
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip():
+            raise SpringlegError(f"--{what} {short(text)} must read NAME=VALUE")
+        try:
+            out[name.strip()] = parse(value)
+        except ValueError:
+            raise SpringlegError(f"--{what} {short(text)}: {short(value)} is not valid") from None
+    return out
+
+
+def _bounds_value(text: str) -> tuple[float, float]:
+    lo, sep, hi = text.partition(":")
+    if not sep:
+        raise ValueError(text)
+    return float(lo), float(hi)
+
+
+def _identify(args) -> int:
+    from springleg.analysis.identify import identify, observed_multipliers, parameter_value
+    from springleg.io.config import load_config
+    from springleg.io.strides import read_strides_csv
+
+    if args.out is not None:
+        from springleg.io.runs import check_out
+
+        check_out(args.out)
+    cfg = load_config(args.config)
+    observed = read_strides_csv(*args.strides)
+    names = [n.strip() for n in args.fit.split(",") if n.strip()]
+    terms = [t.strip() for t in args.terms.split(",") if t.strip()]
+    scales = _pairs(args.scale, "scale", float)
+    bounds = _pairs(args.bounds, "bounds", _bounds_value)
+    start = {n: parameter_value(cfg.model, n) for n in names}
+    call = {
+        "terms": terms,
+        "scales": scales,
+        "bounds": bounds,
+        "starts": args.starts,
+        "seed": args.seed,
+        "settings": cfg.analysis_settings(),
+    }
+    args.fit_names, args.term_names = names, terms
+    args.scale_items = sorted([k, v] for k, v in scales.items())
+    args.bound_items = sorted([k, *v] for k, v in bounds.items())
+    keys = ("fit_names", "term_names", "scale_items", "bound_items", "starts", "seed")
+    inputs = {"config": args.config, **{f"strides-{i}": p for i, p in enumerate(args.strides)}}
+    if args.out is not None:
+        _check_run(args, "identify", keys, inputs)
+    fit = identify(cfg.model, observed, names, **call)
+    try:
+        seen = observed_multipliers(observed)
+    except SpringlegError:
+        seen = None  # too few or identical apex states: no estimate of the observed map
+    doc = fit.to_dict()
+    doc["observed_multipliers"] = None if seen is None else seen.to_dict()
+    for par in doc["parameters"]:
+        par["start"] = start[par["name"]]
+    if args.out is not None:
+        from springleg.io.runs import atomic_open, put
+        from springleg.plots.identify import identification_figure
+
+        with _out_run(args, "identify", keys, inputs) as run:
+            with atomic_open(run.path("fit.json")) as fh:
+                fh.write(_dumps(doc) + "\n")
+            with atomic_open(run.path("estimates.csv"), newline="") as fh:
+                _write_estimates(fh, doc["parameters"])
+            title = Path(args.config).name
+            put(run.path("apex-map.png"), lambda tmp: identification_figure(fit, tmp, title=title))
+            run.complete()
+    if args.json:
+        print(_dumps(doc))
+    else:
+        _fit_table(fit, start, seen)
+        if args.out is not None:
+            print(f"wrote {args.out}/fit.json, estimates.csv, apex-map.png")
+    return 0
+
+
+def _write_estimates(fh, rows) -> None:
+    import csv as _csv
+
+    w = _csv.writer(fh)
+    head = ("name", "unit", "start", "estimate", "standard_error", "relative_error", "verdict")
+    w.writerow(head)
+    for r in rows:
+        w.writerow(["" if r[k] is None else r[k] for k in head])
+
+
+def _fit_table(fit, start: dict, seen) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    n = len(fit.observed)
+    t = Table(title=f"template fitted to {n} stride{'' if n == 1 else 's'}")
+    for col in ("parameter", "unit", "start", "estimate", "+- standard error", "verdict"):
+        t.add_column(col, justify="left" if col in ("parameter", "verdict") else "right")
+    for name, unit, e, se, verdict in zip(
+        fit.names, fit.units, fit.estimates, fit.standard_errors, fit.verdicts, strict=True
+    ):
+        t.add_row(
+            name,
+            unit,
+            f"{start[name]:.6g}",
+            f"{e:.6g}",
+            f"{se:.2g}" if math.isfinite(se) else "free",
+            verdict,
+        )
+    con = Console() if sys.stdout.isatty() else Console(width=120)
+    con.print(t)
+    misfit = ", ".join(f"{k} {x:.3g}" for k, x in fit.rms.items())
+    con.print(f"outcome: [bold]{fit.outcome.label}[/bold] ({fit.message})")
+    cond = f"{fit.condition_number:.3g}" if math.isfinite(fit.condition_number) else "infinite"
+    con.print(f"rms misfit (SI): {misfit}; sigma {fit.sigma:.3g}; condition number {cond}")
+    for d in fit.null_directions:
+        combo = " ".join(f"{c:+.3f} {n}" for c, n in zip(d, fit.names, strict=True))
+        con.print(f"the data leave free the combination (search units): {combo}")
+    fp = fit.fixed_point
+    if fp is not None and fp.converged:
+        con.print(
+            f"template at the estimate: gait apex {fp.apex_height:.6g} m, "
+            f"{fp.apex_speed:.6g} m/s; multipliers {_fmt_mult(fp.multipliers)}"
+        )
+    if seen is not None:
+        mults = ", ".join(
+            f"{_fmt_mult([m])} +- {s:.2g}"
+            for m, s in zip(seen.multipliers, seen.multiplier_std, strict=True)
+        )
+        con.print(
+            f"observed motion: multipliers {mults} (rank {seen.rank} of 2 spanned, "
+            f"{seen.pairs} strides)"
+        )
 
 
 def _read_measured(path: Path):
@@ -1080,6 +1272,7 @@ COMMANDS = {
     "leg-stiffness": _leg_stiffness,
     "animate": _animate,
     "gait-plots": _gait_plots,
+    "identify": _identify,
 }
 
 

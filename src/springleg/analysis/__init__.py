@@ -12,6 +12,9 @@ Public API (by module; importing a name imports only its module):
 - ``metrics``: ``GaitMetrics``, ``gait_metrics``, ``stride_metrics``.
 - ``optimize``: ``OBJECTIVES``, ``Optimum``, ``optimise_gait``, ``optimise_gaits``.
 - ``robustness``: ``StepTolerance``, ``step_tolerance``, ``basin_share``.
+- ``identify``: ``ObservedStrides``, ``identify``, ``Identification``, ``FitSettings``,
+  ``FitOutcome``, ``observed_multipliers``, ``ObservedMultipliers``: the template fitted to
+  observed strides, and the multipliers of observed motion.
 - ``legstiffness``: ``StiffnessFit``, ``fit_bending_stiffness``, ``stiffness_vs_deflection``,
   ``stiffness_vs_angle``: the C-leg's radial stiffness (Fig. 8).
 """
@@ -27,6 +30,15 @@ _MODULES = {
     "metrics": ("GaitMetrics", "gait_metrics", "stride_metrics"),
     "optimize": ("OBJECTIVES", "Optimum", "optimise_gait", "optimise_gaits"),
     "robustness": ("StepTolerance", "basin_share", "step_tolerance"),
+    "identify": (
+        "FitOutcome",
+        "FitSettings",
+        "Identification",
+        "ObservedMultipliers",
+        "ObservedStrides",
+        "identify",
+        "observed_multipliers",
+    ),
     "legstiffness": (
         "StiffnessFit",
         "fit_bending_stiffness",
@@ -41,8 +53,13 @@ __all__ = [
     "PARAMETERS",
     "SECTIONS",
     "Branch",
+    "FitOutcome",
+    "FitSettings",
     "FixedPoint",
     "GaitMetrics",
+    "Identification",
+    "ObservedMultipliers",
+    "ObservedStrides",
     "Optimum",
     "ReturnMap",
     "StepTolerance",
@@ -55,7 +72,9 @@ __all__ = [
     "find_fixed_points",
     "fit_bending_stiffness",
     "gait_metrics",
+    "identify",
     "multiplier_pairs",
+    "observed_multipliers",
     "optimise_gait",
     "optimise_gaits",
     "saltation_jacobian",

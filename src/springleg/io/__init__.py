@@ -5,6 +5,7 @@ Public API (by module):
 - ``config``: ``Config``, ``load_config``, ``parse_config``, ``dump_config``: TOML configs.
 - ``output``: ``STRIDE_CSV_COLUMNS``, ``write_strides_csv``, ``write_trajectory_csv``.
 - ``tables``: ``write_branch_csv``, ``write_netcdf`` (xarray is imported on use).
+- ``strides``: ``read_strides_csv``: observed strides for ``springleg.analysis.identify``.
 """
 
 from springleg._exports import lazy_exports
@@ -17,12 +18,13 @@ __all__ = [
     "dump_config",
     "load_config",
     "parse_config",
+    "read_strides_csv",
     "write_branch_csv",
     "write_netcdf",
     "write_strides_csv",
     "write_trajectory_csv",
 ]
 
-__getattr__, __dir__ = lazy_exports(
-    __name__, {n: f"{__name__}.tables" for n in ("write_branch_csv", "write_netcdf")}, globals()
-)
+_LAZY = {n: f"{__name__}.tables" for n in ("write_branch_csv", "write_netcdf")}
+_LAZY["read_strides_csv"] = f"{__name__}.strides"
+__getattr__, __dir__ = lazy_exports(__name__, _LAZY, globals())
