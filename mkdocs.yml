@@ -36,6 +36,7 @@ nav:
       - Periodic gaits: periodic-gaits.md
       - The C-leg: c-leg.md
       - The study's open readings: readings.md
+      - The template identified: identify.md
       - Extending springleg: extending.md
   - API reference:
       - springleg: api/index.md

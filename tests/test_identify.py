@@ -15,7 +15,7 @@ from springleg.analysis.fixedpoints import find_fixed_point
 from springleg.analysis.identify import (
     FitOutcome,
     ObservedStrides,
-    identify,
+    fit_template,
     observed_multipliers,
     parameter_value,
     set_parameters,
@@ -73,7 +73,7 @@ def _observed(runs, noise=0.0, seed=0):
 def test_recovers_the_templates_own_parameters_from_clean_strides(template, runs, terms):
     obs = _observed(runs)
     assert len(obs) == 4 * 7  # n strides of a run give n - 1 apex-to-apex pairs
-    fit = identify(set_parameters(template, NAMES, START), obs, NAMES, terms=terms)
+    fit = fit_template(set_parameters(template, NAMES, START), obs, NAMES, terms=terms)
     assert fit.outcome is FitOutcome.CONVERGED, fit.message
     np.testing.assert_allclose(fit.estimates, TRUTH, rtol=1e-6)
     assert fit.verdicts == ("identified",) * 4
@@ -86,7 +86,7 @@ def test_recovers_the_templates_own_parameters_from_clean_strides(template, runs
 
 def test_with_noise_the_truth_lies_within_three_standard_errors(template, runs):
     noise = 5e-4  # 0.5 mm and 0.5 mm/s on every observed apex, before and after a stride
-    fit = identify(set_parameters(template, NAMES, START), _observed(runs, noise), NAMES)
+    fit = fit_template(set_parameters(template, NAMES, START), _observed(runs, noise), NAMES)
     assert fit.outcome is FitOutcome.CONVERGED, fit.message
     est, se = np.array(fit.estimates), np.array(fit.standard_errors)
     assert np.all(np.abs(est - TRUTH) <= 3.0 * se), (est, se)
@@ -107,11 +107,11 @@ def test_one_fixed_point_pins_down_two_parameters_not_three(template, gait):
     x = np.repeat([[gait.apex_height, gait.apex_speed]], 10, axis=0)
     nan = np.full(10, np.nan)
     obs = ObservedStrides(before=x, after=x, stride_time=nan, stance_time=nan)
-    two = identify(set_parameters(template, NAMES[:2], [4000.0, 9.0]), obs, NAMES[:2])
+    two = fit_template(set_parameters(template, NAMES[:2], [4000.0, 9.0]), obs, NAMES[:2])
     assert two.outcome is FitOutcome.CONVERGED
     np.testing.assert_allclose(two.estimates, TRUTH[:2], rtol=1e-6)
     names = ["stiffness", "damping", "sweep_rate"]
-    three = identify(set_parameters(template, names, [4000.0, 9.0, 4.0]), obs, names)
+    three = fit_template(set_parameters(template, names, [4000.0, 9.0, 4.0]), obs, names)
     assert three.outcome is FitOutcome.NOT_IDENTIFIABLE
     assert "not identifiable" in three.verdicts
     assert len(three.null_directions) == 1 and three.singular_values[-1] < 1e-6
@@ -124,7 +124,9 @@ def test_one_fixed_point_pins_down_two_parameters_not_three(template, gait):
 def test_an_estimate_that_cannot_run_the_strides_is_no_gait(template, runs):
     # bounds that hold the leg far too soft (50-60 N/m for 2.69 kg): no stride completes
     soft = set_parameters(template, ["stiffness"], [55.0])
-    bad = identify(soft, _observed(runs), ["stiffness"], bounds={"stiffness": (50, 60)}, starts=1)
+    bad = fit_template(
+        soft, _observed(runs), ["stiffness"], bounds={"stiffness": (50, 60)}, starts=1
+    )
     assert bad.outcome is FitOutcome.NO_GAIT and bad.model is None
     json.dumps(bad.to_dict(), allow_nan=False)
 
@@ -187,14 +189,14 @@ def test_noise_on_the_observed_map_is_covered_by_the_multiplier_error(template, 
 def test_bad_input_is_refused_in_one_line(template, runs, tmp_path):
     obs = _observed(runs)
     cases = [
-        (lambda: identify(template, obs, ["stifness"]), "unknown parameter"),
-        (lambda: identify(template, obs, ["energy"]), "energy level"),
-        (lambda: identify(template, obs, ["youngs_modulus"]), "PRBM and elastica"),
-        (lambda: identify(template, obs, ["stiffness", "stiffness"]), "named twice"),
-        (lambda: identify(template, obs, []), "at least one parameter"),
-        (lambda: identify(template, obs, ["damping"], terms=("stride",)), "term"),
-        (lambda: identify(template, obs, ["damping"], scales={"apex": 1.0}), "residual scale"),
-        (lambda: identify(template, obs, ["damping"], bounds={"damping": (20, 30)}), "bounds"),
+        (lambda: fit_template(template, obs, ["stifness"]), "unknown parameter"),
+        (lambda: fit_template(template, obs, ["energy"]), "energy level"),
+        (lambda: fit_template(template, obs, ["youngs_modulus"]), "PRBM and elastica"),
+        (lambda: fit_template(template, obs, ["stiffness", "stiffness"]), "named twice"),
+        (lambda: fit_template(template, obs, []), "at least one parameter"),
+        (lambda: fit_template(template, obs, ["damping"], terms=("stride",)), "term"),
+        (lambda: fit_template(template, obs, ["damping"], scales={"apex": 1.0}), "residual scale"),
+        (lambda: fit_template(template, obs, ["damping"], bounds={"damping": (20, 30)}), "bounds"),
         (lambda: ObservedStrides.from_columns({"apex_height": [0.1, 0.2]}), "apex_speed"),
         (
             lambda: ObservedStrides.from_columns({"apex_height": [0.1, "x"], "apex_speed": [1, 1]}),
@@ -204,7 +206,7 @@ def test_bad_input_is_refused_in_one_line(template, runs, tmp_path):
         (lambda: observed_multipliers(obs.before[:4], obs.after[:4], order=2), "too few"),
     ]
     two = ObservedStrides.from_columns({"apex_height": [0.17, 0.175], "apex_speed": [0.58, 0.585]})
-    cases.append((lambda: identify(template, two, ["damping"]), "too few strides"))
+    cases.append((lambda: fit_template(template, two, ["damping"]), "too few strides"))
     for call, words in cases:
         with pytest.raises(SpringlegError, match=words) as info:
             call()

@@ -64,6 +64,12 @@ COMMANDS = [
         "Phase portraits of a run and the apex return map through its periodic gait.",
     ),
     (
+        "identify",
+        "springleg identify examples/tripod-strides.csv --config examples/edubot.toml "
+        "--fit stiffness,damping --out {out}",
+        "The template's stiffness and damping fitted to observed strides (docs/identify.md).",
+    ),
+    (
         "reproduce",
         "springleg reproduce --quick --out {out}",
         "The study redone (the quick grids); tutorial 5 reads this run's report.",
@@ -84,6 +90,8 @@ CAPTIONS = {
     "its rate in stance, stride by stride",
     "gait-plots/return-map.png": "the apex return map's slices through the fixed point, the "
     "diagonal, the run's strides and the multipliers",
+    "identify/apex-map.png": "each observed stride's next apex against its apex, beside the "
+    "fitted template's prediction and its gait",
     "reproduce/figure4.png": "Figure 4 for leg 1 at the study's gait read as a tripod",
     "reproduce/figure4-literal.png": "Figure 4 for the study's gait exactly as printed "
     "(it does not run)",

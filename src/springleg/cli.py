@@ -425,6 +425,14 @@ def _add_identify_command(sub) -> None:
     )
     d.add_argument("--starts", type=_whole(100), default=4, help="starts of the search (default 4)")
     d.add_argument("--seed", type=int, default=0, help="seed of the starts (default 0)")
+    d.add_argument(
+        "--map-order",
+        type=int,
+        choices=(1, 2),
+        default=1,
+        help="degree of the map fitted to the observed apexes for their multipliers: 1 linear "
+        "(strides near the gait), 2 quadratic (a transient); default 1",
+    )
     d.add_argument("--out", type=_out_dir, default=None, help="folder for the fit's files")
     d.add_argument("--force", action="store_true", help=_FORCE_HELP)
     d.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -452,7 +460,7 @@ def _bounds_value(text: str) -> tuple[float, float]:
 
 
 def _identify(args) -> int:
-    from springleg.analysis.identify import identify, observed_multipliers, parameter_value
+    from springleg.analysis.identify import fit_template, observed_multipliers, parameter_value
     from springleg.io.config import load_config
     from springleg.io.strides import read_strides_csv
 
@@ -478,13 +486,13 @@ def _identify(args) -> int:
     args.fit_names, args.term_names = names, terms
     args.scale_items = sorted([k, v] for k, v in scales.items())
     args.bound_items = sorted([k, *v] for k, v in bounds.items())
-    keys = ("fit_names", "term_names", "scale_items", "bound_items", "starts", "seed")
+    keys = ("fit_names", "term_names", "scale_items", "bound_items", "starts", "seed", "map_order")
     inputs = {"config": args.config, **{f"strides-{i}": p for i, p in enumerate(args.strides)}}
     if args.out is not None:
         _check_run(args, "identify", keys, inputs)
-    fit = identify(cfg.model, observed, names, **call)
+    fit = fit_template(cfg.model, observed, names, **call)
     try:
-        seen = observed_multipliers(observed)
+        seen = observed_multipliers(observed, order=args.map_order)
     except SpringlegError:
         seen = None  # too few or identical apex states: no estimate of the observed map
     doc = fit.to_dict()
@@ -506,7 +514,7 @@ def _identify(args) -> int:
     if args.json:
         print(_dumps(doc))
     else:
-        _fit_table(fit, start, seen)
+        _fit_table(fit, start, seen, observed)
         if args.out is not None:
             print(f"wrote {args.out}/fit.json, estimates.csv, apex-map.png")
     return 0
@@ -522,7 +530,7 @@ def _write_estimates(fh, rows) -> None:
         w.writerow(["" if r[k] is None else r[k] for k in head])
 
 
-def _fit_table(fit, start: dict, seen) -> None:
+def _fit_table(fit, start: dict, seen, observed) -> None:
     from rich.console import Console
     from rich.table import Table
 
@@ -561,8 +569,11 @@ def _fit_table(fit, start: dict, seen) -> None:
             f"{_fmt_mult([m])} +- {s:.2g}"
             for m, s in zip(seen.multipliers, seen.multiplier_std, strict=True)
         )
+        h = observed.before[:, 0]
+        kind = "linear" if seen.order == 1 else "quadratic"
         con.print(
-            f"observed motion: multipliers {mults} (rank {seen.rank} of 2 spanned, "
+            f"observed motion: multipliers {mults} ({kind} map over apex heights "
+            f"{h.min():.4g} to {h.max():.4g} m, {seen.rank} of 2 directions spanned, "
             f"{seen.pairs} strides)"
         )
 

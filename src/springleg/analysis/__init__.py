@@ -12,7 +12,7 @@ Public API (by module; importing a name imports only its module):
 - ``metrics``: ``GaitMetrics``, ``gait_metrics``, ``stride_metrics``.
 - ``optimize``: ``OBJECTIVES``, ``Optimum``, ``optimise_gait``, ``optimise_gaits``.
 - ``robustness``: ``StepTolerance``, ``step_tolerance``, ``basin_share``.
-- ``identify``: ``ObservedStrides``, ``identify``, ``Identification``, ``FitSettings``,
+- ``identify``: ``ObservedStrides``, ``fit_template``, ``Identification``, ``FitSettings``,
   ``FitOutcome``, ``observed_multipliers``, ``ObservedMultipliers``: the template fitted to
   observed strides, and the multipliers of observed motion.
 - ``legstiffness``: ``StiffnessFit``, ``fit_bending_stiffness``, ``stiffness_vs_deflection``,
@@ -36,7 +36,7 @@ _MODULES = {
         "Identification",
         "ObservedMultipliers",
         "ObservedStrides",
-        "identify",
+        "fit_template",
         "observed_multipliers",
     ),
     "legstiffness": (
@@ -71,8 +71,8 @@ __all__ = [
     "find_fixed_point",
     "find_fixed_points",
     "fit_bending_stiffness",
+    "fit_template",
     "gait_metrics",
-    "identify",
     "multiplier_pairs",
     "observed_multipliers",
     "optimise_gait",

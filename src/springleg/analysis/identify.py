@@ -1,6 +1,6 @@
 """The template identified from observed strides, and the multipliers of observed motion.
 
-``identify`` fits named parameters of a template (any of ``springleg.analysis.PARAMETERS``
+``fit_template`` fits named parameters of a template (any of ``springleg.analysis.PARAMETERS``
 that set the model, e.g. ``stiffness``, ``damping``, ``touchdown_angle``, ``sweep_rate``,
 ``stiffness_decay``, and the PRBM leg's ``youngs_modulus`` and ``deflection_point``) to
 observed strides by ``scipy.optimize.least_squares``.  Each observed stride runs from one apex
@@ -407,7 +407,7 @@ def _size(name: str, value: float) -> float:
 # ----------------------------------------------------------------------------- settings
 @dataclass(frozen=True, kw_only=True)
 class FitSettings:
-    """The stopping rule and the tolerances of :func:`identify`.
+    """The stopping rule and the tolerances of :func:`fit_template`.
 
     Parameters
     ----------
@@ -483,7 +483,7 @@ class Identification:
     outcome : FitOutcome
         How the fit ended.
     message : str
-        The outcome in words, with the reason.
+        Why the fit ended with its outcome, in words.
     starts : tuple of dict
         Each start: its values, final cost, status and evaluations.
     evaluations : int
@@ -728,7 +728,7 @@ def _check_fit(model, observed, names, terms, scales, bounds, starts) -> dict:
     return {"names": names, "terms": terms, "scales": scales, "bounds": bounds}
 
 
-def identify(
+def fit_template(
     model,
     observed: ObservedStrides,
     fit: Sequence[str],
@@ -782,12 +782,12 @@ def identify(
     Examples
     --------
     >>> import springleg as sl
-    >>> from springleg.analysis.identify import ObservedStrides, identify
+    >>> from springleg.analysis.identify import ObservedStrides, fit_template
     >>> cfg = sl.load_config("examples/edubot-tripod.toml")
     >>> run = sl.simulate(cfg.model, cfg.initial, 12)
     >>> obs = ObservedStrides.from_columns(run.strides.columns)
     >>> start = sl.analysis.with_parameter(cfg.model, "damping", 7.0)
-    >>> fit = identify(start, obs, ["damping"], starts=1)
+    >>> fit = fit_template(start, obs, ["damping"], starts=1)
     >>> round(fit.estimates[0], 3)
     10.0
     """
@@ -936,7 +936,7 @@ def _assemble(prob, sol, converged, starts, lb, ub, fs) -> Identification:
         rms=rms,
         sigma=sigma,
         outcome=outcome,
-        message=f"{outcome.label.replace('_', ' ')}: {why}",
+        message=why,
         starts=starts,
         evaluations=prob.evaluations,
         model=model,

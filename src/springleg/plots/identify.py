@@ -17,7 +17,7 @@ def identification_figure(fit, path: str | Path, title: str | None = None) -> Pa
     Parameters
     ----------
     fit : Identification
-        A result of :func:`springleg.analysis.identify.identify`.
+        A result of :func:`springleg.analysis.identify.fit_template`.
     path : str or os.PathLike
         The PNG file to write.
     title : str, optional
