@@ -84,6 +84,29 @@ def test_recovers_the_templates_own_parameters_from_clean_strides(template, runs
     assert [parameter_value(fit.model, n) for n in NAMES] == pytest.approx(fit.estimates)
 
 
+@pytest.mark.parametrize(
+    ("config", "names"),
+    [
+        ("edubot-prbm.toml", ["youngs_modulus", "deflection_point"]),  # the PRBM C-leg
+        ("edubot-rolling.toml", ["stiffness", "stiffness_decay", "damping"]),  # eq. 11's C2
+        ("human.toml", ["stiffness", "touchdown_angle_deg"]),  # the conservative runner
+    ],
+)
+def test_recovers_the_laws_parameters_of_other_legs_and_models(config, names):
+    cfg = sl.load_config(EXAMPLES / config)
+    h, v = cfg.initial.apex(cfg.model)
+    parts = []
+    for f in (0.97, 1.0, 1.03):
+        res = sl.simulate(cfg.model, sl.InitialState(height=h * f, speed=v * (2 - f)), 8)
+        assert res.outcome.ok
+        parts.append(ObservedStrides.from_columns(res.strides.columns))
+    truth = [parameter_value(cfg.model, n) for n in names]
+    start = set_parameters(cfg.model, names, [1.2 * x for x in truth])
+    fit = fit_template(start, ObservedStrides.concatenate(parts), names, starts=1)
+    assert fit.outcome is FitOutcome.CONVERGED, fit.message
+    np.testing.assert_allclose(fit.estimates, truth, rtol=1e-6)
+
+
 def test_with_noise_the_truth_lies_within_three_standard_errors(template, runs):
     noise = 5e-4  # 0.5 mm and 0.5 mm/s on every observed apex, before and after a stride
     fit = fit_template(set_parameters(template, NAMES, START), _observed(runs, noise), NAMES)

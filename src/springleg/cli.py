@@ -508,7 +508,7 @@ def _identify(args) -> int:
                 fh.write(_dumps(doc) + "\n")
             with atomic_open(run.path("estimates.csv"), newline="") as fh:
                 _write_estimates(fh, doc["parameters"])
-            title = Path(args.config).name
+            title = f"{Path(args.config).name} fitted to {len(observed)} strides"
             put(run.path("apex-map.png"), lambda tmp: identification_figure(fit, tmp, title=title))
             run.complete()
     if args.json:

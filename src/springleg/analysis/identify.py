@@ -79,7 +79,7 @@ _FLOORS = {
     "sweep_rate": 0.1,
     "touchdown_angle": 0.01,
 }
-MIN_PAIRS = 2  # observed strides (apex to apex) below which nothing is fitted
+MIN_PAIRS = 2  # the fewest observed strides (apex-to-apex pairs) a fit takes
 _FAILED = 1e3  # scaled residual of a stride the template does not complete
 
 REQUIRED_COLUMNS = ("apex_height", "apex_speed")
