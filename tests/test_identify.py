@@ -69,7 +69,14 @@ def _observed(runs, noise=0.0, seed=0):
 
 
 # ----------------------------------------------------------------------------- recovery
-@pytest.mark.parametrize("terms", [("apex",), ("apex", "stride_time", "stance_time")])
+@pytest.mark.parametrize(
+    "terms",
+    [
+        ("apex",),
+        ("apex", "stride_time", "stance_time"),
+        ("apex", "touchdown_vy", "liftoff_vx", "liftoff_vy"),
+    ],
+)
 def test_recovers_the_templates_own_parameters_from_clean_strides(template, runs, terms):
     obs = _observed(runs)
     assert len(obs) == 4 * 7  # n strides of a run give n - 1 apex-to-apex pairs
@@ -79,7 +86,8 @@ def test_recovers_the_templates_own_parameters_from_clean_strides(template, runs
     assert fit.verdicts == ("identified",) * 4
     # the template at the estimate runs the template's own gait
     assert fit.fixed_point.converged
-    assert fit.rms["apex_height"] < 1e-9 and fit.rms["apex_speed"] < 1e-9
+    assert set(fit.rms) == {"apex_height", "apex_speed", *terms[1:]}
+    assert all(x < 1e-9 for x in fit.rms.values()), fit.rms
     # the estimate model carries the values (read back by name, in the names' units)
     assert [parameter_value(fit.model, n) for n in NAMES] == pytest.approx(fit.estimates)
 
@@ -128,8 +136,7 @@ def test_one_fixed_point_pins_down_two_parameters_not_three(template, gait):
     """A gait observed at its fixed point only gives two equations (the apex height and
     speed map to themselves): two parameters are determined, a third is not."""
     x = np.repeat([[gait.apex_height, gait.apex_speed]], 10, axis=0)
-    nan = np.full(10, np.nan)
-    obs = ObservedStrides(before=x, after=x, stride_time=nan, stance_time=nan)
+    obs = ObservedStrides(before=x, after=x)
     two = fit_template(set_parameters(template, NAMES[:2], [4000.0, 9.0]), obs, NAMES[:2])
     assert two.outcome is FitOutcome.CONVERGED
     np.testing.assert_allclose(two.estimates, TRUTH[:2], rtol=1e-6)

@@ -405,7 +405,8 @@ def _add_identify_command(sub) -> None:
     d.add_argument(
         "--terms",
         default="apex",
-        help="residual terms: apex, optionally with stride_time and stance_time (default: apex)",
+        help="residual terms: apex, optionally with stride_time, stance_time (s), touchdown_vy, "
+        "liftoff_vx, liftoff_vy (m/s), comma-separated (default: apex)",
     )
     d.add_argument(
         "--scale",
@@ -413,7 +414,8 @@ def _add_identify_command(sub) -> None:
         default=[],
         metavar="NAME=VALUE",
         help="residual scale of a term: apex_height (m), apex_speed (m/s), stride_time, "
-        "stance_time (s); default 0.001 each; repeat for several",
+        "stance_time (s), touchdown_vy, liftoff_vx, liftoff_vy (m/s); default 0.001 each; "
+        "repeat for several",
     )
     d.add_argument(
         "--bounds",

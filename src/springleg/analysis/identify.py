@@ -10,10 +10,11 @@ P_theta(h_i, v_i), and the residuals are
     r_i = (P_theta(x_i) - x_{i+1}) / scale      per apex coordinate (the ``"apex"`` term),
 
 optionally with the stride time and the stance time of the same stride (terms
-``"stride_time"``, ``"stance_time"``), each divided by its stated scale (``DEFAULT_SCALES``:
-1 mm, 1 mm/s, 1 ms).  The parameters are searched in units of their own size (the start value,
-or a floor for a parameter that starts at 0), within bounds (``default_bounds``), from several
-starts; the best converged start is the estimate.
+``"stride_time"``, ``"stance_time"``) and the body's velocity at its touchdown and liftoff
+(``"touchdown_vy"``, ``"liftoff_vx"``, ``"liftoff_vy"``), each divided by its stated scale
+(``DEFAULT_SCALES``: 1 mm, 1 mm/s, 1 ms).  The parameters are searched in units of their
+own size (the start value, or a floor for a parameter that starts at 0), within bounds
+(``default_bounds``), from several starts; the best converged start is the estimate.
 
 Uncertainty: with J the Jacobian of the scaled residuals at the estimate, m residuals and p
 parameters, the covariance is s^2 (J^T J)^{-1} with s^2 = |r|^2 / (m - p) (the residuals'
@@ -61,10 +62,19 @@ from springleg.engine.settings import SolverSettings
 from springleg.engine.simulate import simulate
 from springleg.errors import SpringlegError
 
-TERMS = ("apex", "stride_time", "stance_time")
+# the terms of a stride besides its apex: each the stride column of the same name (the
+# stride time is apex to apex), its unit
+STRIDE_TERMS = {
+    "stride_time": "s",
+    "stance_time": "s",
+    "touchdown_vy": "m/s",
+    "liftoff_vx": "m/s",
+    "liftoff_vy": "m/s",
+}
+TERMS = ("apex", *STRIDE_TERMS)
+SCALE_UNITS = {"apex_height": "m", "apex_speed": "m/s", **STRIDE_TERMS}
 # residual scales (SI): the size of a difference that counts as one unit of misfit
-DEFAULT_SCALES = {"apex_height": 1e-3, "apex_speed": 1e-3, "stride_time": 1e-3, "stance_time": 1e-3}
-SCALE_UNITS = {"apex_height": "m", "apex_speed": "m/s", "stride_time": "s", "stance_time": "s"}
+DEFAULT_SCALES = dict.fromkeys(SCALE_UNITS, 1e-3)
 
 # leg fields of the material C-legs that a fit may set besides PARAMETERS
 BEAM_FIELDS = {"youngs_modulus": "Pa", "deflection_point": "m"}
@@ -83,7 +93,14 @@ MIN_PAIRS = 2  # the fewest observed strides (apex-to-apex pairs) a fit takes
 _FAILED = 1e3  # scaled residual of a stride the template does not complete
 
 REQUIRED_COLUMNS = ("apex_height", "apex_speed")
-OPTIONAL_COLUMNS = ("stride", "apex_time", "stance_time")
+OPTIONAL_COLUMNS = (
+    "stride",
+    "apex_time",
+    "stance_time",
+    "touchdown_vy",
+    "liftoff_vx",
+    "liftoff_vy",
+)
 
 
 class FitOutcome(enum.Enum):
@@ -113,15 +130,18 @@ class ObservedStrides:
     """Observed strides as pairs of consecutive apex states, read by name.
 
     Row i is one stride: from the apex ``before[i]`` (height m, speed m/s) to the apex
-    ``after[i]``, with its ``stride_time`` (apex to apex) and ``stance_time`` (s; NaN where
-    not observed).
+    ``after[i]``, with its ``stride_time`` (apex to apex) and ``stance_time`` (s), and the
+    body's vertical velocity at its touchdown and velocity at its liftoff (m/s); NaN where
+    not observed.
 
     Parameters
     ----------
     before, after : numpy.ndarray
         Apex states (n, 2): height (m) and horizontal speed (m/s).
-    stride_time, stance_time : numpy.ndarray
-        Durations (s) of each stride, shape (n,); NaN where unknown.
+    stride_time, stance_time : numpy.ndarray, optional
+        Durations (s) of each stride, shape (n,); default (and NaN entries): not observed.
+    touchdown_vy, liftoff_vx, liftoff_vy : numpy.ndarray, optional
+        Body velocity (m/s) at the stride's touchdown and liftoff, shape (n,).
 
     Raises
     ------
@@ -131,8 +151,11 @@ class ObservedStrides:
 
     before: np.ndarray
     after: np.ndarray
-    stride_time: np.ndarray
-    stance_time: np.ndarray
+    stride_time: np.ndarray | None = None
+    stance_time: np.ndarray | None = None
+    touchdown_vy: np.ndarray | None = None
+    liftoff_vx: np.ndarray | None = None
+    liftoff_vy: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         arrays = {}
@@ -150,8 +173,14 @@ class ObservedStrides:
             raise SpringlegError(
                 f"before has {n} apex states, after {arrays['after'].shape[0]}: give pairs"
             )
-        for name in ("stride_time", "stance_time"):
-            a = np.array(getattr(self, name), dtype=float, copy=True).ravel()
+        for name in STRIDE_TERMS:
+            value = getattr(self, name)
+            if value is None:
+                value = np.full(n, np.nan)
+            try:
+                a = np.array(value, dtype=float, copy=True).ravel()
+            except (TypeError, ValueError):
+                raise SpringlegError(f"{name} must be numbers, got {v.short(value)}") from None
             if a.shape != (n,):
                 raise SpringlegError(f"{name} must have one entry per stride ({n}), got {a.size}")
             arrays[name] = a
@@ -172,8 +201,8 @@ class ObservedStrides:
             The columns of ``springleg simulate --out``'s ``strides.csv`` (or of a
             :class:`~springleg.engine.results.StrideTable`): ``apex_height`` (m) and
             ``apex_speed`` (m/s) are needed; ``stride`` (stride numbers: pairs are formed of
-            consecutive numbers only), ``apex_time`` and ``stance_time`` (s) are used when
-            present.
+            consecutive numbers only), ``apex_time`` and ``stance_time`` (s),
+            ``touchdown_vy``, ``liftoff_vx`` and ``liftoff_vy`` (m/s) are used when present.
         source : str
             What the columns came from, for messages (a file name).
 
@@ -217,12 +246,13 @@ class ObservedStrides:
             link = np.diff(cols["stride"]) == 1  # a gap in the numbering breaks the chain
         nan = np.full(n, np.nan)
         apex_time = cols.get("apex_time", nan)
-        stance = cols.get("stance_time", nan)
+        # the pair (stride k, stride k + 1) is the stride k + 1: its own columns
+        per_stride = {t: cols.get(t, nan)[1:][link] for t in STRIDE_TERMS if t != "stride_time"}
         return cls(
             before=state[:-1][link],
             after=state[1:][link],
             stride_time=np.diff(apex_time)[link] if n > 1 else np.empty(0),
-            stance_time=stance[1:][link],
+            **per_stride,
         )
 
     @classmethod
@@ -242,11 +272,12 @@ class ObservedStrides:
         parts = list(parts)
         if not parts:
             raise SpringlegError("no observed strides: give at least one run")
+        if not all(isinstance(p, ObservedStrides) for p in parts):
+            raise SpringlegError("parts must be ObservedStrides (ObservedStrides.from_columns)")
         return cls(
             before=np.concatenate([p.before for p in parts]),
             after=np.concatenate([p.after for p in parts]),
-            stride_time=np.concatenate([p.stride_time for p in parts]),
-            stance_time=np.concatenate([p.stance_time for p in parts]),
+            **{t: np.concatenate([getattr(p, t) for p in parts]) for t in STRIDE_TERMS},
         )
 
 
@@ -473,8 +504,8 @@ class Identification:
     residuals : numpy.ndarray
         Scaled residuals at the estimate, in the order of ``residual_terms``.
     residual_terms : tuple of str
-        The term of each residual (``apex_height``, ``apex_speed``, ``stride_time``,
-        ``stance_time``).
+        The term of each residual (``apex_height``, ``apex_speed``, or a term of
+        ``STRIDE_TERMS``).
     rms : dict
         Root-mean-square misfit per term, in the term's unit (m, m/s, s).
     sigma : float
@@ -643,10 +674,11 @@ class _Problem:
                 h, s = self.obs.before[i]
                 res = simulate(m, InitialState(height=h, speed=s), 1, settings=self.settings)
                 if res.n_strides == 1:
-                    if "stride_time" in times:
-                        times["stride_time"][q, i] = res.strides["apex_time"][0]
-                    if "stance_time" in times:
-                        times["stance_time"][q, i] = res.strides["stance_time"][0]
+                    for t in times:
+                        # the run starts at the observed apex at t = 0: its apex time is
+                        # the stride time
+                        col = "apex_time" if t == "stride_time" else t
+                        times[t][q, i] = res.strides[col][0]
         return apex, times
 
     def residuals(self, Z: np.ndarray) -> np.ndarray:
@@ -711,8 +743,8 @@ def _check_fit(model, observed, names, terms, scales, bounds, starts) -> dict:
         m += int(np.isfinite(getattr(observed, t)).sum())
         if not np.isfinite(getattr(observed, t)).any():
             raise SpringlegError(
-                f"the term {t} needs the observed {t}: the strides have none (columns apex_time, "
-                "stance_time)"
+                f"the term {t} needs the observed {t}: the strides have none (column "
+                f"{'apex_time' if t == 'stride_time' else t})"
             )
     if n < MIN_PAIRS or m <= len(names):
         raise SpringlegError(
@@ -754,9 +786,10 @@ def fit_template(
         Parameters to fit (``UNITS``: e.g. ``stiffness``, ``damping``,
         ``touchdown_angle_deg``, ``sweep_rate``).
     terms : sequence of str
-        Residual terms, ``"apex"`` first, optionally ``"stride_time"`` and ``"stance_time"``.
+        Residual terms, ``"apex"`` first, optionally ``"stride_time"``, ``"stance_time"``,
+        ``"touchdown_vy"``, ``"liftoff_vx"``, ``"liftoff_vy"`` (``STRIDE_TERMS``).
     scales : mapping, optional
-        Residual scales (``DEFAULT_SCALES``: 1e-3 m, 1e-3 m/s, 1e-3 s).
+        Residual scales by term (``DEFAULT_SCALES``: 1e-3 m, 1e-3 m/s, 1e-3 s).
     bounds : mapping of str to (float, float), optional
         Bounds per parameter in its unit; default ``default_bounds``.
     starts : int
@@ -1119,12 +1152,7 @@ def observed_multipliers(
     else:
         if after is None:
             raise SpringlegError("give the apex states after each stride (after=...)")
-        obs = ObservedStrides(
-            before=observed,
-            after=after,
-            stride_time=np.full(len(observed), np.nan),
-            stance_time=np.full(len(observed), np.nan),
-        )
+        obs = ObservedStrides(before=observed, after=after)
         X, Y = obs.before, obs.after
     v.positive("min_spread", min_spread)
     if order not in (1, 2):
