@@ -749,8 +749,8 @@ def _check_fit(model, observed, names, terms, scales, bounds, starts) -> dict:
     if n < MIN_PAIRS or m <= len(names):
         raise SpringlegError(
             f"too few strides: {n} observed stride(s) (pairs of consecutive apexes) give {m} "
-            f"residuals for {len(names)} parameter(s); give at least {max(MIN_PAIRS, len(names))}"
-            " strides after the first"
+            f"residuals for {len(names)} parameter(s); give at least "
+            f"{max(MIN_PAIRS, len(names) // 2 + 1)} strides after the first of a run"
         )
     bounds = dict(bounds or {})
     for k in bounds:
