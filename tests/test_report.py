@@ -453,6 +453,15 @@ def test_each_flag_stands_exactly_where_its_condition_holds():
         _flag_leg("x", optima={"stability": inside, "mean_speed": None})
     )
 
+    # an optimum barely inside the unit circle: marginal, at and over the spec's radius only
+    def at(rho):
+        return SimpleNamespace(at_bound={}, settled=True, metrics=_metrics(1.0, rho=rho))
+
+    assert "optimum_marginal" in flags(_flag_leg("x", optima={"cost": at(spec.marginal_radius)}))
+    assert "optimum_marginal" not in flags(
+        _flag_leg("x", optima={"cost": at(spec.marginal_radius - 0.01)})
+    )
+
 
 def test_an_unsettled_optimum_is_shown_with_its_alternatives():
     """Where the optimiser says independent searches disagree, the report names the optimum

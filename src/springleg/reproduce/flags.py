@@ -9,7 +9,8 @@ is a lower bound), an optimum at an edge of its box, an optimum that independent
 not agree on.  The value stands, with its caveat.
 
 Every flag is computed from the numbers of the result it stands beside, and the thresholds
-are the spec's (``short_stance``, ``relative_stance``, ``small_basin``, ``small_step``).
+are the spec's (``short_stance``, ``relative_stance``, ``small_basin``, ``small_step``,
+``marginal_radius``).
 """
 
 from __future__ import annotations
@@ -32,6 +33,7 @@ BOUND = {
     "step_up_at_bound": "step up at its search bound",
     "optimum_at_bound": "an optimum at an edge of its box",
     "optimum_unsettled": "an optimum the searches did not settle",
+    "optimum_marginal": "an optimum at the edge of stability",
 }
 """Flags of a value at a search's bound, each with the words the report uses."""
 FLAGS = {**FRAGILE, **BOUND}
@@ -56,6 +58,9 @@ def describe(spec) -> dict[str, str]:
         "optimum, not the leg's",
         "optimum_unsettled": "independent searches found different optima: the optimum "
         "depends on the search grid",
+        "optimum_marginal": f"an optimum whose spectral radius is {spec.marginal_radius:g} or "
+        "more: the gait is barely stable, and a small change of the controls or a disturbance "
+        "loses it",
     }
 
 
@@ -64,8 +69,9 @@ def stance_share(model, metrics) -> float:
     return model.sweep_rate * metrics.stance_time / (model.leg.touchdown_angle + model.sweep_limit)
 
 
-def optimum_flags(optimum) -> tuple[str, ...]:
-    """Flags of one optimum: at an edge of its box; not settled (where the optimiser says)."""
+def optimum_flags(optimum, spec) -> tuple[str, ...]:
+    """Flags of one optimum: at an edge of its box; not settled (where the optimiser says);
+    barely stable (spectral radius at or over ``spec.marginal_radius``)."""
     if optimum is None:
         return ()
     out = []
@@ -73,6 +79,9 @@ def optimum_flags(optimum) -> tuple[str, ...]:
         out.append("optimum_at_bound")
     if getattr(optimum, "settled", True) is False:
         out.append("optimum_unsettled")
+    met = getattr(optimum, "metrics", None)
+    if met is not None and met.spectral_radius >= spec.marginal_radius:
+        out.append("optimum_marginal")
     return tuple(out)
 
 
@@ -101,7 +110,7 @@ def leg_flags(spec, leg, legs: Sequence) -> tuple[str, ...]:
             flags.append("step_down_at_bound")
         if rob["step_up_at_bound"]:
             flags.append("step_up_at_bound")
-    for objective_flags in (optimum_flags(o) for o in leg.optima.values()):
+    for objective_flags in (optimum_flags(o, spec) for o in leg.optima.values()):
         for f in objective_flags:
             if f not in flags:
                 flags.append(f)

@@ -224,7 +224,7 @@ def optimisation_rows(result: StudyResult) -> list[dict]:
                     # a control at an edge of the box: the box's optimum, not the leg's
                     "at_bound": "; ".join(f"{k}={v}" for k, v in o.at_bound.items()),
                     "settled": settled,
-                    "flags": list(optimum_flags(o)),
+                    "flags": list(optimum_flags(o, result.spec)),
                 }
             )
     return rows

@@ -123,6 +123,7 @@ class StudySpec:
     relative_stance: float = 1.0 / 3.0  # stance time under this share of the others' median
     small_basin: float = 0.05  # basin share at or under this: near 0
     small_step: float = 0.005  # m: a step survived under this is of millimetres
+    marginal_radius: float = 0.95  # an optimum's spectral radius at or over this: marginal
 
     def __post_init__(self) -> None:
         for f in ("mass", "gravity", "sweep_rate", "stiffness", "radius", "elastica_sweep_rate"):
@@ -172,7 +173,7 @@ class StudySpec:
             raise SpringlegError(
                 f"stability_search must be 'local' or 'global', got {self.stability_search!r}"
             )
-        for f in ("short_stance", "relative_stance", "small_basin"):
+        for f in ("short_stance", "relative_stance", "small_basin", "marginal_radius"):
             v = getattr(self, f)
             if not 0 <= v < 1:
                 raise SpringlegError(f"{f} must lie in [0, 1), got {v!r}")
