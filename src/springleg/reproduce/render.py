@@ -246,6 +246,10 @@ def _candidate_text(c) -> str:
             f" (mean speed {m.mean_speed:.4g} m/s, cost of transport "
             f"{m.cost_of_transport:.4g}, spectral radius {m.spectral_radius:.4g})"
         )
+    edges = getattr(c, "at_bound", None)
+    if edges:
+        # a candidate at an edge of the box is the box's, not the leg's (as optimum_at_bound)
+        text += " at the box's edge (" + ", ".join(f"{k} {v}" for k, v in edges.items()) + ")"
     return text
 
 
