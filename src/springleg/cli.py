@@ -631,7 +631,8 @@ def _add_gait_commands(sub) -> None:
         "--fps",
         type=_positive_number("frames per second"),
         default=25.0,
-        help="frames per second of video (default 25, at most 100)",
+        help="frames per second of video (default 25, at most 100; a GIF plays 100/n: at "
+        "most 50, the rate written is printed)",
     )
     a.add_argument(
         "--speed",
@@ -1568,7 +1569,7 @@ def _animate(args) -> int:
     from springleg.engine.simulate import simulate
     from springleg.plots.animation import GaitAnimation, check_output
 
-    check_output(args.out)  # a bad suffix or a missing ffmpeg before the run
+    out = check_output(args.out)  # a bad suffix, path or a missing ffmpeg before the run
     cfg = _load(args)
     result = simulate(cfg.model, cfg.initial, args.strides, settings=cfg.settings, dense=True)
     anim = GaitAnimation(
@@ -1578,25 +1579,33 @@ def _animate(args) -> int:
         duration=args.duration,
         size=args.size,
         title=Path(args.config).name,
+        format=out.suffix.lower()[1:],
     )
     _flush_warnings()  # the input is checked (the frame options too): the writing starts
-    anim.write(args.out)
+    anim.write(out)
     o = anim.options
     w, h = o.size
+    # the rate written: a GIF plays 100 / n frames a second only
+    snapped = "" if o.fps == args.fps else f"; a GIF plays 100/n fps, {args.fps:g} asked"
     print(
-        f"wrote {args.out}: {anim.n_frames} frames, {w}x{h} px, "
-        f"{anim.n_frames / o.fps:.3g} s at {o.fps:g} fps ({o.speed:.3g} s of gait per s); "
-        f"outcome {result.outcome.label} after {_plural(result.n_strides, 'stride')}"
+        f"wrote {args.out}: {_plural(anim.n_frames, 'frame')}, {w}x{h} px, "
+        f"{anim.n_frames / o.fps:.3g} s at {o.fps:.4g} fps ({o.speed:.3g} s of gait per s"
+        f"{snapped}); outcome {result.outcome.label} after "
+        f"{_plural(result.n_strides, 'stride')}"
     )
     return 0
 
 
 def _gait_plots(args) -> int:
     from springleg.engine.simulate import simulate
+    from springleg.plots._gait import writable
     from springleg.plots.phase import phase_portraits, return_map_figure
 
+    for figure in ("phase-portraits.png", "return-map.png"):
+        writable(args.out / figure)  # a path that cannot be written before the run
     cfg = _load(args)
     result = simulate(cfg.model, cfg.initial, args.strides, settings=cfg.settings, dense=True)
+    _flush_warnings()  # the input is checked: the figures are drawn
     name = Path(args.config).name
     phase_portraits(result, args.out / "phase-portraits.png", title=name)
     fig = return_map_figure(
@@ -1691,6 +1700,16 @@ def main(argv: list[str] | None = None) -> int:
     except SpringlegError as exc:
         _WARNINGS.clear()
         print(f"springleg: error: {_one_line(exc)}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        # the last net: a file that could not be written (or read) is one line naming it
+        _flush_warnings()
+        where = f"{exc.filename}: " if exc.filename else ""
+        print(
+            f"springleg: error: cannot write or read {where}{exc.strerror or exc}; give a "
+            "path you can write",
+            file=sys.stderr,
+        )
         return 2
     except KeyboardInterrupt as exc:
         from springleg.engine.kernels import abandon_compiles

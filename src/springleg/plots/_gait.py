@@ -14,6 +14,11 @@ The engine records the body's state and the foot's place at every stance step an
   ``M (a + g)`` from the model's stance flow;
 - a stance that did not end (the run fell in it) has no stride record: its touchdown is found
   from the flight sample before it (the ballistic flight to the touchdown height);
+- the samples hold no state at a touchdown: each touchdown is put into them (the recorded
+  state, through the model's touchdown reset, and the flight's end), so that every stance's
+  traces start at its touchdown;
+- in flight the leg is drawn at rest length at the touchdown angle, shortened about the hip
+  to the ground when the hip is too low for it (never under the ground);
 - the leg's shape: a zigzag spring for a straight leg; the half circle of a C-leg (its chord
   scaled to the current leg length, tangent to the ground at the contact); the PRBM's rigid
   arc, pivot, link and torsion spring (the study's eqs. 12-20 at the current r, phi); the
@@ -22,26 +27,63 @@ The engine records the body's state and the foot's place at every stance step an
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
 from springleg.engine.results import SimulationResult
 from springleg.errors import SpringlegError
 from springleg.legs import ElasticaLeg, PRBMLeg, SpringLeg
+from springleg.models import Flight
 
 KINDS = ("spring", "c-leg", "prbm", "elastica")
 
 
 def writable(out) -> None:
-    """Make the folder of the file ``out`` (and its parents) if it is absent."""
+    """Make the folder of the file ``out`` (and its parents) if it is absent, and refuse,
+    before any work, a path that is a folder or in a folder that cannot be written."""
+    if out.is_dir():
+        raise SpringlegError(f"cannot write {str(out)!r}: it is a folder; give a file name")
     try:
         out.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise SpringlegError(
             f"cannot make the folder {str(out.parent)!r} for {out.name}: {exc.strerror}"
         ) from None
+    try:  # a real file: os.access says yes to root everywhere
+        fd, name = tempfile.mkstemp(prefix=".springleg-probe-", dir=out.parent)
+        os.close(fd)
+        os.unlink(name)
+    except OSError as exc:
+        raise SpringlegError(
+            f"cannot write {str(out)!r}: {exc.strerror or exc}; give a path in a folder "
+            "you can write"
+        ) from None
+
+
+@contextlib.contextmanager
+def written(out: Path) -> Iterator[Path]:
+    """A temporary ``out.part`` to write, moved to ``out`` at the end; removed whatever
+    happens.  A write that fails (``out`` a folder, a full disc, no permission) raises
+    SpringlegError naming ``out``."""
+    tmp = out.with_name(out.stem + ".part" + out.suffix)  # writers read the format from it
+    try:
+        yield tmp
+        tmp.replace(out)
+    except OSError as exc:
+        raise SpringlegError(
+            f"cannot write {str(out)!r}: {exc.strerror or exc}; give a file path in a "
+            "folder you can write"
+        ) from None
+    finally:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
 
 
 def leg_kind(leg) -> str:
@@ -138,6 +180,7 @@ class Gait:
         self.phi0 = float(self.leg.touchdown_angle)
         self.flight_length = float(self.leg.rest_length_at(-self.phi0))
         self.stances = self._find_stances()
+        self._add_touchdowns()
         self._flight_idx = np.flatnonzero(~self.phase)
         self._stance_idx: dict[float, np.ndarray] = {}
         self._shape_cache: dict[float, tuple] = {}
@@ -169,31 +212,92 @@ class Gait:
             out.append(self._open_stance(int(later[0])))
         return out
 
+    def _add_touchdowns(self) -> None:
+        """Put each stance's touchdown into the samples: the dense samples hold none (the
+        last flight sample and the first stance sample lie either side of it), so that every
+        stance series starts at its touchdown and every flight series ends there.  Two
+        samples at the touchdown time: the flight's end (ballistic from its last flight
+        sample) and the stance's start (the stride's recorded touchdown state; for the stance
+        the run ended in, the found touchdown, the flight's end, at its foot).  Liftoffs are
+        sampled by the engine (a stance and a flight sample at the liftoff time).  The stance
+        sample holds the state after the touchdown reset (the record holds it before)."""
+        s, g = self.result.strides, float(self.model.gravity)
+        rows = []  # (insert before raw index, flight row, stance row)
+        for k, st in enumerate(self.stances):
+            t_td = st.t_touchdown
+            i = int(np.searchsorted(self.t, t_td, side="left"))
+            if i < len(self.t) and self.t[i] == t_td and self.phase[i]:
+                continue  # sampled already (a run that starts at touchdown)
+            j = i - 1
+            while j >= 0 and self.phase[j]:
+                j -= 1
+            if j < 0:
+                continue
+            dt = t_td - float(self.t[j])
+            vy = float(self.vy[j]) - g * dt
+            fl = (
+                t_td,
+                float(self.x[j]) + float(self.vx[j]) * dt,
+                float(self.y[j]) + float(self.vy[j]) * dt - 0.5 * g * dt * dt,
+                float(self.vx[j]),
+                vy,
+                False,
+                math.nan,
+            )
+            if st.complete:  # the recorded state: the body's just before the touchdown reset
+                before = [float(s[f"touchdown_{q}"][k]) for q in ("x", "y", "vx", "vy")]
+            else:
+                before = list(fl[1:5])
+            sx, sy, svx, svy = self._after_touchdown(t_td, before, st.phi_touchdown)
+            rows.append((i, fl, (t_td, sx, sy, svx, svy, True, st.foot)))
+        if not rows:
+            return
+        at = [r[0] for r in rows for _ in range(2)]
+        new = [row for r in rows for row in r[1:]]
+        cols = list(zip(*new, strict=True))
+        self.t = np.insert(self.t, at, cols[0])
+        self.x = np.insert(self.x, at, cols[1])
+        self.y = np.insert(self.y, at, cols[2])
+        self.vx = np.insert(self.vx, at, cols[3])
+        self.vy = np.insert(self.vy, at, cols[4])
+        self.phase = np.insert(self.phase, at, cols[5])
+        self.foot_x = np.insert(self.foot_x, at, cols[6])
+
+    def _after_touchdown(self, t: float, before, phi_td: float) -> tuple[float, ...]:
+        """The body's state (ground frame) just after the model's touchdown reset (the
+        clock-driven leg's motor sets the tangential rate: an impulsive change of velocity)."""
+        z, ctx = self.model.touchdown(t, np.array(before, dtype=float), -phi_td)
+        q = self.model.liftoff(t, z, ctx)
+        return tuple(float(q[i]) for i in (Flight.X, Flight.Y, Flight.VX, Flight.VY))
+
     def _open_stance(self, first: int) -> Stance:
-        """The stance the run ended in: its touchdown from the flight sample before it."""
+        """The stance the run ended in: its touchdown from the flight sample before it
+        (``first``: the stance's first sample in ``result.samples``; called before the
+        touchdowns are put into the samples)."""
         g, model = self.model.gravity, self.model
+        sm = self.result.samples
         y_td = model.touchdown_height
         angle = self.phi0
         if first == 0:  # the run started at touchdown
-            t_td, x_td = float(self.t[0]), float(self.x[0])
+            t_td, x_td = float(sm.t[0]), float(sm.x[0])
         else:
             j = first - 1
-            t0, x0, y0, vx, vy0 = (float(a[j]) for a in (self.t, self.x, self.y, self.vx, self.vy))
+            t0, x0, y0, vx, vy0 = (float(a[j]) for a in (sm.t, sm.x, sm.y, sm.vx, sm.vy))
             apex = y0 + vy0 * vy0 / (2.0 * g) if vy0 > 0 else y0
             if apex <= y_td:  # touchdown at the apex, at the angle that reaches the ground
                 dt = max(vy0, 0.0) / g
                 angle = _low_apex_angle(self.leg, apex, self.phi0)
             else:  # the descending root of y0 + vy0 dt - g dt^2 / 2 = y_td
                 dt = (vy0 + math.sqrt(max(vy0 * vy0 + 2.0 * g * (y0 - y_td), 0.0))) / g
-            dt = min(dt, float(self.t[first]) - t0)
+            dt = min(dt, float(sm.t[first]) - t0)
             t_td, x_td = t0 + dt, x0 + vx * dt
         foot = x_td + self.leg.rest_length_at(-angle) * math.sin(angle)
         return Stance(t_td, self.result.final.t, -angle, foot, self._origin(foot, -angle), False)
 
     def stance_at(self, t: float) -> Stance | None:
-        """The stance that holds time ``t`` (touchdown < t <= its end), or None in flight."""
+        """The stance that holds time ``t`` (touchdown <= t <= its end), or None in flight."""
         for st in self.stances:
-            if st.t_touchdown < t <= st.t_end:
+            if st.t_touchdown <= t <= st.t_end:
                 return st
         return None
 
@@ -210,7 +314,7 @@ class Gait:
         else:
             sel = self._stance_idx.setdefault(
                 st.t_touchdown,
-                np.flatnonzero(self.phase & (self.t > st.t_touchdown) & (self.t <= st.t_end)),
+                np.flatnonzero(self.phase & (self.t >= st.t_touchdown) & (self.t <= st.t_end)),
             )
             if sel.size == 0:  # a stance that ended within its first step
                 sel = np.flatnonzero(self.t <= t)[-1:]
@@ -323,18 +427,29 @@ class Gait:
         return self._elastica(t, hip, st)
 
     def _flight(self, t: float, hip: np.ndarray) -> LegDrawing:
-        """The leg at its flight pose: at rest length, at the touchdown angle, foot ahead."""
+        """The leg at its flight pose: at rest length, at the touchdown angle, foot ahead;
+        never under the ground.  Below the touchdown height (after a liftoff lower than the
+        touchdown, or a run that falls) the pose would reach under the ground: it is then
+        drawn shortened about the hip, at the same angle, until its lowest point is on the
+        ground (the hip stays on the body)."""
         a = self.phi0
-        end = hip + self.flight_length * np.array([math.sin(a), -math.cos(a)])
         if self.kind == "spring":
+            rel = self.flight_length * np.array([[0.0, 0.0], [math.sin(a), -math.cos(a)]])
+        else:
+            arc, contact, _ = self._unloaded(-a)
+            rel = np.vstack([arc - arc[0], contact - arc[0]])
+        low = -float(np.min(rel[:, 1]))
+        scale = 1.0 if low <= float(hip[1]) else max(float(hip[1]), 0.0) / low
+        if self.kind == "spring":
+            end = hip + scale * rel[1]
             return LegDrawing(t, self.kind, False, hip, end, zigzag(hip, end, self.flight_length))
-        arc, contact, _ = self._unloaded(-a)
-        outline = hip + arc - arc[0]
-        foot = hip + contact - arc[0]
+        outline = hip + scale * rel[:-1]
+        foot = hip + scale * rel[-1]
         pivot = None
         if self.kind == "prbm":
             g = self._prbm_geometry(self.flight_length, -a)
-            pivot = hip + _circle_point(self._psi(-a), g["kappa"]) * self.leg.radius - arc[0]
+            piv = _circle_point(self._psi(-a), g["kappa"]) * self.leg.radius - arc[0]
+            pivot = hip + scale * piv
         return LegDrawing(t, self.kind, False, hip, foot, outline, pivot=pivot)
 
     def _psi(self, phi: float) -> float:

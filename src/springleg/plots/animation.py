@@ -5,13 +5,15 @@ what it is (:mod:`springleg.plots._gait`: a zigzag spring, a C-leg's half circle
 the ground, the PRBM's rigid arc, pivot, torsion spring and link, the elastica's deflected
 shape), the foot's contact, and beside it the leg force and leg angle against time with a
 cursor at the frame's time.  In flight the leg is drawn at its flight pose (rest length, at
-the touchdown angle).  The title names the run's outcome: a run that falls is animated up
-to where it ended.
+the touchdown angle), shortened to the ground when the hip is too low for it.  The title
+names the run's outcome: a run that falls is animated up to where it ended.
 
 The frames run from the first sample to the last at ``speed`` seconds of the gait per second
 of video (default 0.25: four times slower than life), or over ``duration`` seconds of video;
-``duration x fps`` frames in all.  A GIF stores frame times in hundredths of a second, so
-its rate is 100 / round(100 / fps) frames a second.
+``duration x fps`` frames in all.  A GIF stores frame delays in whole hundredths of a
+second and browsers play delays under two hundredths at 10 frames a second, so a GIF's rate
+is snapped to 100 / n for a whole n >= 2 (at most 50 frames a second) and the frames are
+timed at that rate; an MP4 keeps ``fps`` exactly.
 """
 
 from __future__ import annotations
@@ -31,9 +33,17 @@ from matplotlib.patches import Circle  # noqa: E402
 from springleg import _validate as v  # noqa: E402
 from springleg.engine.results import SimulationResult  # noqa: E402
 from springleg.errors import SpringlegError  # noqa: E402
-from springleg.plots._gait import Gait, LegDrawing, writable  # noqa: E402
+from springleg.plots._gait import Gait, LegDrawing, writable, written  # noqa: E402
 
-__all__ = ["FORMATS", "MAX_FRAMES", "GaitAnimation", "animate", "check_output", "frame_strip"]
+__all__ = [
+    "FORMATS",
+    "MAX_FRAMES",
+    "GaitAnimation",
+    "animate",
+    "check_output",
+    "frame_strip",
+    "gif_rate",
+]
 
 FORMATS = (".gif", ".mp4")
 MAX_FRAMES = 3000  # a 2 minute video at 25 fps; more is a mistake, not a request
@@ -73,10 +83,14 @@ class _Options:
     size: tuple[int, int]
 
 
-def _options(gait: Gait, fps, speed, duration, size) -> _Options:
+def _options(gait: Gait, fps, speed, duration, size, fmt) -> _Options:
     fps = v.positive("fps", fps, "frames per second")
     if fps > 100:
         raise SpringlegError(f"fps must be at most 100 frames per second, got {v.short(fps)}")
+    if fmt is not None and fmt not in ("gif", "mp4"):
+        raise SpringlegError(f"format must be 'gif', 'mp4' or None, got {v.short(fmt)}")
+    if fmt == "gif":
+        fps = gif_rate(fps)
     t0, t1 = float(gait.t[0]), float(gait.t[-1])
     span = t1 - t0
     if duration is not None:
@@ -125,6 +139,11 @@ class GaitAnimation:
         Frame size in pixels (width, height), both even (default 960 x 480).
     title : str, optional
         First line of the title (the outcome follows it).
+    format : {"gif", "mp4"}, optional
+        The file it is for.  "gif" snaps ``fps`` to the nearest rate a GIF plays, 100 / n
+        for a whole n >= 2 (at most 50; :func:`gif_rate`); "mp4" and None keep it exact
+        (writing a GIF of a rate it cannot play is refused).  ``options.fps`` is the rate
+        the frames are timed at and written with.
     """
 
     def __init__(
@@ -136,10 +155,11 @@ class GaitAnimation:
         duration: float | None = None,
         size: tuple[int, int] = (960, 480),
         title: str | None = None,
+        format: str | None = None,
     ) -> None:
         self.gait = Gait(result)
         self.result = result
-        self.options = _options(self.gait, fps, speed, duration, size)
+        self.options = _options(self.gait, fps, speed, duration, size, format)
         o = self.options
         self.times = o.t0 + o.speed * np.arange(o.n_frames) / o.fps
         self.title = _title(result, title)
@@ -367,52 +387,61 @@ def _ffmpeg() -> str:
         ) from None
 
 
+def gif_rate(fps: float) -> float:
+    """The frame rate a GIF can play nearest ``fps``: 100 / n frames a second for a whole
+    n >= 2 (a GIF's frame delay is a whole number of hundredths of a second, and browsers
+    play delays under 2 hundredths at 10 frames a second), so at most 50."""
+    return 100.0 / max(2, round(100.0 / fps))
+
+
 def _write_gif(out: Path, frames, fps: float) -> None:
     from PIL import Image
 
-    # a GIF stores frame times in hundredths of a second
-    ms = 10 * max(1, round(100.0 / fps))
+    cs = round(100.0 / fps)  # the delay in hundredths of a second
+    if cs < 2 or abs(100.0 / cs - fps) > 1e-9 * fps:
+        raise SpringlegError(
+            f"a GIF cannot play {fps:.4g} frames a second: give 100 / n for a whole n >= 2 "
+            f"(e.g. {gif_rate(fps):.4g}), or write an .mp4"
+        )
     images = [
         Image.fromarray(f).quantize(colors=64, method=Image.Quantize.FASTOCTREE) for f in frames
     ]
-    tmp = out.with_name(out.name + ".part")
-    images[0].save(
-        tmp,
-        format="GIF",
-        save_all=True,
-        append_images=images[1:],
-        duration=ms,
-        loop=0,
-        optimize=False,
-        disposal=1,
-    )
-    tmp.replace(out)
+    with written(out) as tmp:
+        images[0].save(
+            tmp,
+            format="GIF",
+            save_all=True,
+            append_images=images[1:],
+            duration=10 * cs,
+            loop=0,
+            optimize=False,
+            disposal=1,
+        )
 
 
 def _write_mp4(out: Path, frames, fps: float) -> None:
     import imageio_ffmpeg
 
-    tmp = out.with_name(out.stem + ".part" + out.suffix)  # ffmpeg reads the format from it
-    writer = None
-    try:
-        for f in frames:
-            if writer is None:
-                h, w = f.shape[:2]
-                writer = imageio_ffmpeg.write_frames(
-                    str(tmp),
-                    (w, h),
-                    fps=fps,
-                    codec="libx264",
-                    quality=7,
-                    macro_block_size=1,
-                    ffmpeg_log_level="error",
-                )
-                writer.send(None)  # start ffmpeg
-            writer.send(np.ascontiguousarray(f))
-    finally:
-        if writer is not None:
-            writer.close()  # waits for ffmpeg and closes its pipes
-    tmp.replace(out)
+    with written(out) as tmp:
+        writer = None
+        try:
+            for f in frames:
+                if writer is None:
+                    h, w = f.shape[:2]
+                    writer = imageio_ffmpeg.write_frames(
+                        str(tmp),
+                        (w, h),
+                        fps=fps,
+                        codec="libx264",
+                        quality=7,
+                        macro_block_size=1,
+                        ffmpeg_log_level="error",
+                    )
+                    writer.send(None)  # start ffmpeg
+                writer.send(np.ascontiguousarray(f))
+        finally:
+            if writer is not None:
+                writer.close()  # waits for ffmpeg and closes its pipes
 
 
 def animate(
@@ -434,7 +463,9 @@ def animate(
     path : str or Path
         ``.gif`` or ``.mp4``; its folder is made if absent.
     fps : float
-        Frames per second of video (default 25, at most 100).
+        Frames per second of video (default 25, at most 100).  A GIF is written at the
+        nearest rate it plays, 100 / n frames a second for a whole n >= 2 (60 gives 50, 30
+        gives 33.3, at most 50); an MP4 at ``fps`` exactly.
     speed : float, optional
         Seconds of the gait per second of video (default 0.25: four times slower than life).
     duration : float, optional
@@ -448,7 +479,8 @@ def animate(
     Returns
     -------
     Path
-        The file written: ``round(duration x fps)`` frames.
+        The file written: ``round(duration x fps)`` frames, ``fps`` the rate written (for
+        a GIF, the rate it plays: :func:`gif_rate`).
 
     Raises
     ------
@@ -463,9 +495,17 @@ def animate(
     >>> res = sl.simulate(cfg.model, cfg.initial, 3, dense=True)  # doctest: +SKIP
     >>> sl.animate(res, "gait.gif", duration=3.0)                 # doctest: +SKIP
     """
-    check_output(path)
-    anim = GaitAnimation(result, fps=fps, speed=speed, duration=duration, size=size, title=title)
-    return anim.write(path)
+    out = check_output(path)
+    anim = GaitAnimation(
+        result,
+        fps=fps,
+        speed=speed,
+        duration=duration,
+        size=size,
+        title=title,
+        format=out.suffix.lower()[1:],
+    )
+    return anim.write(out)
 
 
 def frame_strip(
@@ -529,7 +569,6 @@ def frame_strip(
             sheet.paste(img, ((i % cols) * tw, (i // cols) * th))
     finally:
         anim.close()
-    tmp = out.with_name(out.name + ".part")
-    sheet.save(tmp, format="PNG")
-    tmp.replace(out)
+    with written(out) as tmp:
+        sheet.save(tmp, format="PNG")
     return out

@@ -23,7 +23,7 @@ import numpy as np  # noqa: E402
 from springleg import _validate as v  # noqa: E402
 from springleg.engine.results import SimulationResult  # noqa: E402
 from springleg.errors import SpringlegError  # noqa: E402
-from springleg.plots._gait import Gait, writable  # noqa: E402
+from springleg.plots._gait import Gait, writable, written  # noqa: E402
 
 __all__ = ["ReturnMapFigure", "format_multipliers", "phase_portraits", "return_map_figure"]
 
@@ -39,10 +39,11 @@ def _png(path) -> Path:
 def _save(fig, out: Path, title: str | None) -> Path:
     if title:
         fig.suptitle(title, fontsize=10)
-    tmp = out.with_name(out.name + ".part")
-    fig.savefig(tmp, dpi=120, format="png")
-    plt.close(fig)
-    tmp.replace(out)
+    try:
+        with written(out) as tmp:
+            fig.savefig(tmp, dpi=120, format="png")
+    finally:
+        plt.close(fig)
     return out
 
 
@@ -75,7 +76,7 @@ def phase_portraits(result: SimulationResult, path: str | Path, *, title: str | 
     n = max(len(gait.stances), 1)
     for k, st in enumerate(gait.stances):
         c = cmap(k / max(n - 1, 1))
-        m = stance & (gait.t > st.t_touchdown) & (gait.t <= st.t_end)
+        m = stance & (gait.t >= st.t_touchdown) & (gait.t <= st.t_end)
         ax1.plot(gait.vy[m], gait.y[m], color=c, lw=1.4)
         ax2.plot(s["rdot"][m], s["r"][m], color=c, lw=1.4, label=f"stance {k + 1}")
     ax1.plot(
