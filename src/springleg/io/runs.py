@@ -437,9 +437,22 @@ def open_run(out: str | Path | None, identity: dict, *, force: bool = False) -> 
 
 
 def put(path: str | Path, write: Callable[[Path], object]) -> Path:
-    """Call ``write(tmp)`` on a temporary path and move the file to ``path`` atomically."""
-    with atomic_path(path) as tmp:
-        write(tmp)
+    """Call ``write(tmp)`` on a temporary path and move the file to ``path`` atomically.
+
+    Raises
+    ------
+    SpringlegError
+        The file cannot be written (``path`` is a folder, the disc is full, no permission):
+        one line naming ``path``; the temporary file is removed.
+    """
+    try:
+        with atomic_path(path) as tmp:
+            write(tmp)
+    except OSError as exc:
+        raise SpringlegError(
+            f"cannot write {str(path)!r}: {exc.strerror or exc}; remove what is in its "
+            "place or give another --out"
+        ) from None
     return Path(path)
 
 
