@@ -7,6 +7,7 @@
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
 ``springleg animate CONFIG.toml --out gait.gif [--strides N] [--fps F] [--duration S]``
 ``springleg gait-plots CONFIG.toml --out DIR``
+``springleg crosscheck CONFIG.toml --out DIR [--strides N] [--no-sweeps]``
 
 A thin layer: it parses, calls the library, and maps errors to exit codes (``EPILOG``: 0 a
 result, 1 no periodic gait found, 2 bad input with one line on stderr, 130/143 interrupted
@@ -276,6 +277,50 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ls.add_argument("--slider-from", type=float, default=None, help="d at position 0 (m)")
     ls.add_argument("--slider-to", type=float, default=None, help="d at position 10 (m)")
+
+    cc = sub.add_parser(
+        "crosscheck",
+        help="MuJoCo against springleg: a one-leg SLIP's strides, or a PRBM leg's statics",
+        description="A spring leg (constant laws): the one-leg MuJoCo SLIP against the "
+        "template, stride by stride from the template's apexes, and the difference's "
+        "convergence as foot mass, contact time constant and time step go to their limits "
+        "(strides.csv, convergence.csv, convergence.png, summary.json).  A PRBM leg "
+        "(stiffness_law = 'prbm'): the leg as MuJoCo capsules on a torsion spring, loaded "
+        "along its chord, against springleg's PRBM law and `leg-stiffness` (statics.csv, "
+        "slider.csv, statics.png, summary.json).  Needs the anchor extra (mujoco).",
+        epilog=_OUT_EPILOG,
+    )
+    cc.add_argument("config", help="TOML config file")
+    cc.add_argument("--out", type=_out_dir, required=True, help="folder for the results")
+    cc.add_argument("--force", action="store_true", help=_FORCE_HELP)
+    cc.add_argument("--strides", type=_whole(1000), default=3, help="strides compared (default 3)")
+    cc.add_argument(
+        "--foot-mass-ratio",
+        type=float,
+        default=1e-3,
+        help="foot mass over body mass m_f / M (default 1e-3)",
+    )
+    cc.add_argument(
+        "--timestep", type=float, default=2e-5, help="MuJoCo time step in s (default 2e-5)"
+    )
+    cc.add_argument(
+        "--contact-timeconst",
+        type=float,
+        default=2e-4,
+        help="contact solref time constant in s (default 2e-4; MuJoCo's own is 0.02)",
+    )
+    cc.add_argument(
+        "--foot",
+        choices=("pin", "contact"),
+        default="pin",
+        help="pin: the foot held where it lands (the template's); contact: frictional "
+        "contact only (default pin)",
+    )
+    cc.add_argument(
+        "--no-sweeps",
+        action="store_true",
+        help="compare at the given settings only, without the convergence sweeps",
+    )
 
     q = sub.add_parser(
         "reproduce",
@@ -1066,6 +1111,164 @@ def _gait_plots(args) -> int:
     return 0
 
 
+def _crosscheck(args) -> int:
+    import csv as _csv
+    import dataclasses
+    import time
+
+    import numpy as np
+
+    from springleg.io.config import load_config
+    from springleg.io.runs import atomic_open, check_out, put, write_text
+    from springleg.legs import PRBMLeg
+
+    check_out(args.out)
+    try:
+        import mujoco  # noqa: F401
+    except ImportError:
+        raise SpringlegError(
+            "crosscheck needs MuJoCo: pip install 'springleg[anchor]' (PyPI mujoco)"
+        ) from None
+    from springleg.plots.crosscheck import convergence_figure, statics_figure
+
+    cfg = load_config(args.config)
+    keys = ("strides", "foot_mass_ratio", "timestep", "contact_timeconst", "foot", "no_sweeps")
+    inputs = {"config": args.config}
+    title = Path(args.config).name
+    t0 = time.perf_counter()
+    if isinstance(cfg.model.leg, PRBMLeg):
+        from springleg.analysis import legstiffness as ls
+        from springleg.anchor.statics import prbm_statics, statics_stiffness
+
+        leg = cfg.model.leg
+        _check_run(args, "crosscheck", keys, inputs)
+        k0 = ls.stiffness_vs_deflection(leg, [leg.deflection_point])[0]
+        # loads up to a compression of about 0.4 r_l along the linear stiffness
+        res = prbm_statics(leg, k0 * leg.radius * np.linspace(0.01, 0.4, 12))
+        _, d = ls.slider_positions(leg)
+        k_mj = statics_stiffness(leg, d)
+        k_sl = ls.stiffness_vs_deflection(leg, d)
+        summary = {
+            "leg": "prbm",
+            "stiffness_law": float(res.stiffness),
+            "law_vs_mujoco_first": float(res.law[0] / res.force[0] - 1.0),
+            "law_vs_mujoco_last": float(res.law[-1] / res.force[-1] - 1.0),
+            "exact_vs_mujoco_max": float(np.max(np.abs(res.exact / res.force - 1.0))),
+            "slider_vs_leg_stiffness_max": float(np.max(np.abs(k_mj / k_sl - 1.0))),
+            "seconds": time.perf_counter() - t0,
+        }
+        with _out_run(args, "crosscheck", keys, inputs) as run:
+            with atomic_open(run.path("statics.csv"), newline="") as fh:
+                w = _csv.writer(fh)
+                w.writerow(["force", "length", "compression", "alpha", "exact", "law"])
+                for row in zip(
+                    res.force,
+                    res.length,
+                    res.compression,
+                    res.alpha,
+                    res.exact,
+                    res.law,
+                    strict=True,
+                ):
+                    w.writerow([repr(float(x)) for x in row])
+            with atomic_open(run.path("slider.csv"), newline="") as fh:
+                w = _csv.writer(fh)
+                w.writerow(["deflection_point", "k_mujoco", "k_leg_stiffness"])
+                for row in zip(d, k_mj, k_sl, strict=True):
+                    w.writerow([repr(float(x)) for x in row])
+            put(run.path("statics.png"), lambda tmp: statics_figure(res, tmp, title=title))
+            write_text(run.path("summary.json"), json.dumps(summary, indent=2))
+            run.complete()
+        print(
+            f"PRBM statics: law / MuJoCo - 1 from {summary['law_vs_mujoco_first']:.3g} to "
+            f"{summary['law_vs_mujoco_last']:.3g} over compressions up to "
+            f"{res.compression[-1] * 1e3:.3g} mm; slider stiffness within "
+            f"{summary['slider_vs_leg_stiffness_max']:.2g} of leg-stiffness"
+        )
+        print(f"wrote {args.out}/statics.csv, slider.csv, statics.png, summary.json")
+        return 0
+
+    from springleg.anchor.oneleg import (
+        COMPARED,
+        OneLegSettings,
+        compare_strides,
+        convergence,
+    )
+
+    settings = OneLegSettings(
+        foot_mass_ratio=args.foot_mass_ratio,
+        timestep=args.timestep,
+        contact_timeconst=args.contact_timeconst,
+        foot=args.foot,
+    )
+    _check_run(args, "crosscheck", keys, inputs)
+    cmp = compare_strides(cfg.model, cfg.initial, args.strides, settings)
+    if not cmp.outcome.ok:
+        raise SpringlegError(
+            f"the MuJoCo stride ended {cmp.outcome.label} ({cmp.outcome.message}): use a "
+            "smaller --timestep and --contact-timeconst"
+        )
+    studies = []
+    if not args.no_sweeps:
+        params = ["foot_mass_ratio", "contact_timeconst", "timestep"]
+        if cfg.model.type_name == "clock-driven":
+            params.append("servo_rate")
+        studies = [convergence(cfg.model, cfg.initial, p) for p in params]
+    summary = {
+        "outcome": cmp.outcome.label,
+        "settings": dataclasses.asdict(settings),
+        "max_abs_difference": {c: float(np.max(np.abs(cmp.difference[c]))) for c in COMPARED},
+        "max_rel_difference": cmp.error,
+        "orders": {st.parameter: st.order for st in studies},
+        "seconds": time.perf_counter() - t0,
+    }
+    with _out_run(args, "crosscheck", keys, inputs) as run:
+        with atomic_open(run.path("strides.csv"), newline="") as fh:
+            w = _csv.writer(fh)
+            w.writerow(
+                ["stride"]
+                + [f"{side}_{c}" for side in ("template", "mujoco", "difference") for c in COMPARED]
+                + ["max_penetration", "foot_slip"]
+            )
+            for i in range(args.strides):
+                w.writerow(
+                    [i]
+                    + [
+                        repr(float(getattr(cmp, side)[c][i]))
+                        for side in ("template", "mujoco", "difference")
+                        for c in COMPARED
+                    ]
+                    + [repr(float(cmp.extra[c][i])) for c in ("max_penetration", "foot_slip")]
+                )
+        if studies:
+            with atomic_open(run.path("convergence.csv"), newline="") as fh:
+                w = _csv.writer(fh)
+                w.writerow(["parameter", "value", *COMPARED])
+                for st in studies:
+                    for j, x in enumerate(st.values):
+                        w.writerow(
+                            [st.parameter, repr(float(x))]
+                            + [repr(float(st.difference[c][j])) for c in COMPARED]
+                        )
+            put(
+                run.path("convergence.png"),
+                lambda tmp: convergence_figure(studies, tmp, title=title),
+            )
+        write_text(run.path("summary.json"), json.dumps(summary, indent=2))
+        run.complete()
+    diff = summary["max_abs_difference"]
+    print(
+        f"MuJoCo - template over {args.strides} strides: apex height {diff['apex_height']:.3g} m,"
+        f" apex speed {diff['apex_speed']:.3g} m/s, stance time {diff['stance_time']:.3g} s"
+    )
+    for st in studies:
+        orders = ", ".join(f"{c} {st.order[c]:.2f}" for c in COMPARED)
+        print(f"order in {st.parameter}: {orders}")
+    files = "strides.csv, convergence.csv, convergence.png, " if studies else "strides.csv, "
+    print(f"wrote {args.out}/{files}summary.json")
+    return 0
+
+
 RESUMABLE = ("stability-map", "continue", "reproduce")
 
 COMMANDS = {
@@ -1080,6 +1283,7 @@ COMMANDS = {
     "leg-stiffness": _leg_stiffness,
     "animate": _animate,
     "gait-plots": _gait_plots,
+    "crosscheck": _crosscheck,
 }
 
 
