@@ -37,6 +37,7 @@ nav:
       - The C-leg: c-leg.md
       - The study's open readings: readings.md
       - Extending springleg: extending.md
+      - MuJoCo checks springleg: crosscheck.md
   - API reference:
       - springleg: api/index.md
       - springleg.models: api/models.md
@@ -45,6 +46,7 @@ nav:
       - springleg.analysis: api/analysis.md
       - springleg.sweeps: api/sweeps.md
       - springleg.io: api/io.md
+      - springleg.anchor: api/anchor.md
 
 markdown_extensions:
   - admonition

@@ -23,10 +23,12 @@ from springleg.anchor import (  # noqa: E402
     OneLegSettings,
     compare_strides,
     convergence,
+    exact_force,
+    fit_order,
+    prbm_statics,
     simulate_oneleg,
+    statics_stiffness,
 )
-from springleg.anchor.oneleg import fit_order  # noqa: E402
-from springleg.anchor.statics import exact_force, prbm_statics, statics_stiffness  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -209,3 +211,69 @@ def test_prbm_stiffness_against_leg_stiffness(prbm_leg, phi):
     k_mj = statics_stiffness(prbm_leg, d[::3], phi)
     k_sl = ls.stiffness_vs_deflection(prbm_leg, d[::3], phi)
     np.testing.assert_allclose(k_mj, k_sl, rtol=1e-4)
+
+
+# ---------------------------------------------------------------- the command
+def test_cli_compares_and_writes(tmp_path, capsys):
+    import json
+
+    from springleg.cli import main
+
+    out = tmp_path / "cc"
+    argv = ["crosscheck", str(EXAMPLES / "human.toml"), "--out", str(out), "--no-sweeps"]
+    assert main([*argv, "--strides", "2"]) == 0
+    text = capsys.readouterr().out
+    assert "apex height" in text
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["outcome"] == "stride_limit"
+    assert summary["max_abs_difference"]["apex_height"] < 1e-4
+    rows = (out / "strides.csv").read_text().splitlines()
+    assert len(rows) == 3 and rows[0].startswith("stride,template_apex_height")
+
+
+def test_cli_prbm_statics(tmp_path, capsys):
+    import json
+
+    from springleg.cli import main
+
+    out = tmp_path / "st"
+    assert main(["crosscheck", str(EXAMPLES / "edubot-prbm.toml"), "--out", str(out)]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["exact_vs_mujoco_max"] < 1e-6
+    assert summary["slider_vs_leg_stiffness_max"] < 1e-4
+    assert (out / "statics.png").stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--timestep", "1e-3"], "half of contact_timeconst"),
+        (["--foot-mass-ratio", "2"], "foot_mass_ratio"),
+    ],
+)
+def test_cli_bad_settings_one_line_exit_2(tmp_path, capsys, extra, message):
+    from springleg.cli import main
+
+    argv = ["crosscheck", str(EXAMPLES / "human.toml"), "--out", str(tmp_path / "x")]
+    assert main([*argv, "--no-sweeps", *extra]) == 2
+    err = capsys.readouterr().err
+    assert message in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize(
+    ("config", "message"),
+    [
+        # a C-leg rest-length law: outside the one-leg check
+        ("edubot-rolling.toml", "straight spring leg"),
+        # the study's literal gait stops after one stride in the template itself
+        ("edubot.toml", "the template ran 1 of 3 strides"),
+    ],
+)
+def test_cli_refuses_what_it_cannot_compare(tmp_path, capsys, config, message):
+    from springleg.cli import main
+
+    argv = ["crosscheck", str(EXAMPLES / config), "--out", str(tmp_path / "x")]
+    code = main([*argv, "--no-sweeps"])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    assert not (tmp_path / "x").exists()

@@ -253,6 +253,7 @@ OUT_COMMANDS = [
         "4",
     ],
     ["leg-stiffness", str(EXAMPLES / "edubot-prbm.toml")],
+    ["crosscheck", str(EXAMPLES / "human.toml"), "--no-sweeps"],
     ["reproduce", "--quick"],
 ]
 

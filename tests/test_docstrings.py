@@ -27,6 +27,7 @@ PENDING = {
 PACKAGES = (
     "springleg",
     *(f"springleg.{p}" for p in ("models", "legs", "engine", "analysis", "sweeps", "io")),
+    "springleg.anchor",
 )
 _SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}\s*$", re.M)
 

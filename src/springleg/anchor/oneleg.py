@@ -552,7 +552,8 @@ def simulate_oneleg(
         raise SpringlegError("the one-leg MuJoCo check starts at an apex: use section 'apex'")
     initial.check_against(model)
     run = _Runner(model, s)
-    run.start(initial.height, initial.speed, initial.x)
+    h0, v0 = initial.apex(model)
+    run.start(h0, v0, initial.x)
     rows: list[dict[str, float]] = []
     outcome = Outcome.STRIDE_LIMIT
     for _ in range(n):
@@ -574,22 +575,29 @@ class OneLegComparison:
     ----------
     template : dict of str to numpy.ndarray
         The template's ``apex_height`` (m), ``apex_speed`` (m/s), ``stance_time`` (s) of
-        each compared stride.
+        each compared stride (as many as MuJoCo completed).
     mujoco : dict of str to numpy.ndarray
         The same columns from MuJoCo, each stride started at the template's apex before it
-        (the one-stride map of each engine from the same state).
+        (the one-stride map of each engine from the same state); fewer than asked when a
+        MuJoCo stride did not complete (``outcome`` names why).
     difference : dict of str to numpy.ndarray
         ``mujoco - template`` for each column.
     error : dict of str to float
-        The largest relative difference over the strides for each column:
+        The largest relative difference over the strides for each column (inf when no
+        MuJoCo stride completed):
         |difference| over the template's value (apex speed: over the larger of the speed
         and sqrt(g l0), so that a vertical hop has a scale).
     outcome : Outcome
-        The worst outcome of the MuJoCo strides (``stride_limit`` if all ran).
+        The outcome of the first MuJoCo stride that did not complete (``stride_limit`` if
+        all ran).
     extra : dict of str to numpy.ndarray
         MuJoCo's ``max_penetration`` and ``foot_slip`` (m) of each stride.
     settings : OneLegSettings
         The MuJoCo settings compared.
+    free_running : dict of str to numpy.ndarray
+        ``mujoco - template`` of the same columns with MuJoCo running its strides one after
+        the other from the first apex (differences compound; for as many strides as MuJoCo
+        completed).
     """
 
     template: dict[str, np.ndarray]
@@ -599,6 +607,7 @@ class OneLegComparison:
     outcome: Outcome
     extra: dict[str, np.ndarray] = field(default_factory=dict)
     settings: OneLegSettings = field(default_factory=OneLegSettings)
+    free_running: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def worst(self) -> float:
@@ -625,7 +634,7 @@ def compare_strides(
     model : ConservativeSLIP or ClockDrivenSLIP
         The template (see :func:`simulate_oneleg` for what it may be).
     initial : InitialState
-        The apex the template starts from.
+        The state the template starts from (MuJoCo starts at the apex it passes through).
     strides : int
         Strides compared (1 to 1000).
     settings : OneLegSettings, optional
@@ -650,9 +659,10 @@ def compare_strides(
             f"the template ran {len(ref.strides)} of {n} strides ({ref.outcome.label}): "
             "compare fewer strides or start from another apex"
         )
-    heights = np.concatenate([[initial.height], ref.strides["apex_height"][: n - 1]])
-    speeds = np.concatenate([[initial.speed], ref.strides["apex_speed"][: n - 1]])
-    rows = {c: [] for c in (*COMPARED, "max_penetration", "foot_slip")}
+    h_start, v_start = initial.apex(model)
+    heights = np.concatenate([[h_start], ref.strides["apex_height"][: n - 1]])
+    speeds = np.concatenate([[v_start], ref.strides["apex_speed"][: n - 1]])
+    rows: dict[str, list[float]] = {c: [] for c in (*COMPARED, "max_penetration", "foot_slip")}
     outcome = Outcome.STRIDE_LIMIT
     for h0, v0 in zip(heights, speeds, strict=True):
         res = simulate_oneleg(model, InitialState(height=float(h0), speed=float(v0)), 1, s)
@@ -661,18 +671,10 @@ def compare_strides(
             break
         for c in rows:
             rows[c].append(res.strides[c][0])
-    if not outcome.ok:
-        nan = {c: np.full(n, np.nan) for c in COMPARED}
-        return OneLegComparison(
-            template={c: np.asarray(ref.strides[c]) for c in COMPARED},
-            mujoco=nan,
-            difference=nan,
-            error={c: math.inf for c in COMPARED},
-            outcome=outcome,
-            settings=s,
-        )
+    # the strides MuJoCo completed (all n unless its outcome says otherwise)
+    done = len(rows["apex_height"])
     l0 = _leg_constants(model)[1]
-    tpl = {c: np.array(ref.strides[c]) for c in COMPARED}
+    tpl = {c: np.array(ref.strides[c][:done]) for c in COMPARED}
     mjc = {c: np.array(rows[c]) for c in COMPARED}
     diff = {c: mjc[c] - tpl[c] for c in COMPARED}
     scale = {
@@ -680,9 +682,13 @@ def compare_strides(
         "apex_speed": np.maximum(np.abs(tpl["apex_speed"]), math.sqrt(model.gravity * l0)),
         "stance_time": tpl["stance_time"],
     }
-    err = {c: float(np.max(np.abs(diff[c]) / scale[c])) for c in COMPARED}
+    err = {c: float(np.max(np.abs(diff[c]) / scale[c])) if done else math.inf for c in COMPARED}
     extra = {c: np.array(rows[c]) for c in ("max_penetration", "foot_slip")}
-    return OneLegComparison(tpl, mjc, diff, err, outcome, extra, s)
+    # free running: MuJoCo's own strides one after the other from the same first apex
+    run = simulate_oneleg(model, InitialState(height=h_start, speed=v_start), n, s)
+    k = run.n_strides
+    free = {c: run.strides[c] - ref.strides[c][:k] for c in COMPARED}
+    return OneLegComparison(tpl, mjc, diff, err, outcome, extra, s, free)
 
 
 # ---------------------------------------------------------------- convergence to the template
@@ -760,10 +766,10 @@ def default_sweep(parameter: str) -> tuple[np.ndarray, OneLegSettings]:
       time constant 1e-4 s, step 1e-5 s): the foot's mass matters through the slip while
       its normal load builds (with the pinned foot it does not show above the contact's
       own difference);
-    - ``contact_timeconst``: 6e-3 to 2e-4 s with the pinned foot, m_f / M = 1e-4, step 1e-5 s;
+    - ``contact_timeconst``: 6e-3 to 2e-4 s with the pinned foot, m_f / M = 1e-3, step 1e-5 s;
     - ``timestep``: 1e-3 to 1.25e-5 s with the contact's time constant four steps (MuJoCo's
-      soft contact cannot be stiffer than its step allows), the pinned foot, m_f / M = 1e-4;
-    - ``servo_rate`` (clock-driven model): 100 to 400 1/s, pinned foot, m_f / M = 1e-4,
+      soft contact cannot be stiffer than its step allows), the pinned foot, m_f / M = 1e-3;
+    - ``servo_rate`` (clock-driven model): 100 to 400 1/s, pinned foot, m_f / M = 1e-3,
       time constant 1e-4 s, step 1e-5 s (at 800 1/s and above the servo on the soft pin
       oscillates at this step).
 
@@ -784,17 +790,15 @@ def default_sweep(parameter: str) -> tuple[np.ndarray, OneLegSettings]:
     """
     v.choice("parameter", parameter, PARAMETERS)
     if parameter == "servo_rate":
-        base = OneLegSettings(
-            foot_mass_ratio=1e-4, timestep=1e-5, contact_timeconst=1e-4, drive="servo"
-        )
+        base = OneLegSettings(timestep=1e-5, contact_timeconst=1e-4, drive="servo")
         return np.array([100.0, 200.0, 400.0]), base
     if parameter == "foot_mass_ratio":
         base = OneLegSettings(foot="contact", contact_timeconst=1e-4, timestep=1e-5)
         return np.array([1e-1, 3e-2, 1e-2, 3e-3, 1e-3, 3e-4]), base
     if parameter == "contact_timeconst":
-        base = OneLegSettings(foot_mass_ratio=1e-4, timestep=1e-5)
+        base = OneLegSettings(timestep=1e-5)
         return np.array([6e-3, 2e-3, 6e-4, 2e-4]), base
-    base = OneLegSettings(foot_mass_ratio=1e-4)
+    base = OneLegSettings()
     return np.array([1e-3, 2.5e-4, 1e-4, 5e-5, 2.5e-5, 1.25e-5]), base
 
 
@@ -805,7 +809,9 @@ def _at(base: OneLegSettings, parameter: str, value: float) -> OneLegSettings:
         return replace(base, timestep=value, contact_timeconst=4.0 * value)
     if parameter == "contact_timeconst":
         return replace(base, contact_timeconst=value, timestep=min(base.timestep, 0.5 * value))
-    return replace(base, **{parameter: value})
+    if parameter == "servo_rate":
+        return replace(base, servo_rate=value)
+    return replace(base, foot_mass_ratio=value)
 
 
 def convergence(
@@ -848,8 +854,8 @@ def convergence(
     dv, db = default_sweep(parameter)
     vals = dv if values is None else np.asarray(values, dtype=float)
     b = db if base is None else base
-    diffs = {c: [] for c in COMPARED}
-    errs = {c: [] for c in COMPARED}
+    diffs: dict[str, list[float]] = {c: [] for c in COMPARED}
+    errs: dict[str, list[float]] = {c: [] for c in COMPARED}
     sets = []
     for x in vals:
         s = _at(b, parameter, float(x))

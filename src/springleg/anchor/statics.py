@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -45,7 +46,7 @@ def _arc_point(rl: float, s: float) -> np.ndarray:
     return np.array([rl * math.sin(a), 0.0, -rl * (1.0 - math.cos(a))])
 
 
-def _parts(leg: PRBMLeg, phi: float) -> dict[str, float | np.ndarray]:
+def _parts(leg: PRBMLeg, phi: float) -> dict[str, Any]:
     rl, ei, d = leg.radius, leg.bending_stiffness, leg.deflection_point
     l0 = rest_length(rl, phi)
     g = geometry(rl, ei, d, l0, phi)
