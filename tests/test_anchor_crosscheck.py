@@ -1,8 +1,8 @@
 """MuJoCo checks springleg: the one-leg SLIP stride by stride, and the PRBM C-leg's statics.
 
 Bounds below were measured on the default settings (``OneLegSettings()``: m_f / M = 1e-3,
-pinned foot, solref time constant 2e-4 s, solimp 0.99, step 2e-5 s) and are set at about
-three times the measured value (docs/crosscheck.md has the numbers).
+pinned foot, solref time constant 2e-4 s, solimp 0.99, step 2e-5 s) and are set at two to
+six times the measured value (docs/crosscheck.md has the numbers).
 """
 
 from __future__ import annotations
@@ -81,9 +81,9 @@ def test_conservative_strides_agree(human_cfg):
     """Human-scale conservative SLIP (examples/human.toml), three strides."""
     cmp = compare_strides(human_cfg.model, human_cfg.initial, 3)
     assert cmp.outcome.ok
-    # measured: 2.6e-5 m, 6.4e-5 m/s, 1.3e-5 s
-    assert np.max(np.abs(cmp.difference["apex_height"])) < 1e-4
-    assert np.max(np.abs(cmp.difference["apex_speed"])) < 2e-4
+    # measured: 5.1e-6 m, 2.0e-5 m/s, 1.8e-5 s (1.1e-5 m, 2.9e-5 m/s, 1.8e-5 s over ten)
+    assert np.max(np.abs(cmp.difference["apex_height"])) < 3e-5
+    assert np.max(np.abs(cmp.difference["apex_speed"])) < 8e-5
     assert np.max(np.abs(cmp.difference["stance_time"])) < 5e-5
 
 
@@ -91,9 +91,9 @@ def test_clock_driven_strides_agree(tripod_cfg):
     """Edubot's tripod gait (examples/edubot-tripod.toml), clock-driven with the damper."""
     cmp = compare_strides(tripod_cfg.model, tripod_cfg.initial, 3)
     assert cmp.outcome.ok
-    # measured: 1.5e-5 m, 4.9e-5 m/s, 3.2e-5 s
-    assert np.max(np.abs(cmp.difference["apex_height"])) < 5e-5
-    assert np.max(np.abs(cmp.difference["apex_speed"])) < 1.5e-4
+    # measured: 1.4e-5 m, 1.3e-4 m/s, 3.1e-5 s (3.5e-5 m, 1.8e-4 m/s, 3.1e-5 s over ten)
+    assert np.max(np.abs(cmp.difference["apex_height"])) < 1e-4
+    assert np.max(np.abs(cmp.difference["apex_speed"])) < 5e-4
     assert np.max(np.abs(cmp.difference["stance_time"])) < 1e-4
 
 
@@ -125,9 +125,9 @@ def test_order_fit_recovers_a_power_law():
     [
         # m_f / M: the frictional foot slips while its normal load builds (order 1/2)
         ("foot_mass_ratio", [1e-1, 1e-2, 1e-3], 0.3, 5e-3),
-        # the contact (and pin) time constant: order 2, measured 1.7-1.9
+        # the contact (and pin) time constant: order 2, measured 1.75-2.2
         ("contact_timeconst", [6e-3, 2e-3, 6e-4], 1.2, 5e-3),
-        # the step with the time constant four steps: order 2, measured 1.7-2.0
+        # the step with the time constant four steps: measured 1.3-1.5 down to 1.25e-5 s
         ("timestep", [1e-3, 2.5e-4, 1e-4], 1.2, 5e-3),
     ],
 )
@@ -277,3 +277,16 @@ def test_cli_refuses_what_it_cannot_compare(tmp_path, capsys, config, message):
     err = capsys.readouterr().err
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
     assert not (tmp_path / "x").exists()
+
+
+def test_cli_rerun_rewrites_without_a_resume_note(tmp_path, capsys):
+    from springleg.cli import main
+
+    argv = ["crosscheck", str(EXAMPLES / "human.toml"), "--out", str(tmp_path / "cc")]
+    assert main([*argv, "--no-sweeps", "--strides", "1"]) == 0
+    first = (tmp_path / "cc" / "strides.csv").read_text()
+    capsys.readouterr()
+    assert main([*argv, "--no-sweeps", "--strides", "1"]) == 0
+    assert "nothing to redo" not in capsys.readouterr().err
+    # the same engine on the same input: the same strides, to the last digit
+    assert (tmp_path / "cc" / "strides.csv").read_text() == first

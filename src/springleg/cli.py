@@ -795,7 +795,7 @@ def _out_run(args, command: str, keys: tuple[str, ...], inputs: dict):
     from springleg.io.runs import open_run
 
     run = open_run(args.out, _identity(args, command, keys, inputs), force=args.force)
-    if run.finished and command not in ("simulate", "leg-stiffness"):
+    if run.finished and command not in ("simulate", "leg-stiffness", "crosscheck"):
         _say(f"{args.out} holds this run, finished: nothing to redo (--force runs it again)")
     try:
         yield run
@@ -1114,7 +1114,6 @@ def _gait_plots(args) -> int:
 def _crosscheck(args) -> int:
     import csv as _csv
     import dataclasses
-    import time
 
     import numpy as np
 
@@ -1135,7 +1134,6 @@ def _crosscheck(args) -> int:
     keys = ("strides", "foot_mass_ratio", "timestep", "contact_timeconst", "foot", "no_sweeps")
     inputs = {"config": args.config}
     title = Path(args.config).name
-    t0 = time.perf_counter()
     if isinstance(cfg.model.leg, PRBMLeg):
         from springleg.analysis import legstiffness as ls
         from springleg.anchor.statics import prbm_statics, statics_stiffness
@@ -1155,7 +1153,6 @@ def _crosscheck(args) -> int:
             "law_vs_mujoco_last": float(res.law[-1] / res.force[-1] - 1.0),
             "exact_vs_mujoco_max": float(np.max(np.abs(res.exact / res.force - 1.0))),
             "slider_vs_leg_stiffness_max": float(np.max(np.abs(k_mj / k_sl - 1.0))),
-            "seconds": time.perf_counter() - t0,
         }
         with _out_run(args, "crosscheck", keys, inputs) as run:
             with atomic_open(run.path("statics.csv"), newline="") as fh:
@@ -1220,7 +1217,6 @@ def _crosscheck(args) -> int:
         "max_abs_difference": {c: float(np.max(np.abs(cmp.difference[c]))) for c in COMPARED},
         "max_rel_difference": cmp.error,
         "orders": {st.parameter: st.order for st in studies},
-        "seconds": time.perf_counter() - t0,
     }
     with _out_run(args, "crosscheck", keys, inputs) as run:
         with atomic_open(run.path("strides.csv"), newline="") as fh:

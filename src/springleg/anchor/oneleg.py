@@ -9,7 +9,10 @@ damping b, eq. 3 acting on r' as in eq. 4).  The foot is a sphere of small radiu
 ground plane through MuJoCo's soft contact.  The differences between the two engines have
 three causes, each a parameter of :class:`OneLegSettings` with a limit in which the MuJoCo
 model becomes the template: the foot's mass (-> 0), the contact's softness (solref time
-constant -> 0 with solimp's impedance near 1) and the time step (-> 0).
+constant -> 0 with solimp's impedance near 1) and the time step (-> 0); and a fourth where
+a velocity servo drives the hip, its rate (-> infinity).  MuJoCo's soft constraints hold a
+load like a spring whose stiffness scales with the mass they act on, so the foot's mass and
+the contact's time constant go to their limits together (docs/crosscheck.md).
 
 | code name | study | unit |
 |---|---|---|
@@ -107,8 +110,11 @@ class OneLegSettings:
         Sliding friction coefficient of the foot on the ground (1), default 2 (read by
         ``foot = "contact"``).
     foot_radius_ratio : float
-        Radius of the foot's sphere over l0 (1), default 1e-4: the sphere rolls as the leg
-        turns, moving the contact by its radius per radian.
+        Radius of the foot's sphere over l0 (1), default 1e-4.  The sphere's centre is at
+        the leg's end (l0 from the hip at rest) and the ground plane one radius below z = 0,
+        so that the leg touches down at the template's height l0 cos(phi0) and the pinned
+        foot turns about the template's point; a frictional foot rolls, moving the contact
+        by its radius per radian of leg rotation.
     drive : {"clock", "servo"}
         How the clock-driven model's hip holds phi' = C1 in stance: "clock" (default), a
         joint equality constraint to a free-running clock; "servo", a velocity servo.
@@ -237,6 +243,10 @@ def build_oneleg(model, settings: OneLegSettings | None = None) -> str:
     # with a joint, and it sits at the hip, where it adds no inertia about the hip
     eps = 1e-6 * mf
     tiny = eps * l0 * l0
+    # the foot turns with the leg: its own inertia only adds to the hinge's, so it is set
+    # small (a sphere of 1e-3 l0) rather than from the tiny contact sphere (below MuJoCo's
+    # smallest inertia for the smallest feet)
+    foot_inertia = 0.4 * mf * (1e-3 * l0) ** 2
     # the body has no pitch: its inertia is never used, but must be positive
     body_inertia = m * l0 * l0
     solref = f"{s.contact_timeconst!r} {s.contact_dampratio!r}"
@@ -270,7 +280,8 @@ def build_oneleg(model, settings: OneLegSettings | None = None) -> str:
   <option timestep="{s.timestep!r}" gravity="0 0 {-model.gravity!r}" cone="elliptic"
           integrator="implicitfast"/>
   <worldbody>
-    <geom name="ground" type="plane" size="0 0 1" friction="{s.friction!r} 0 0"
+    <geom name="ground" type="plane" pos="0 0 {-rho!r}" size="0 0 1"
+          friction="{s.friction!r} 0 0"
           condim="3" solref="{solref}" solimp="{solimp}"/>
     <body name="body">
       <joint name="x" type="slide" axis="1 0 0"/>
@@ -280,10 +291,12 @@ def build_oneleg(model, settings: OneLegSettings | None = None) -> str:
       <body name="leg">
         <joint name="hip" type="hinge" axis="0 1 0"/>
         <inertial pos="0 0 0" mass="{eps!r}" diaginertia="{tiny!r} {tiny!r} {tiny!r}"/>
-        <body name="foot" pos="0 0 {-(l0 - rho)!r}">
+        <body name="foot" pos="0 0 {-l0!r}">
           <joint name="spring" type="slide" axis="0 0 1" stiffness="{k!r}" springref="0"
                  damping="{b!r}"/>
-          <geom name="foot" type="sphere" size="{rho!r}" mass="{mf!r}" condim="3"
+          <inertial pos="0 0 0" mass="{mf!r}"
+                    diaginertia="{foot_inertia!r} {foot_inertia!r} {foot_inertia!r}"/>
+          <geom name="foot" type="sphere" size="{rho!r}" mass="0" condim="3"
                 friction="{s.friction!r} 0 0" solref="{solref}" solimp="{solimp}"/>
         </body>
       </body>
@@ -380,7 +393,7 @@ class _Runner:
         """Hold the foot's centre where it is now, on the ground (or let it go)."""
         if on:
             self.m.eq_data[0, 0:3] = 0.0
-            self.m.eq_data[0, 3:6] = (self._foot_x(), 0.0, self.rho)
+            self.m.eq_data[0, 3:6] = (self._foot_x(), 0.0, 0.0)
         self.d.eq_active[0] = 1 if on else 0
 
     def _servo(self, on: bool) -> None:
@@ -403,12 +416,14 @@ class _Runner:
             d.ctrl[0] = self.c1
 
     def _foot_height(self) -> float:
+        """Height of the foot's lowest point above the ground plane (at z = -rho), that is
+        of the foot's centre above z = 0."""
         q = self.d.qpos
-        return q[1] - (self.l0 - self.rho - q[3]) * math.cos(q[2]) - self.rho
+        return q[1] - (self.l0 - q[3]) * math.cos(q[2])
 
     def _foot_x(self) -> float:
         q = self.d.qpos
-        return q[0] - (self.l0 - self.rho - q[3]) * math.sin(q[2])
+        return q[0] - (self.l0 - q[3]) * math.sin(q[2])
 
     def start(self, height: float, speed: float, x: float = 0.0) -> None:
         d = self.d
