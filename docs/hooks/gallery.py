@@ -64,6 +64,24 @@ COMMANDS = [
         "Phase portraits of a run and the apex return map through its periodic gait.",
     ),
     (
+        "crosscheck-human",
+        "springleg crosscheck examples/human.toml --out {out}",
+        "The one-leg MuJoCo SLIP against the conservative template: the one-stride difference "
+        "as foot mass, contact time constant and time step go to their limits.",
+    ),
+    (
+        "crosscheck-tripod",
+        "springleg crosscheck examples/edubot-tripod.toml --out {out}",
+        "The same for the clock-driven template with its damper (Edubot's tripod gait), with "
+        "a velocity servo in place of the ideal motor as a fourth cause.",
+    ),
+    (
+        "crosscheck-prbm",
+        "springleg crosscheck examples/edubot-prbm.toml --out {out}",
+        "The pseudo-rigid-body C-leg built in MuJoCo, loaded along its chord: force against "
+        "compression beside the PRBM law.",
+    ),
+    (
         "reproduce",
         "springleg reproduce --quick --out {out}",
         "The study redone (the quick grids); tutorial 5 reads this run's report.",
@@ -84,6 +102,12 @@ CAPTIONS = {
     "its rate in stance, stride by stride",
     "gait-plots/return-map.png": "the apex return map's slices through the fixed point, the "
     "diagonal, the run's strides and the multipliers",
+    "crosscheck-human/convergence.png": "|MuJoCo - template| of one stride against each "
+    "setting, log-log, with the fitted orders",
+    "crosscheck-tripod/convergence.png": "the same for the clock-driven gait; the frictional "
+    "foot does not converge as it gets lighter",
+    "crosscheck-prbm/statics.png": "MuJoCo, the exact mechanism, the PRBM law and the "
+    "leg-stiffness line; the law's relative error grows with compression",
     "reproduce/figure4.png": "Figure 4 for leg 1 at the study's gait read as a tripod",
     "reproduce/figure4-literal.png": "Figure 4 for the study's gait exactly as printed "
     "(it does not run)",
