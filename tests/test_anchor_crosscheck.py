@@ -274,8 +274,10 @@ def test_cli_refuses_what_it_cannot_compare(tmp_path, capsys, config, message):
 
     argv = ["crosscheck", str(EXAMPLES / config), "--out", str(tmp_path / "x")]
     code = main([*argv, "--no-sweeps"])
-    err = capsys.readouterr().err
-    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    err = capsys.readouterr().err.strip().splitlines()
+    # one error line, last; before it only the config's warnings (keys with no effect)
+    assert code == 2 and message in err[-1] and err[-1].startswith("springleg: error:"), err
+    assert all(line.startswith("springleg: warning:") for line in err[:-1]), err
     assert not (tmp_path / "x").exists()
 
 

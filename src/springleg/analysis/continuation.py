@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from springleg import _validate
+from springleg._progress import Progress, report
 from springleg._solvers import CONVERGED, ResidualTest
 from springleg.analysis.fixedpoints import ACCEPT_FLOOR, _multipliers, find_fixed_point
 from springleg.analysis.jacobian import fd_jacobian
@@ -211,6 +212,10 @@ def check_branch(
     return start, stop, max_points, guess
 
 
+STAGE = "continuation"  # the stage continue_branch reports its progress under
+PER_MILLE = 1000
+
+
 def continue_branch(
     model,
     guess,
@@ -225,6 +230,7 @@ def continue_branch(
     settings=None,
     resume: Sequence[dict] | None = None,
     on_point: Callable[[int, dict], None] | None = None,
+    progress: Progress | None = None,
 ) -> Branch:
     """Follow the fixed point near ``guess`` (apex height, speed) from ``start`` to ``stop``.
 
@@ -267,6 +273,11 @@ def continue_branch(
         Points recorded by ``on_point`` in an interrupted run of the same call.
     on_point : callable, optional
         ``on_point(i, point)``, called as each point is accepted.
+    progress : callable, optional
+        ``progress("continuation", done, 1000)`` (``springleg._progress``) as each point is
+        accepted: the share of the work done in thousandths, the larger of the share of
+        [start, stop] covered (the farthest parameter reached, since the branch can turn back
+        at a fold) and the share of ``max_points`` accepted; 1000 when the branch ends.
 
     Returns
     -------
@@ -361,6 +372,16 @@ def continue_branch(
         ended = len(params) > 1 and not lo - 1e-12 * span <= p <= hi + 1e-12 * span
     elif on_point is not None:
         on_point(0, _point(p, x, mults[0], t, ds, sx))
+    say = report(progress)
+    reach = 0.0
+
+    def advance() -> None:
+        nonlocal reach
+        reach = max(reach, min(1.0, abs(p - start) / span))
+        share = max(reach, len(params) / max_points)
+        say(STAGE, min(PER_MILLE, round(PER_MILLE * share)), PER_MILLE)
+
+    advance()
     message = ""  # set below once the folds are known, unless the loop says why it ended
     while not ended and len(params) < max_points:
         u = np.concatenate([x, [p]]) / scale
@@ -412,11 +433,13 @@ def continue_branch(
         ds = min(ds * 1.3, 0.1)
         if on_point is not None:
             on_point(len(params) - 1, _point(p, x, mults[-1], t, ds, sx))
+        advance()
         if not lo - 1e-12 * span <= p <= hi + 1e-12 * span:
             break
     else:
         if not ended:
             message = "reached the point limit"
+    say(STAGE, PER_MILLE, PER_MILLE)
     P = np.array(params)
     X = np.array(states)
     Mu = np.array(mults, dtype=complex)

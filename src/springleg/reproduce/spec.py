@@ -108,7 +108,10 @@ class StudySpec:
     opt_grid: int = 4
     opt_maxiter: int = 10
     opt_starts: int = 2
-    stability_search: str = "local"  # "global": differential evolution before the refinement
+    # stability: a second, interleaved grid, and differential evolution runs where restarts > 0
+    stability_search: str = "global"
+    stability_maxiter: int = 20
+    stability_restarts: int = 0
     stability_generations: int = 15
     # ---- robustness at each leg's gait
     robustness_grid: int = 6
@@ -120,6 +123,7 @@ class StudySpec:
     relative_stance: float = 1.0 / 3.0  # stance time under this share of the others' median
     small_basin: float = 0.05  # basin share at or under this: near 0
     small_step: float = 0.005  # m: a step survived under this is of millimetres
+    marginal_radius: float = 0.95  # an optimum's spectral radius at or over this: marginal
 
     def __post_init__(self) -> None:
         for f in ("mass", "gravity", "sweep_rate", "stiffness", "radius", "elastica_sweep_rate"):
@@ -147,6 +151,7 @@ class StudySpec:
             "opt_grid",
             "opt_maxiter",
             "opt_starts",
+            "stability_maxiter",
             "stability_generations",
             "robustness_grid",
             "robustness_strides",
@@ -160,11 +165,15 @@ class StudySpec:
             raise SpringlegError(
                 f"map_executor must be serial, threads or processes, got {self.map_executor!r}"
             )
+        if int(self.stability_restarts) != self.stability_restarts or self.stability_restarts < 0:
+            raise SpringlegError(
+                f"stability_restarts must be a whole number >= 0, got {self.stability_restarts!r}"
+            )
         if self.stability_search not in ("local", "global"):
             raise SpringlegError(
                 f"stability_search must be 'local' or 'global', got {self.stability_search!r}"
             )
-        for f in ("short_stance", "relative_stance", "small_basin"):
+        for f in ("short_stance", "relative_stance", "small_basin", "marginal_radius"):
             v = getattr(self, f)
             if not 0 <= v < 1:
                 raise SpringlegError(f"{f} must lie in [0, 1), got {v!r}")
@@ -211,7 +220,8 @@ FULL = dataclasses.replace(
     opt_grid=8,
     opt_maxiter=40,
     opt_starts=3,
-    stability_search="global",
+    stability_maxiter=40,
+    stability_restarts=2,
     robustness_grid=15,
     robustness_strides=100,
 )
@@ -232,7 +242,8 @@ RESOLUTION_FIELDS = frozenset(
         "opt_grid",
         "opt_maxiter",
         "opt_starts",
-        "stability_search",
+        "stability_maxiter",
+        "stability_restarts",
         "robustness_grid",
         "robustness_strides",
     }
