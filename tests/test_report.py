@@ -260,8 +260,9 @@ def _rob(share, up=0.05):
     }
 
 
-def _result(speeds, *, flags=None, rows=()):
+def _result(speeds, *, flags=None, rows=(), robustness=None):
     flags = flags or {}
+    robustness = robustness or {}
     legs = tuple(
         LegResult(
             name=n,
@@ -269,7 +270,7 @@ def _result(speeds, *, flags=None, rows=()):
             fixed_point=None,
             metrics=_metrics(v),
             optima={},
-            robustness=_rob(0.9),
+            robustness=robustness.get(n, _rob(0.9)),
             flags=tuple(flags.get(n, ())),
         )
         for n, v in zip(STUDY_LEGS, speeds, strict=True)
@@ -409,6 +410,7 @@ def _flag_leg(name, *, share=0.9, stance=0.09, down=1.0, up=0.05, optima=None):
         sweep_rate=4.19,
         sweep_limit=math.radians(20),
         leg=SimpleNamespace(touchdown_angle=math.radians(20)),
+        touchdown_height=0.127,  # below the metrics' apex of 0.2 m
     )
     rob = {**_rob(share, up), "step_down": down, "step_down_at_bound": down == 1.0}
     return LegResult(
@@ -456,6 +458,27 @@ def test_each_flag_stands_exactly_where_its_condition_holds():
     # an optimum barely inside the unit circle: marginal, at and over the spec's radius only
     def at(rho):
         return SimpleNamespace(at_bound={}, settled=True, metrics=_metrics(1.0, rho=rho))
+
+    # a flight that barely clears the touchdown height (base gait or optimum); a tall hop
+    def hop(apex):
+        return SimpleNamespace(
+            at_bound={},
+            settled=True,
+            metrics=_metrics(1.0, max_height=apex),
+            model=SimpleNamespace(touchdown_height=0.127),
+        )
+
+    low = 0.127 + 0.9 * spec.small_step
+    assert "optimum_grazing" in flags(_flag_leg("x", optima={"cost": hop(low)}))
+    assert "optimum_grazing" not in flags(_flag_leg("x", optima={"cost": hop(0.127 + 0.01)}))
+    tall = 0.127 * (1 + spec.tall_flight) * 1.01
+    assert "optimum_tall_flight" in flags(_flag_leg("x", optima={"speed": hop(tall)}))
+    assert "optimum_tall_flight" not in flags(
+        _flag_leg("x", optima={"speed": hop(0.127 * (1 + spec.tall_flight) * 0.99)})
+    )
+    grazing = _flag_leg("x")
+    grazing = dataclasses.replace(grazing, metrics=_metrics(0.5, max_height=low))
+    assert "grazing_flight" in flags(grazing)
 
     assert "optimum_marginal" in flags(_flag_leg("x", optima={"cost": at(spec.marginal_radius)}))
     assert "optimum_marginal" not in flags(
@@ -509,3 +532,41 @@ def test_the_report_media_animate_each_legs_periodic_gait(tiny, tmp_path):
         period = leg.metrics.stride_time
         assert abs(frames - STRIDES * period / SPEED * FPS) <= 1, (leg.name, frames, period)
         assert media[leg.name].strip.stat().st_size > 0
+
+
+def test_the_features_verdict_leaves_out_fragile_legs():
+    """A fragile gait is set apart from the 2 x 2 comparison as from the rankings: with leg 2
+    fragile, no effect of a growing rest length is stated."""
+    res = _result([0.5, 0.9, 0.5, 0.9], flags={"2-growing-length": ["basin_share_zero"]})
+    answer = " ".join(conclude(res).answer)
+    assert "A growing rest length helps" not in answer
+    assert "is not measured" in answer and "leg 2" in answer
+
+
+def test_robustness_ties_are_ties_and_search_bounds_order_nothing():
+    """Equal basin shares with steps at their search bounds tie: no leg is named first, the
+    ranking groups them, and the readings that tie every pair test no order."""
+
+    def rob(share, up, at_bound):
+        return {**_rob(share, up), "step_up_at_bound": at_bound}
+
+    robustness = {
+        "1-linear": rob(0.9, 0.05, False),
+        "2-growing-length": rob(1.0, 0.2, True),
+        "3-falling-stiffness": rob(0.9, 0.04, False),
+        "4-both": rob(1.0, 0.18, True),
+    }
+    rows = [_row("base readings", [0.5] * 4), _row("a", [0.5] * 4)]
+    res = _result([0.5, 0.55, 0.7, 0.6], robustness=robustness, rows=rows)
+    r = conclude(res).ranking("robustness")
+    assert r.groups[0] == ("2-growing-length", "4-both")
+    assert set(r.first) == {"2-growing-length", "4-both"}
+    # the measured steps up order legs 1 and 3 (equal shares, neither at its bound)
+    assert r.groups[1:] == (("1-linear",), ("3-falling-stiffness",))
+    assert any(s.startswith("No leg leads: legs 2 and 4 tie") for s in r.statements)
+    answer = conclude(res).answer[0]
+    assert "robustness: legs 2 and 4 (tied)" in answer
+    # every leg at 0.9 under reading "a": ordered pairs tie there, so nothing is tested
+    assert (r.readings_held, r.readings_compared) == (0, 0)
+    # two distinct shares order nothing by association
+    assert not any("rank correlation" in s for s in r.statements)

@@ -18,7 +18,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 from springleg.reproduce.compute import LEG_LABELS, STUDY_LEGS, StudyResult
-from springleg.reproduce.flags import fragile
+from springleg.reproduce.flags import FRAGILE_OPTIMUM, fragile, optimum_flags
 
 CLOSE = 0.01  # a lead under 1% of the value is not a clear lead on one reading
 
@@ -37,11 +37,6 @@ class Objective:
     higher_is_better: bool
     value: Callable
     reading: Callable | None
-
-
-def _robustness_key(leg) -> tuple[float, float, float]:
-    rob = leg.robustness
-    return (rob["basin_share"], rob["step_up"], rob["step_down"])
 
 
 OBJECTIVES = (
@@ -84,10 +79,12 @@ OBJECTIVES = (
 class Ranking:
     """The legs ranked on one objective.
 
-    ``order`` the compared legs, best first; ``values`` their values; ``apart`` the legs set
-    apart, each with why; ``statements`` the sentences of the report, each derived from
-    these numbers; ``readings_held`` and ``readings_compared`` how many of the open readings
-    keep the order of legs 1-4 (of those where all of them have stable gaits).
+    ``order`` the compared legs, best first; ``groups`` the same legs in groups that tie
+    (legs the measurements cannot tell apart share a group; best group first); ``values``
+    their values; ``apart`` the legs set apart, each with why; ``statements`` the sentences
+    of the report, each derived from these numbers; ``readings_held`` and
+    ``readings_compared`` how many of the open readings keep the order of legs 1-4 (of those
+    where all of them have stable gaits and the order can be told).
     """
 
     objective: Objective
@@ -97,6 +94,12 @@ class Ranking:
     statements: tuple[str, ...]
     readings_held: int = 0
     readings_compared: int = 0
+    groups: tuple[tuple[str, ...], ...] = ()
+
+    @property
+    def first(self) -> tuple[str, ...]:
+        """The leg ranked first, or the legs that tie for first."""
+        return self.groups[0] if self.groups else self.order[:1]
 
 
 @dataclass(frozen=True)
@@ -159,13 +162,70 @@ def _sort(names, value, higher: bool):
     return sorted(names, key=lambda n: value(n), reverse=higher)
 
 
-def _holds(base_order, values: Mapping[str, float], higher: bool) -> bool:
-    """True when no pair ordered strictly at base is strictly reversed in ``values``."""
-    for i, a in enumerate(base_order):
-        for b in base_order[i + 1 :]:
-            if (values[b] > values[a]) if higher else (values[b] < values[a]):
-                return False
-    return True
+def _holds(groups, values: Mapping[str, float], higher: bool) -> str:
+    """Whether the base order (``groups``, best first; legs in one group tie) holds in
+    ``values``: ``"broken"`` where a pair ordered at base is strictly reversed, ``"tied"``
+    where none is but some pair ordered at base ties (the reading cannot tell that pair
+    apart: not a test of the order), else ``"held"``."""
+    tied = False
+    for i, ga in enumerate(groups):
+        for gb in groups[i + 1 :]:
+            for a in ga:
+                for b in gb:
+                    if (values[b] > values[a]) if higher else (values[b] < values[a]):
+                        return "broken"
+                    tied |= values[b] == values[a]
+    return "tied" if tied else "held"
+
+
+def _groups_of(order, values: Mapping[str, float]) -> tuple[tuple[str, ...], ...]:
+    """``order`` split where the value changes: legs of equal value share a group."""
+    groups: list[list[str]] = []
+    for n in order:
+        if groups and values[groups[-1][0]] == values[n]:
+            groups[-1].append(n)
+        else:
+            groups.append([n])
+    return tuple(tuple(g) for g in groups)
+
+
+def _legs_text(names) -> str:
+    names = list(names)
+    if len(names) == 1:
+        return _leg(names[0])
+    return "legs " + ", ".join(map(_short, names[:-1])) + " and " + _short(names[-1])
+
+
+def _robustness_groups(legs, resolution: float) -> tuple[tuple[str, ...], ...]:
+    """The legs grouped by robustness, best first: by basin share (shares that differ by
+    less than one start of the grid, ``resolution``, tie), then, within a tie, by the step
+    up and then the step down survived, where both are measured (a step at its search bound
+    is a lower bound: it orders nothing, and the legs stay tied)."""
+    by_share = sorted(legs, key=lambda leg: leg.robustness["basin_share"], reverse=True)
+    share_groups: list[list] = []
+    for leg in by_share:
+        last = share_groups[-1][-1] if share_groups else None
+        if (
+            last is not None
+            and last.robustness["basin_share"] - leg.robustness["basin_share"] < resolution / 2
+        ):
+            share_groups[-1].append(leg)
+        else:
+            share_groups.append([leg])
+    groups: list[tuple[str, ...]] = []
+    for g in share_groups:
+        if len(g) == 1:
+            groups.append((g[0].name,))
+            continue
+        for step in ("step_up", "step_down"):
+            if all(not leg.robustness[f"{step}_at_bound"] for leg in g):
+                values = {leg.name: leg.robustness[step] for leg in g}
+                order = sorted(values, key=values.get, reverse=True)
+                groups.extend(_groups_of(order, values))
+                break
+        else:
+            groups.append(tuple(leg.name for leg in g))
+    return tuple(groups)
 
 
 def _spearman(x, y) -> float:
@@ -202,8 +262,8 @@ GAIT_QUANTITIES = {
 
 def _association(legs, values: Mapping[str, float], what: str) -> str | None:
     """The gait quantity whose order across ``legs`` best follows ``values``."""
-    if len(legs) < 3:
-        return None
+    if len(legs) < 3 or len({values[leg.name] for leg in legs}) < 3:
+        return None  # two values (a tie and one other) order nothing
     best = None
     for q, f in GAIT_QUANTITIES.items():
         rho = _spearman([f(leg.metrics) for leg in legs], [values[leg.name] for leg in legs])
@@ -252,7 +312,8 @@ def _cost_reason(a, b) -> str:
             f"{_num(m.law_work)} J) over {_num(m.stride_length)} m"
         )
 
-    c_work = math.log(ma.actuator_work / mb.actuator_work) if mb.actuator_work > 0 else 0.0
+    both_positive = ma.actuator_work > 0 and mb.actuator_work > 0
+    c_work = math.log(ma.actuator_work / mb.actuator_work) if both_positive else 0.0
     c_len = -math.log(ma.stride_length / mb.stride_length)
     source = (
         ("less work per stride" if c_work < 0 else "more work per stride")
@@ -291,12 +352,23 @@ def _robust_reason(a, b) -> str:
     )
 
 
-def _readings_statement(obj: Objective, order, result: StudyResult):
+def _readings_statement(obj: Objective, order, groups, result: StudyResult):
     """(sentence, held, compared) for the order of legs 1-4 under each open reading."""
     study = [n for n in order if n in STUDY_LEGS]
     if len(study) < 2 or obj.reading is None or not result.reading_rows:
         return None, 0, 0
-    held, compared, broken, no_gait, first_kept = 0, 0, [], [], 0
+    study_groups = [tuple(n for n in g if n in STUDY_LEGS) for g in groups]
+    study_groups = [g for g in study_groups if g]
+    if len(study_groups) < 2:
+        return (
+            f"Legs {', '.join(map(_short, study))} tie at the base readings: the open "
+            "readings cannot test an order.",
+            0,
+            0,
+        )
+    # "stays first" is asked of a leg that is first alone at base
+    sole_first = study_groups[0][0] if len(study_groups[0]) == 1 else None
+    held, compared, broken, no_gait, first_kept, tied = 0, 0, [], [], 0, []
     for row in result.reading_rows[1:]:
         if not all(row[f"{n} stable"] for n in study):
             no_gait.append(row["reading"])
@@ -304,16 +376,25 @@ def _readings_statement(obj: Objective, order, result: StudyResult):
         vals = {n: obj.reading(row, n) for n in study}
         if not all(math.isfinite(v) for v in vals.values()):
             continue
+        verdict = _holds(study_groups, vals, obj.higher_is_better)
+        if verdict == "tied":
+            tied.append(row["reading"])
+            continue
         compared += 1
-        if _holds(study, vals, obj.higher_is_better):
+        there = _sort(study, vals.get, obj.higher_is_better)
+        if verdict == "held":
             held += 1
         else:
-            there = _sort(study, vals.get, obj.higher_is_better)
-            broken.append(f"{row['reading']}: {' > '.join(map(_short, there))}")
-        there_first = _sort(study, vals.get, obj.higher_is_better)[0]
-        first_kept += there_first == study[0]
+            text = " > ".join(" = ".join(map(_short, g)) for g in _groups_of(there, vals))
+            broken.append(f"{row['reading']}: {text}")
+        best = max(vals.values()) if obj.higher_is_better else min(vals.values())
+        firsts = [n for n in study if vals[n] == best]
+        first_kept += firsts == [sole_first]
     if not compared:
-        return "None of the open readings gives stable gaits to all of these legs.", 0, 0
+        s = "None of the open readings gives stable gaits to all of these legs"
+        if tied:
+            s += " and tells them apart (ties under " + ", ".join(tied) + ")"
+        return s + ".", 0, 0
     others = [n for n in order if n not in STUDY_LEGS]
     s = (
         f"Under the open readings (legs {', '.join(map(_short, study))}, each reading alone"
@@ -324,10 +405,20 @@ def _readings_statement(obj: Objective, order, result: StudyResult):
             else ""
         )
         + "): "
-        f"the order {' > '.join(map(_short, study))} holds under {held} of {compared} "
-        f"readings with stable gaits for all of them, and leg {_short(study[0])} stays first "
-        f"under {first_kept} of {compared}"
+        f"the order {' > '.join(' = '.join(map(_short, g)) for g in study_groups)} holds "
+        f"under {held} of {compared} readings with stable gaits for all of them"
+        + (
+            f", and leg {_short(sole_first)} stays first under {first_kept} of {compared}"
+            if sole_first
+            else ""
+        )
     )
+    if tied:
+        s += (
+            "; a pair ordered at base ties under "
+            + ", ".join(tied)
+            + " (not counted: the reading cannot tell them apart)"
+        )
     if broken:
         s += "; it changes under " + "; ".join(broken)
     if no_gait:
@@ -347,10 +438,12 @@ def rank(obj: Objective, result: StudyResult) -> Ranking:
             apart[leg.name] = why
     values = {leg.name: obj.value(leg) for leg in compared}
     if obj.key == "robustness":
-        keys = {leg.name: _robustness_key(leg) for leg in compared}
-        order = sorted(values, key=lambda n: keys[n], reverse=True)
+        resolution = 1.0 / result.spec.robustness_grid**2
+        groups = _robustness_groups(compared, resolution)
+        order = [n for g in groups for n in g]
     else:
         order = _sort(values, values.get, obj.higher_is_better)
+        groups = _groups_of(order, values)
     by_name = {leg.name: leg for leg in compared}
     unit = "" if obj.unit == "1" else f" {obj.unit}"
     statements = []
@@ -358,20 +451,34 @@ def rank(obj: Objective, result: StudyResult) -> Ranking:
         statements.append("No leg has a stable gait of equal standing to rank.")
         return Ranking(obj, (), values, apart, tuple(statements))
     fmt = _share if obj.key == "robustness" else _num
-    statements.append(
-        "Ranked, best first: " + ", ".join(f"{_leg(n)} {fmt(values[n])}{unit}" for n in order) + "."
-    )
+
+    def group_text(g) -> str:
+        if len(g) == 1:
+            return f"{_leg(g[0])} {fmt(values[g[0]])}{unit}"
+        shown = sorted({fmt(values[n]) for n in g})
+        return f"{_legs_text(g)} tied at {' and '.join(shown)}{unit}"
+
+    statements.append("Ranked, best first: " + "; ".join(map(group_text, groups)) + ".")
     if len(order) >= 2:
         a, b = order[0], order[1]
         d = values[a] - values[b]
         rel = _pct(values[a], values[b])
         if obj.key == "robustness":
-            statements.append(
-                f"{_cap(_leg(a))} ties with {_leg(b)} on basin share ({_share(values[a])})."
-                if d == 0
-                else f"{_cap(_leg(a))} leads {_leg(b)} by {d * 100:.3g} percentage points of "
-                "basin share."
-            )
+            top = groups[0]
+            if len(top) > 1:
+                statements.append(
+                    f"No leg leads: {_legs_text(top)} tie (basin shares within one start of "
+                    "the grid, and the steps survived either tie or sit at their search "
+                    "bounds, which order nothing)."
+                )
+            else:
+                statements.append(
+                    f"{_cap(_leg(a))} leads {_leg(b)} by {d * 100:.3g} percentage points of "
+                    "basin share."
+                    if d != 0
+                    else f"{_cap(_leg(a))} ties with {_leg(b)} on basin share "
+                    f"({_share(values[a])}) and leads on the steps survived."
+                )
         else:
             close = abs(rel) < CLOSE
             statements.append(
@@ -389,12 +496,14 @@ def rank(obj: Objective, result: StudyResult) -> Ranking:
             assoc = _association(compared, values, obj.name.split(" (")[0])
             if assoc:
                 statements.append(assoc)
-    readings, held, n_compared = _readings_statement(obj, order, result)
+    readings, held, n_compared = _readings_statement(obj, order, groups, result)
     if readings:
         statements.append(readings)
     for n, why in apart.items():
         statements.append(f"Set apart: {_leg(n)}, {why}.")
-    return Ranking(obj, tuple(order), values, apart, tuple(statements), held, n_compared)
+    return Ranking(
+        obj, tuple(order), values, apart, tuple(statements), held, n_compared, tuple(groups)
+    )
 
 
 def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
@@ -402,13 +511,13 @@ def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
     from the 2 x 2 design of legs 1-4 (each feature's mean over the two legs that have it
     against the two that do not)."""
     legs = {leg.name: leg for leg in result.legs}
-    missing = [n for n in STUDY_LEGS if legs[n].metrics is None or not legs[n].metrics.stable]
+    missing = {n: _excluded(legs[n]) for n in STUDY_LEGS}
+    missing = {n: why for n, why in missing.items() if why is not None}
     if missing:
         return [
-            "The 2 x 2 comparison of legs 1-4 needs a stable gait for each; "
-            + ", ".join(_leg(n) for n in missing)
-            + (" has" if len(missing) == 1 else " have")
-            + " none, so the effect of each feature is not measured."
+            "The 2 x 2 comparison of legs 1-4 needs a stable gait of equal standing for each; "
+            + "; ".join(f"{_leg(n)} is set apart ({why})" for n, why in missing.items())
+            + ", so the effect of each feature is not measured."
         ], []
     m = {n: legs[n].metrics for n in STUDY_LEGS}
     r = {n: legs[n].robustness for n in STUDY_LEGS}
@@ -451,12 +560,15 @@ def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
             d = pair[0] - pair[1]
             if key == "basin share" and abs(d) < resolution:
                 d = 0.0  # less than one start of the grid: no difference the grid can tell
+            if pct and pair[1] and abs(d / pair[1]) < CLOSE:
+                d = 0.0  # under 1%: as in the rankings, not a clear difference
             if math.isfinite(d):
                 effects.append(
                     (key, d, (d > 0) == higher if d != 0 else None, change(pair, unit, pct))
                 )
         good = [e for e in effects if e[2] is True]
         bad = [e for e in effects if e[2] is False]
+        same = [e for e in effects if e[2] is None]
         verb = "helps" if len(good) > len(bad) else "hurts" if len(bad) > len(good) else "trades"
         text = f"{_cap(label)} {verb} ({which})"
         if good:
@@ -464,6 +576,10 @@ def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
         if bad:
             text += ("; but worse " if good else ": worse ") + ", ".join(
                 f"{k} {c}" for k, _, _, c in bad
+            )
+        if same:
+            text += ("; about the same " if good or bad else ": about the same ") + ", ".join(
+                f"{k} {c}" for k, _, _, c in same
             )
         verdicts.append(text + ".")
         detail = (
@@ -492,10 +608,14 @@ def _feature_effects(result: StudyResult) -> tuple[list[str], list[str]]:
 def _optima_statement(result: StudyResult) -> str | None:
     """What the per-leg optimisation says about speed: the fastest gaits, and whether the
     box bounds them."""
-    rows = []
+    rows, grazing = [], []
     for leg in result.legs:
         o = leg.optima.get("mean_speed")
-        if o is not None and not fragile(leg.flags):
+        if o is None or fragile(leg.flags):
+            continue
+        if set(optimum_flags(o, result.spec)) & set(FRAGILE_OPTIMUM):
+            grazing.append(leg.name)
+        else:
             rows.append((leg.name, o))
     if not rows:
         return None
@@ -516,9 +636,22 @@ def _optima_statement(result: StudyResult) -> str | None:
             f"the sweep-rate range ({hi:g} rad/s): there the motor's rate, not the leg, bounds "
             "the speed (flag optimum_at_bound)"
         )
+    if "optimum_tall_flight" in optimum_flags(o, result.spec):
+        clearance = o.metrics.max_height - o.model.touchdown_height
+        s += (
+            f" (its apex {_num(clearance)} m above its touchdown height, "
+            f"{clearance / o.model.touchdown_height:.2g} times that height: far from the "
+            "study's regime; flag optimum_tall_flight)"
+        )
     unsettled = [n for n, o in rows if getattr(o, "settled", None) is False]
     if unsettled:
         s += "; not settled by the search for " + ", ".join(map(_leg, unsettled))
+    if grazing:
+        s += (
+            "; left out: the fastest gait of "
+            + ", ".join(map(_leg, grazing))
+            + " barely leaves the ground (flag optimum_grazing)"
+        )
     return s + "."
 
 
@@ -529,10 +662,12 @@ def conclude(result: StudyResult) -> Conclusions:
     firsts = []
     for r in rankings:
         if r.order:
-            v = r.values[r.order[0]]
+            top = r.first
+            v = r.values[top[0]]
             v_s = _share(v) if r.objective.key == "robustness" else _num(v)
             unit = "" if r.objective.unit == "1" else f" {r.objective.unit}"
-            firsts.append(f"{r.objective.name.split(' (')[0]}: {_leg(r.order[0])}, {v_s}{unit}")
+            who = _leg(top[0]) if len(top) == 1 else f"{_legs_text(top)} (tied)"
+            firsts.append(f"{r.objective.name.split(' (')[0]}: {who}, {v_s}{unit}")
     if firsts:
         answer.append("Best leg per objective, " + "; ".join(firsts) + ".")
     verdicts, details = _feature_effects(result)

@@ -24,6 +24,7 @@ FRAGILE = {
     "short_stance": "short stance",
     "stance_shorter_than_others": "stance far shorter than the others'",
     "step_of_millimetres": "steps survived of millimetres",
+    "grazing_flight": "a flight that clears the touchdown height by millimetres",
 }
 """Flags of a fragile (degenerate) gait, each with the words the report uses."""
 DEGENERATE = FRAGILE  # the name of version 0.1
@@ -34,6 +35,8 @@ BOUND = {
     "optimum_at_bound": "an optimum at an edge of its box",
     "optimum_unsettled": "an optimum the searches did not settle",
     "optimum_marginal": "an optimum at the edge of stability",
+    "optimum_grazing": "an optimum whose flight clears the touchdown height by millimetres",
+    "optimum_tall_flight": "an optimum whose flight rises far above the leg",
 }
 """Flags of a value at a search's bound, each with the words the report uses."""
 FLAGS = {**FRAGILE, **BOUND}
@@ -50,6 +53,9 @@ def describe(spec) -> dict[str, str]:
         "of the median stance of the other legs",
         "step_of_millimetres": f"the smaller step survived (down or up) is under "
         f"{spec.small_step * 1000:g} mm",
+        "grazing_flight": f"the apex is less than {spec.small_step * 1000:g} mm above the "
+        "touchdown height: the foot barely leaves the ground, and a step up of that much stops "
+        "the gait",
         "step_down_at_bound": "the gait survives the largest step down searched: the value is "
         "a lower bound",
         "step_up_at_bound": "the gait survives the largest step up searched: the value is a "
@@ -61,6 +67,12 @@ def describe(spec) -> dict[str, str]:
         "optimum_marginal": f"an optimum whose spectral radius is {spec.marginal_radius:g} or "
         "more: the gait is barely stable, and a small change of the controls or a disturbance "
         "loses it",
+        "optimum_grazing": f"an optimum whose apex is less than {spec.small_step * 1000:g} mm "
+        "above its touchdown height: a gait that barely leaves the ground (fragile: left out "
+        "of the conclusions)",
+        "optimum_tall_flight": f"an optimum whose apex rises above its touchdown height by "
+        f"more than {spec.tall_flight:g} times that height (about as many leg lengths): a hop "
+        "far from the study's regime, where the apex is slightly above the leg's length",
     }
 
 
@@ -82,7 +94,18 @@ def optimum_flags(optimum, spec) -> tuple[str, ...]:
     met = getattr(optimum, "metrics", None)
     if met is not None and met.spectral_radius >= spec.marginal_radius:
         out.append("optimum_marginal")
+    model = getattr(optimum, "model", None)
+    if met is not None and model is not None:
+        clearance = met.max_height - model.touchdown_height
+        if clearance < spec.small_step:
+            out.append("optimum_grazing")
+        elif clearance > spec.tall_flight * model.touchdown_height:
+            out.append("optimum_tall_flight")
     return tuple(out)
+
+
+FRAGILE_OPTIMUM = ("optimum_grazing",)
+"""Flags of an optimum that the conclusions leave out (its caveat is more than a bound)."""
 
 
 def leg_flags(spec, leg, legs: Sequence) -> tuple[str, ...]:
@@ -99,6 +122,8 @@ def leg_flags(spec, leg, legs: Sequence) -> tuple[str, ...]:
             flags.append("basin_share_small")
     if stance_share(leg.model, met) < spec.short_stance:
         flags.append("short_stance")
+    if met.max_height - leg.model.touchdown_height < spec.small_step:
+        flags.append("grazing_flight")
     others = [o.metrics.stance_time for o in legs if o.name != leg.name and o.metrics is not None]
     if others and met.stance_time < spec.relative_stance * statistics.median(others):
         flags.append("stance_shorter_than_others")

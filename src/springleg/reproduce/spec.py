@@ -124,9 +124,18 @@ class StudySpec:
     small_basin: float = 0.05  # basin share at or under this: near 0
     small_step: float = 0.005  # m: a step survived under this is of millimetres
     marginal_radius: float = 0.95  # an optimum's spectral radius at or over this: marginal
+    tall_flight: float = 2.0  # apex over touchdown height above this many of it: tall flight
 
     def __post_init__(self) -> None:
-        for f in ("mass", "gravity", "sweep_rate", "stiffness", "radius", "elastica_sweep_rate"):
+        for f in (
+            "mass",
+            "gravity",
+            "sweep_rate",
+            "stiffness",
+            "radius",
+            "elastica_sweep_rate",
+            "tall_flight",
+        ):
             v = getattr(self, f)
             if not (math.isfinite(v) and v > 0):
                 raise SpringlegError(f"{f} must be a positive finite number, got {v!r}")

@@ -127,7 +127,12 @@ def summary(result: StudyResult) -> dict:
         "readings_all_stable": {r["reading"]: bool(r["all stable"]) for r in result.reading_rows},
         "optimisation": [{**r, "flags": list(r["flags"])} for r in optimisation_rows(result)],
         "rankings": {
-            r.objective.key: {"order": list(r.order), "apart": dict(r.apart)} for r in conc.rankings
+            r.objective.key: {
+                "order": list(r.order),
+                "groups": [list(g) for g in r.groups],
+                "apart": dict(r.apart),
+            }
+            for r in conc.rankings
         },
         "quick": s.quick,
         "readings": {
