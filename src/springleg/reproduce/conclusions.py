@@ -490,7 +490,7 @@ def rank(obj: Objective, result: StudyResult) -> Ranking:
             statements.append(_speed_reason(by_name[a], by_name[b]))
         elif obj.key == "cost_of_transport":
             statements.append(_cost_reason(by_name[a], by_name[b]))
-        elif obj.key == "robustness":
+        elif obj.key == "robustness" and len(groups[0]) == 1:
             statements.append(_robust_reason(by_name[a], by_name[b]))
         if obj.key in ("stability_margin", "robustness"):
             assoc = _association(compared, values, obj.name.split(" (")[0])
