@@ -7,6 +7,7 @@
 ``springleg stability-map CONFIG.toml --x NAME=A:B:N --y NAME=A:B:N --out DIR``
 ``springleg animate CONFIG.toml --out gait.gif [--strides N] [--fps F] [--duration S]``
 ``springleg gait-plots CONFIG.toml --out DIR``
+``springleg anchor CONFIG.toml --out DIR [--seconds T] [--video gif|mp4|none]``
 
 A thin layer: it parses, calls the library, and maps errors to exit codes (``EPILOG``: 0 a
 result, 1 no periodic gait found, 2 bad input with one line on stderr, 130/143 interrupted
@@ -359,6 +360,35 @@ def _add_gait_commands(sub) -> None:
         default=(960, 480),
         help="frame size WIDTHxHEIGHT in pixels, both even (default 960x480)",
     )
+    an = sub.add_parser(
+        "anchor",
+        help="the hexapod anchor in MuJoCo: body, six legs, Buehler clocks (needs mujoco)",
+        description="Run the sagittal-plane hexapod built from CONFIG's template (its [model] "
+        "and [leg] tables, and an optional [anchor] table of body, clock, servo and contact "
+        "readings: docs/anchor.md) and write trajectory.csv (t s, x y m, pitch rad, vx vy "
+        "m/s, pitch_rate rad/s), legs.csv (per leg: hip angle and target rad, torque N m, "
+        "ground force N, deflection), strides.csv (the columns of simulate; a stride runs "
+        "from one maximum of the body's height to the next), summary.json (the steady gait, "
+        "the real-time factor), model.xml (the MJCF), figure4.png (the anchor beside the "
+        "template) and a video.",
+        epilog=_OUT_EPILOG,
+    )
+    an.add_argument("config", help="TOML config file (clock-driven model)")
+    an.add_argument("--out", type=_out_dir, required=True, help="folder for the files")
+    an.add_argument(
+        "--seconds",
+        type=_positive_number("s"),
+        default=None,
+        help="seconds of motion to simulate, at most 600 (default: [anchor] seconds, or 5)",
+    )
+    an.add_argument(
+        "--video",
+        choices=("gif", "mp4", "none"),
+        default="gif",
+        help="the video's format: anchor.gif, anchor.mp4 (needs ffmpeg) or none (default gif)",
+    )
+    an.add_argument("--json", action="store_true", help="print summary.json on stdout")
+    an.add_argument("--force", action="store_true", help=_FORCE_HELP)
     g = sub.add_parser(
         "gait-plots",
         help="phase portraits and the apex return map with its fixed point",
@@ -1066,6 +1096,72 @@ def _gait_plots(args) -> int:
     return 0
 
 
+def _anchor(args) -> int:
+    import dataclasses as _dc
+
+    from springleg.io.anchor import anchor_summary, load_anchor_config, write_anchor_outputs
+    from springleg.io.runs import check_out, put
+
+    check_out(args.out)
+    if args.video == "mp4":
+        from springleg.plots.animation import _ffmpeg
+
+        _ffmpeg()  # refused before the run, not after it
+    acfg = load_anchor_config(args.config)
+    seconds = args.seconds if args.seconds is not None else acfg.seconds
+    args.seconds = seconds
+    keys = ("seconds", "video")
+    _check_run(args, "anchor", keys, {"config": args.config})
+    from springleg.anchor import simulate_anchor
+    from springleg.engine.simulate import simulate
+    from springleg.limits import MAX_DENSE_STRIDES
+    from springleg.plots.anchor import anchor_figure4, anchor_video
+
+    cfg = acfg.config
+    result = simulate_anchor(cfg.model, cfg.initial, acfg.params, seconds=seconds)
+    # the template over the same time: strides of at least its flight from the apex
+    n_tmpl = int(min(MAX_DENSE_STRIDES, math.ceil(seconds / 0.05) + 2))
+    template = simulate(
+        cfg.model, cfg.initial, n_tmpl, settings=_dc.replace(cfg.settings), dense=True
+    )
+    title = Path(args.config).name
+    with _out_run(args, "anchor", keys, {"config": args.config}) as run:
+        write_anchor_outputs(result, run.path(""))
+        put(run.path("figure4.png"), lambda tmp: anchor_figure4(result, template, tmp, title))
+        drawn = None
+        if args.video != "none":
+
+            def video(tmp):
+                nonlocal drawn
+                _, drawn = anchor_video(result, tmp)
+
+            put(run.path(f"anchor.{args.video}"), video)
+        run.complete()
+    summary = anchor_summary(result)
+    if args.json:
+        print(_dumps(summary))
+    else:
+        gait = summary["steady_gait"]
+        print(
+            f"anchor ({result.geometry.kind} legs): {result.outcome.label} "
+            f"({result.outcome.message}); {result.n_strides} strides in "
+            f"{result.simulated_time:.3g} s, {result.real_time_factor:.0f}x real time"
+        )
+        if gait:
+            print(
+                f"steady gait: speed {gait['speed']:.3f} m/s, apex height "
+                f"{gait['apex_height']:.4f} m, stride time {gait['stride_time']:.4f} s, "
+                f"duty factor {gait['duty_factor']:.3f}, pitch amplitude "
+                f"{math.degrees(gait['pitch_amplitude']):.2f} degrees"
+            )
+        extra = f" and anchor.{args.video} ({drawn})" if drawn else ""
+        print(
+            f"wrote {args.out}/trajectory.csv, legs.csv, strides.csv, summary.json, "
+            f"model.xml, figure4.png{extra}"
+        )
+    return 0
+
+
 RESUMABLE = ("stability-map", "continue", "reproduce")
 
 COMMANDS = {
@@ -1080,6 +1176,7 @@ COMMANDS = {
     "leg-stiffness": _leg_stiffness,
     "animate": _animate,
     "gait-plots": _gait_plots,
+    "anchor": _anchor,
 }
 
 
