@@ -264,7 +264,10 @@ def build_mjcf(model, params: AnchorParams) -> str:
     for i in range(N_LEGS):
         hx = p.hip_x[HIP_OF_LEG[i]]
         lines.append(f'<body name="leg{i}" pos="{hx!r} 0 0">')
-        lines.append(f'<joint name="hip{i}" type="hinge" axis="0 1 0" limited="false"/>')
+        lines.append(
+            f'<joint name="hip{i}" type="hinge" axis="0 1 0" armature="{p.armature!r}" '
+            'limited="false"/>'
+        )
         if geo.kind == "spring":
             m_foot = geo.mass * p.foot_mass_fraction
             m_rod = geo.mass - m_foot

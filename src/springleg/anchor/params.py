@@ -15,6 +15,7 @@ reading here is a documented choice (docs/anchor.md gives each one's source or r
 | ``offset`` | hip angle at the middle of the slow sweep (None: the leg's default) | rad |
 | ``kp``, ``kv`` | hip servo gains | N m/rad, N m s/rad |
 | ``torque_limit`` | hip torque limit | N m |
+| ``armature`` | the motor's rotor inertia reflected through the gearbox, at the hip | kg m^2 |
 | ``share`` | "leg": each leg is the ``[leg]`` table; "tripod": a tripod is | |
 | ``timestep`` | physics step | s |
 | ``sample_dt`` | interval of the recorded samples | s |
@@ -65,6 +66,9 @@ class AnchorParams:
         Hip servo stiffness (N m/rad) and damping (N m s/rad).
     torque_limit : float
         Largest hip torque (N m).
+    armature : float
+        The hip motor's rotor inertia reflected through its gearbox (kg m^2): MuJoCo's
+        joint armature on each hip.
     share : {"leg", "tripod"}
         "leg": every leg has the ``[leg]`` table's stiffness and the model's damping;
         "tripod": each has a third of them, so a tripod is the template's virtual leg.
@@ -104,7 +108,8 @@ class AnchorParams:
     offset: float | None = None
     kp: float = 30.0
     kv: float = 0.5
-    torque_limit: float = 2.0
+    torque_limit: float = 4.0
+    armature: float = 1.0e-3
     share: str = "leg"
     timestep: float = 0.001
     sample_dt: float = 0.004
@@ -144,6 +149,7 @@ class AnchorParams:
         v.positive("kp", self.kp, "N m/rad")
         v.nonnegative("kv", self.kv, "N m s/rad")
         v.positive("torque_limit", self.torque_limit, "N m")
+        v.nonnegative("armature", self.armature, "kg m^2")
         v.choice("share", self.share, SHARES)
         v.choice("law_angle", self.law_angle, LAW_ANGLES)
         v.positive("timestep", self.timestep, "s")

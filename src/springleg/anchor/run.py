@@ -27,10 +27,12 @@ the anchor as follows (SI units, angles in rad):
 - ``touchdown_vy``, ``liftoff_vx``, ``liftoff_vy``: the body's velocity there;
 - ``max_compression``: the largest leg deflection in the stance (spring: l0 - r; PRBM: the
   pivot's rotation times the pivot-to-contact chord);
-- ``motor_work``: the hip servos' work between the apexes; ``damper_loss``: the leg
-  dampers' dissipation; ``spring_work``: the legs' springs' work on the robot (the fall of
-  their stored energy); ``slide_work``: the work of the ground contacts (the balance of the
-  robot's energy: negative where contacts dissipate); ``touchdown_work``: 0 (the anchor's hip
+- ``motor_work``: the hip servos' net work between the apexes (an ideal motor: negative
+  work, braking, is returned); ``damper_loss``: the leg
+  dampers' dissipation; ``spring_work``: the legs' springs' work on the robot (for a
+  constant law, the fall of their stored energy); ``slide_work``: the work of the ground
+  contacts (the balance of the robot's kinetic and gravitational energy: negative where
+  contacts dissipate); ``touchdown_work``: 0 (the anchor's hip
   is never moved impulsively, unlike the template's at touchdown); ``spring_energy_lost``:
   the carrying tripod's stored energy at liftoff; ``steps``: physics steps between apexes.
 """
@@ -109,9 +111,12 @@ class AnchorSamples:
     spring_energy : ndarray, shape (n, 6)
         Energy stored in each leg's spring (J).
     energy : ndarray
-        Kinetic plus gravitational energy of the whole robot plus stored spring energy (J).
+        Kinetic plus gravitational energy of the whole robot (J): its change is the work of
+        the servos, springs, dampers and ground contacts.
     motor_work, damper_loss : ndarray
         The hip servos' work and the leg dampers' dissipation since the start (J).
+    spring_work : ndarray
+        The legs' springs' work on the robot since the start (J).
     qpos : ndarray, shape (n, nq)
         MuJoCo's generalised positions (for drawing the robot again).
     """
@@ -134,6 +139,7 @@ class AnchorSamples:
     energy: np.ndarray
     motor_work: np.ndarray
     damper_loss: np.ndarray
+    spring_work: np.ndarray
     qpos: np.ndarray
 
 
@@ -318,7 +324,6 @@ def simulate_anchor(
     # sensordata: 6 x 3 leg forces (the leg's force on the ground), body contact, 6 torques
     s_force = slice(0, 3 * N_LEGS)
     s_body = 3 * N_LEGS
-    s_torque = slice(3 * N_LEGS + 1, 4 * N_LEGS + 1)
     total_mass = float(np.sum(m.body_mass))
 
     # initial state and the clocks' start: the fall to the touchdown height
@@ -384,9 +389,12 @@ def simulate_anchor(
     per_sample = nstep * n_sub
     n = math.ceil(seconds / (per_sample * dt) - 1e-9) + 1
     n_steps = (n - 1) * per_sample
+    stepper = _Stepper(mujoco, m, params)
     w0, c0 = time.perf_counter(), time.process_time()
     if angle_laws and params.law_angle == "measured":
-        T, Q, V, SD, W = _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs)
+        T, Q, V, SD, TAU, W = _run_stepwise(
+            mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs, stepper
+        )
     else:
 
         def controls(times):
@@ -405,7 +413,7 @@ def simulate_anchor(
                 out[:, legs_of[c]] = np.asarray(clocks[c].rate(times)).reshape(-1, 1)
             return out
 
-        T, Q, V, SD, W = _run_rollout(mujoco, m, d, n_steps, per_sample, controls)
+        T, Q, V, SD, TAU, W = _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper)
     # the robot's energy at each sample: kinetic from the mass matrix, gravitational from the
     # centre of mass
     KE = np.zeros(len(T))
@@ -435,7 +443,8 @@ def simulate_anchor(
         if idx.size and idx[0] <= last and (idx[0] < last or outcome.ok):
             outcome, last = kind, int(idx[0])
     cut = slice(0, last + 1)
-    T, Q, V, SD, W, KE, COMZ = T[cut], Q[cut], V[cut], SD[cut], W[cut], KE[cut], COMZ[cut]
+    T, Q, V, SD, TAU, W = T[cut], Q[cut], V[cut], SD[cut], TAU[cut], W[cut]
+    KE, COMZ = KE[cut], COMZ[cut]
     steps = int(last * per_sample)
 
     pitch = Q[:, root[2]]
@@ -454,7 +463,7 @@ def simulate_anchor(
         u = 0.5 * geo.torsion_stiffness * defl * defl
         length = 2.0 * leg.radius * np.cos(chord)
     f = -SD[:, s_force].reshape(-1, N_LEGS, 3)
-    torque = SD[:, s_torque]
+    torque = TAU
     target = np.zeros_like(hip)
     for c in (0, 1):
         target[:, legs_of[c]] = np.asarray(clocks[c].angle(T)).reshape(-1, 1)
@@ -474,9 +483,10 @@ def simulate_anchor(
         deflection=defl,
         leg_length=length,
         spring_energy=u,
-        energy=KE + total_mass * g * COMZ + u.sum(axis=1),
+        energy=KE + total_mass * g * COMZ,
         motor_work=W[:, 0],
-        damper_loss=W[:, 1],
+        spring_work=W[:, 1],
+        damper_loss=W[:, 2],
         qpos=Q,
     )
     strides = anchor_strides(
@@ -510,21 +520,62 @@ def _mul_m(mujoco, m, d, vec):
     return out
 
 
-def _powers(m, qvel, sensordata, hip_v, sp_v, damping):
-    """Hip servos' power and leg dampers' dissipation (W) from velocities and torques."""
-    torque = sensordata[:, 3 * N_LEGS + 1 : 4 * N_LEGS + 1]
-    motor = np.sum(torque * qvel[:, hip_v], axis=1)
-    damper = np.sum(damping * qvel[:, sp_v] ** 2, axis=1)
-    return motor, damper
+class _Stepper:
+    """Indices and gains for the work of the hip servos and the leg dampers, step by step.
+
+    MuJoCo's implicit integrator applies the servo's damping and the legs' dampers at the
+    velocity at the end of a step; the torque a step applies is therefore
+    clip(kp (act_k - theta_k) - kv theta'_{k+1}), and its work over the step is that torque
+    times the mean of the velocities at both ends (which is what the step's change of
+    kinetic energy contains).  A servo's explicit force, read before the step, would
+    misstate the work by the order of dt kv / J per step.
+    """
+
+    def __init__(self, mujoco, m, params: AnchorParams):
+        names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
+        self.hip_q = np.array([m.jnt_qposadr[names.index(f"hip{i}")] for i in range(N_LEGS)])
+        self.hip_v = np.array([m.jnt_dofadr[names.index(f"hip{i}")] for i in range(N_LEGS)])
+        sp = "slide" if "slide0" in names else "pivot"
+        self.sp_v = np.array([m.jnt_dofadr[names.index(f"{sp}{i}")] for i in range(N_LEGS)])
+        self.damping = m.dof_damping[self.sp_v].copy()
+        self.sp_q = np.array([m.jnt_qposadr[names.index(f"{sp}{i}")] for i in range(N_LEGS)])
+        self.stiffness = m.jnt_stiffness[[names.index(f"{sp}{i}") for i in range(N_LEGS)]].copy()
+        self.springref = m.qpos_spring[self.sp_q].copy()
+        self.law_controls = m.nu > N_LEGS  # the spring is the two actuators on its slide
+        self.kp, self.kv, self.limit = params.kp, params.kv, params.torque_limit
+        self.dt = m.opt.timestep
+
+    def torque(self, q0, act0, v1):
+        """The torques of steps from (theta_k, act_k) to theta'_{k+1} (arrays, legs last)."""
+        tau = self.kp * (act0 - q0[..., self.hip_q]) - self.kv * v1[..., self.hip_v]
+        return np.clip(tau, -self.limit, self.limit)
+
+    def spring_force(self, q0, ctrl):
+        """The legs' spring forces (N, or N m at a PRBM pivot) at the start of steps: MuJoCo
+        applies stiffness and actuator forces at the step's start."""
+        x = q0[..., self.sp_q]
+        if self.law_controls:
+            return ctrl[..., N_LEGS + 1 : 3 * N_LEGS : 2] - ctrl[..., N_LEGS : 3 * N_LEGS : 2] * x
+        return -self.stiffness * (x - self.springref)
+
+    def work(self, tau, f_spring, v0, v1):
+        """(motor work, spring work, damper loss) of each step (J)."""
+        hv, sv = self.hip_v, self.sp_v
+        mid_h = 0.5 * (v0[..., hv] + v1[..., hv])
+        mid_s = 0.5 * (v0[..., sv] + v1[..., sv])
+        motor = np.sum(tau * mid_h, axis=-1) * self.dt
+        spring = np.sum(f_spring * mid_s, axis=-1) * self.dt
+        damper = np.sum(self.damping * v1[..., sv] * mid_s, axis=-1) * self.dt
+        return motor, spring, damper
 
 
-def _run_rollout(mujoco, m, d, n_steps, per_sample, controls):
+def _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper):
     """MuJoCo-native legs: the whole run in C (``mujoco.rollout``), in chunks of steps.
 
     ``controls(times)`` gives the controls of the steps between ``times``: the servo's is
     the exact discrete rate of its activation, (A(t_{k+1}) - A(t_k)) / dt, so that the
     integrator holds the clock's target (with its feed-forward) at every step; work
-    integrals use every step.  Returns sample times, qpos, qvel, sensordata and
+    integrals use every step.  Returns sample times, qpos, qvel, sensordata, hip torques and
     the cumulative (motor work, damper loss) at the samples."""
     from mujoco import rollout
 
@@ -532,69 +583,69 @@ def _run_rollout(mujoco, m, d, n_steps, per_sample, controls):
     spec = mujoco.mjtState.mjSTATE_FULLPHYSICS
     state = np.zeros(mujoco.mj_stateSize(m, spec))
     mujoco.mj_getState(m, d, state, spec)
-    nq, nv = m.nq, m.nv
-    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
-    hip_v = np.array([m.jnt_dofadr[names.index(f"hip{i}")] for i in range(N_LEGS)])
-    sp = "slide" if "slide0" in names else "pivot"
-    sp_v = np.array([m.jnt_dofadr[names.index(f"{sp}{i}")] for i in range(N_LEGS)])
-    damping = m.dof_damping[sp_v]
+    nq, nv, na = m.nq, m.nv, m.na
     mujoco.mj_forward(m, d)
-    T, Q, V, SD, W = [d.time], [d.qpos.copy()], [d.qvel.copy()], [d.sensordata.copy()], []
-    p0, l0 = _powers(m, d.qvel[None], d.sensordata[None], hip_v, sp_v, damping)
-    work = np.zeros(2)
-    W.append(work.copy())
+    T, Q, V, SD = [d.time], [d.qpos.copy()], [d.qvel.copy()], [d.sensordata.copy()]
+    TAU, W = [stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel)], [np.zeros(3)]
+    work = np.zeros(3)
     chunk = max(per_sample, (2000 // per_sample) * per_sample)
     done = 0
     t = d.time
-    prev = np.array([p0[0], l0[0]])
     while done < n_steps:
         k = min(chunk, n_steps - done)
         times = t + dt * np.arange(k + 1)
-        out, sd = rollout.rollout(m, d, state[None], controls(times)[None])
+        ctrl = controls(times)
+        out, sd = rollout.rollout(m, d, state[None], ctrl[None])
         out, sd = out[0], sd[0]
-        qpos = out[:, 1 : 1 + nq]
-        qvel = out[:, 1 + nq : 1 + nq + nv]
-        mp, dp = _powers(m, qvel, sd, hip_v, sp_v, damping)
-        pw = np.stack([mp, dp], axis=1)
-        both = np.vstack([prev[None], pw])
-        cum = work + np.cumsum(0.5 * (both[1:] + both[:-1]) * dt, axis=0)
+        both = np.vstack([state[None], out])
+        qpos = both[:, 1 : 1 + nq]
+        qvel = both[:, 1 + nq : 1 + nq + nv]
+        act = both[:, 1 + nq + nv : 1 + nq + nv + na][:, :N_LEGS]
+        tau = stepper.torque(qpos[:-1], act[:-1], qvel[1:])
+        parts = stepper.work(tau, stepper.spring_force(qpos[:-1], ctrl), qvel[:-1], qvel[1:])
+        cum = work + np.cumsum(np.stack(parts, axis=1), axis=0)
         pick = np.arange(per_sample - 1, k, per_sample)
         T.extend(out[pick, 0])
-        Q.extend(qpos[pick])
-        V.extend(qvel[pick])
+        Q.extend(qpos[1:][pick])
+        V.extend(qvel[1:][pick])
         SD.extend(sd[pick])
+        TAU.extend(tau[pick])
         W.extend(cum[pick])
-        work, prev = cum[-1], pw[-1]
+        work = cum[-1]
         state = out[-1].copy()
         t = float(out[-1, 0])
         done += k
         if not np.all(np.isfinite(qpos)) or np.any(sd[:, 3 * N_LEGS] > 0):
             break  # fell or blew up: the outcome is read from the samples
-    return np.array(T), np.array(Q), np.array(V), np.array(SD), np.array(W)
+    arrays = (T, Q, V, SD, TAU, W)
+    return tuple(np.array(a) for a in arrays)
 
 
-def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs):
+def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs, stepper):
     """Angle-dependent spring laws at the measured angle: Python sets k(phi) and
     k(phi) l0(phi) every ``nstep`` steps, and the servos' activation and rate on the clock's
-    closed form (plain floats: this loop is the run's cost)."""
+    closed form (plain floats: this loop is the run's cost); one step per call, for the
+    work of each step."""
     dt = m.opt.timestep
-    names = [mujoco.mj_id2name(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in range(m.njnt)]
-    hip_v = np.array([m.jnt_dofadr[names.index(f"hip{i}")] for i in range(N_LEGS)])
-    sp_v = np.array([m.jnt_dofadr[names.index(f"slide{i}")] for i in range(N_LEGS)])
-    damping = m.dof_damping[sp_v]
     T = np.zeros(n)
     Q = np.zeros((n, m.nq))
     V = np.zeros((n, m.nv))
     SD = np.zeros((n, m.nsensordata))
+    TAU = np.zeros((n, N_LEGS))
+    W = np.zeros((n, 3))
     h = nstep * dt
     act, ctrl = d.act, d.ctrl
     groups = [(TRIPOD_A, clocks[0]), (TRIPOD_B, clocks[1])]
     body = 3 * N_LEGS
+    work = np.zeros(3)
+    tau = stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel)
     for j in range(n):
         T[j] = d.time
         Q[j] = d.qpos
         V[j] = d.qvel
         SD[j] = d.sensordata
+        TAU[j] = tau
+        W[j] = work
         if j == n - 1 or not math.isfinite(Q[j, 1]) or SD[j, body] > 0:
             n = j + 1
             break
@@ -608,13 +659,13 @@ def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs):
                 for i in legs:
                     act[i] = a0
                     ctrl[i] = rate
-            mujoco.mj_step(m, d, nstep)
-    T, Q, V, SD = T[:n], Q[:n], V[:n], SD[:n]
-    # work integrals from the samples (trapezoid): the rollout path integrates every step
-    mp, dp = _powers(m, V, SD, hip_v, sp_v, damping)
-    pw = np.stack([mp, dp], axis=1)
-    W = np.vstack([np.zeros(2), np.cumsum(0.5 * (pw[1:] + pw[:-1]) * np.diff(T)[:, None], axis=0)])
-    return T, Q, V, SD, W
+            for _ in range(nstep):
+                q0, a0v, v0 = d.qpos.copy(), d.act[:N_LEGS].copy(), d.qvel.copy()
+                f_spring = stepper.spring_force(q0, ctrl)
+                mujoco.mj_step(m, d)
+                tau = stepper.torque(q0, a0v, d.qvel)
+                work += stepper.work(tau, f_spring, v0, d.qvel)
+    return T[:n], Q[:n], V[:n], SD[:n], TAU[:n], W[:n]
 
 
 def _link_chord(model, geo: LegGeometry) -> float:
@@ -709,7 +760,6 @@ def anchor_strides(
     cols: dict[str, list] = {k: [] for k in _COLUMNS}
     dt = np.diff(s.t)
     cum_motor, cum_damp = s.motor_work, s.damper_loss
-    u_total = s.spring_energy.sum(axis=1)
     scale = link_chord if geo.kind == "prbm" else 1.0
     for a0, a1 in zip(apex[:-1], apex[1:], strict=True):
         win = slice(a0, a1 + 1)
@@ -727,6 +777,7 @@ def anchor_strides(
         d_e = s.energy[a1] - s.energy[a0]
         w_m = cum_motor[a1] - cum_motor[a0]
         w_d = cum_damp[a1] - cum_damp[a0]
+        w_s = s.spring_work[a1] - s.spring_work[a0]
         defl = np.abs(s.deflection[td : lo + 1][:, legs]) * scale
         row = {
             "apex_height": s.y[a1],
@@ -747,8 +798,8 @@ def anchor_strides(
             "touchdown_work": 0.0,
             "motor_work": w_m,
             "damper_loss": w_d,
-            "spring_work": u_total[a0] - u_total[a1],
-            "slide_work": d_e - w_m + w_d,
+            "spring_work": w_s,
+            "slide_work": d_e - w_m - w_s + w_d,
             "spring_energy_lost": float(s.spring_energy[lo, legs].sum()),
             "steps": (a1 - a0) * steps_per_sample,
         }
