@@ -194,9 +194,9 @@ def _capsules(rl: float, s0: float, s1: float, origin, radius: float, mass: floa
     for a, b in zip(edges[:-1], edges[1:], strict=True):
         xa, za = _arc_point(rl, a)
         xb, zb = _arc_point(rl, b)
-        m = mass * (b - a) / (s1 - s0)
+        m = float(mass * (b - a) / (s1 - s0))
         out.append(
-            f'<geom class="leg" type="capsule" size="{radius:.6g}" mass="{m:.6g}" '
+            f'<geom class="leg" type="capsule" size="{radius:.6g}" mass="{m!r}" '
             f'fromto="{xa - origin[0]:.8g} 0 {za - origin[1]:.8g} '
             f'{xb - origin[0]:.8g} 0 {zb - origin[1]:.8g}"/>'
         )

@@ -524,11 +524,11 @@ class _Stepper:
     """Indices and gains for the work of the hip servos and the leg dampers, step by step.
 
     MuJoCo's implicit integrator applies the servo's damping and the legs' dampers at the
-    velocity at the end of a step; the torque a step applies is therefore
-    clip(kp (act_k - theta_k) - kv theta'_{k+1}), and its work over the step is that torque
-    times the mean of the velocities at both ends (which is what the step's change of
-    kinetic energy contains).  A servo's explicit force, read before the step, would
-    misstate the work by the order of dt kv / J per step.
+    velocity at the end of a step (unless the servo's force is clipped at the torque limit);
+    the torque a step applies is therefore kp (act_k - theta_k) - kv theta'_{k+1}, and its
+    work over the step is that torque times the mean of the velocities at both ends (which
+    is what the step's change of kinetic energy contains).  A servo's explicit force, read
+    before the step, would misstate the work by the order of dt kv / J per step.
     """
 
     def __init__(self, mujoco, m, params: AnchorParams):
@@ -545,10 +545,16 @@ class _Stepper:
         self.kp, self.kv, self.limit = params.kp, params.kv, params.torque_limit
         self.dt = m.opt.timestep
 
-    def torque(self, q0, act0, v1):
-        """The torques of steps from (theta_k, act_k) to theta'_{k+1} (arrays, legs last)."""
-        tau = self.kp * (act0 - q0[..., self.hip_q]) - self.kv * v1[..., self.hip_v]
-        return np.clip(tau, -self.limit, self.limit)
+    def torque(self, q0, act0, v0, v1):
+        """The torques of steps from (theta_k, theta'_k, act_k) to theta'_{k+1} (arrays, legs
+        last): where the force at the step's start is clipped at the torque limit MuJoCo
+        applies the clipped force (its velocity derivative is zero there), elsewhere the
+        servo's damping acts at the end-of-step velocity."""
+        spring = self.kp * (act0 - q0[..., self.hip_q])
+        explicit = spring - self.kv * v0[..., self.hip_v]
+        clipped = np.abs(explicit) >= self.limit
+        implicit = spring - self.kv * v1[..., self.hip_v]
+        return np.where(clipped, np.clip(explicit, -self.limit, self.limit), implicit)
 
     def spring_force(self, q0, ctrl):
         """The legs' spring forces (N, or N m at a PRBM pivot) at the start of steps: MuJoCo
@@ -586,7 +592,7 @@ def _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper):
     nq, nv, na = m.nq, m.nv, m.na
     mujoco.mj_forward(m, d)
     T, Q, V, SD = [d.time], [d.qpos.copy()], [d.qvel.copy()], [d.sensordata.copy()]
-    TAU, W = [stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel)], [np.zeros(3)]
+    TAU, W = [stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel, d.qvel)], [np.zeros(3)]
     work = np.zeros(3)
     chunk = max(per_sample, (2000 // per_sample) * per_sample)
     done = 0
@@ -601,7 +607,7 @@ def _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper):
         qpos = both[:, 1 : 1 + nq]
         qvel = both[:, 1 + nq : 1 + nq + nv]
         act = both[:, 1 + nq + nv : 1 + nq + nv + na][:, :N_LEGS]
-        tau = stepper.torque(qpos[:-1], act[:-1], qvel[1:])
+        tau = stepper.torque(qpos[:-1], act[:-1], qvel[:-1], qvel[1:])
         parts = stepper.work(tau, stepper.spring_force(qpos[:-1], ctrl), qvel[:-1], qvel[1:])
         cum = work + np.cumsum(np.stack(parts, axis=1), axis=0)
         pick = np.arange(per_sample - 1, k, per_sample)
@@ -638,7 +644,7 @@ def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs, ste
     groups = [(TRIPOD_A, clocks[0]), (TRIPOD_B, clocks[1])]
     body = 3 * N_LEGS
     work = np.zeros(3)
-    tau = stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel)
+    tau = stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel, d.qvel)
     for j in range(n):
         T[j] = d.time
         Q[j] = d.qpos
@@ -663,7 +669,7 @@ def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs, ste
                 q0, a0v, v0 = d.qpos.copy(), d.act[:N_LEGS].copy(), d.qvel.copy()
                 f_spring = stepper.spring_force(q0, ctrl)
                 mujoco.mj_step(m, d)
-                tau = stepper.torque(q0, a0v, d.qvel)
+                tau = stepper.torque(q0, a0v, v0, d.qvel)
                 work += stepper.work(tau, f_spring, v0, d.qvel)
     return T[:n], Q[:n], V[:n], SD[:n], TAU[:n], W[:n]
 
