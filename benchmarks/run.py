@@ -1,4 +1,4 @@
-"""Benchmarks of issue 11, side by side in one run: ``make bench`` (python benchmarks/run.py).
+"""Benchmarks of issues 11 and 12 side by side: ``make bench`` (python benchmarks/run.py).
 
     python benchmarks/run.py [--quick] [--sections 1,4]
 
@@ -30,6 +30,12 @@ issue's target beside it and PASS or short.
 4. The PRBM and elastica C-legs against the cosine law, per stride and per integration step.
 5. The user's path: ``springleg simulate examples/human.toml --json --strides N`` beside
    ``simulate()`` alone, at 10^4 and 10^5 strides: marginal strides per second of each.
+6. The hexapod anchor in MuJoCo (issue 12: at least 100 x real time on one core): physics
+   steps per second and seconds of motion per second, per leg type (the spring leg of
+   examples/edubot-tripod.toml, the C-leg laws of examples/edubot-rolling.toml read at the
+   measured and at the clock's angle, the PRBM C-leg of examples/edubot-prbm.toml), on
+   processor time (one core's work, which other jobs on a shared machine do not inflate)
+   and on the wall clock; best of three runs.
 """
 
 from __future__ import annotations
@@ -101,10 +107,12 @@ class Spec:
     map_subset: int
     cli_strides: tuple[int, int]
     warm_runs: int  # fresh processes with a warm cache (best is reported)
+    anchor_seconds: float = 10.0  # s of motion per anchor run
 
 
 FULL = Spec("full", 20_000, 20_000, 5, 8, 0.5, 2000, 100, 8, (10_000, 100_000), 3)
-QUICK = Spec("quick", 2_000, 4_000, 3, 3, 0.1, 500, 20, 2, (1_000, 10_000), 1)
+QUICK = Spec("quick", 2_000, 4_000, 3, 3, 0.1, 500, 20, 2, (1_000, 10_000), 1, anchor_seconds=2.0)
+TARGET_ANCHOR = 100.0  # issue 12: seconds of motion per second, one core
 
 
 def verdict(ok: bool) -> str:
@@ -669,6 +677,49 @@ def cli_benchmark(spec: Spec):
     return rate_api, rate_cli
 
 
+# ---------------------------------------------------------------------------- 6. anchor
+
+
+def anchor_benchmark(spec: Spec):
+    try:
+        from springleg.anchor import AnchorParams, simulate_anchor
+    except ImportError:  # pragma: no cover - the anchor extra
+        print("\n6. the anchor: mujoco is not installed (pip install 'springleg[anchor]')")
+        return {}
+    cases = (
+        ("spring leg (MuJoCo-native)", "edubot-tripod", {"share": "tripod"}),
+        ("spring leg, timestep 0.5 ms", "edubot-tripod", {"share": "tripod", "timestep": 5e-4}),
+        ("C-leg laws, measured angle (Python)", "edubot-rolling", {}),
+        ("C-leg laws, clock's angle (native)", "edubot-rolling", {"law_angle": "clock"}),
+        ("PRBM C-leg (capsules, torsion spring)", "edubot-prbm", {}),
+    )
+    print(
+        f"\n6. the anchor, {spec.anchor_seconds:g} s of motion per run, best of 3 "
+        f"(target {TARGET_ANCHOR:g}x real time on one core)"
+    )
+    print(
+        f"   {'legs':40s} {'steps/s':>9s} {'x real (cpu)':>13s} {'x real (wall)':>14s} "
+        f"{'strides':>8s}"
+    )
+    out = {}
+    for label, name, kw in cases:
+        cfg = sl.load_config(ROOT / "examples" / f"{name}.toml")
+        params = AnchorParams(**kw)
+        simulate_anchor(cfg.model, cfg.initial, params, seconds=0.2)  # warm up
+        best = None
+        for _ in range(3):
+            r = simulate_anchor(cfg.model, cfg.initial, params, seconds=spec.anchor_seconds)
+            if best is None or r.cpu_time < best.cpu_time:
+                best = r
+        rtf = best.cpu_real_time_factor
+        print(
+            f"   {label:40s} {best.steps / best.cpu_time:9.0f} {rtf:12.0f}x "
+            f"{best.real_time_factor:13.0f}x {best.n_strides:8d}  {verdict(rtf >= TARGET_ANCHOR)}"
+        )
+        out[label] = rtf
+    return out
+
+
 # ---------------------------------------------------------------------------- main
 
 SECTIONS = {
@@ -677,9 +728,10 @@ SECTIONS = {
     3: map_benchmark,
     4: law_benchmark,
     5: cli_benchmark,
+    6: anchor_benchmark,
 }
 # the map's process pool runs last, after the timings that a loaded machine would disturb
-ORDER = (1, 2, 4, 5, 3)
+ORDER = (1, 2, 4, 5, 6, 3)
 
 
 def parse_sections(text: str) -> tuple[int, ...]:
@@ -689,7 +741,7 @@ def parse_sections(text: str) -> tuple[int, ...]:
         chosen = set()
     if not chosen or not chosen <= set(SECTIONS):
         raise argparse.ArgumentTypeError(
-            f"sections must be a comma-separated list of 1 to 5, got {text!r}"
+            f"sections must be a comma-separated list of 1 to 6, got {text!r}"
         )
     return tuple(s for s in ORDER if s in chosen)
 

@@ -295,7 +295,7 @@ def test_angle_laws_measured_and_clock_agree_in_flight():
         ({"hip_x": (0.0, 0.1, -0.1)}, "front > middle > rear"),
         ({"hip_x": (0.5, 0.0, -0.1)}, "outside the body"),
         ({"share": "both"}, "share"),
-        ({"timestep": 0.004, "control_dt": 0.004, "sample_dt": 0.004}, "solref time"),
+        ({"timestep": 0.004, "control_dt": 0.004, "sample_dt": 0.008}, "solref time"),
         ({"control_dt": 0.0001}, "shorter than the timestep"),
         ({"solimp": (0.9, 1.5, 0.001)}, "solimp"),
         ({"torque_limit": -1.0}, "torque_limit"),

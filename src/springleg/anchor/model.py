@@ -42,7 +42,7 @@ TRIPOD_A = (0, 2, 4)
 TRIPOD_B = (1, 3, 5)
 HIP_OF_LEG = (0, 0, 1, 1, 2, 2)  # front, front, middle, middle, rear, rear
 FOOT_RADIUS = 0.008  # m: the spring leg's foot sphere
-SEGMENT_ANGLE = math.radians(15.0)  # the largest arc one capsule of a C-leg spans
+SEGMENT_ANGLE = math.radians(20.0)  # the largest arc one capsule of a C-leg spans
 
 
 @dataclass(frozen=True)
@@ -239,7 +239,7 @@ def build_mjcf(model, params: AnchorParams) -> str:
         '<compiler angle="radian" autolimits="true"/>',
         f'<option timestep="{p.timestep!r}" gravity="0 0 {-model.gravity!r}" '
         'integrator="implicitfast" cone="pyramidal" solver="Newton" iterations="20" '
-        'tolerance="1e-7"/>',
+        'tolerance="1e-7"><flag energy="enable"/></option>',
         '<size memory="4M"/>',
         "<default>",
         f'<geom solref="{p.solref[0]!r} {p.solref[1]!r}" '
@@ -324,7 +324,7 @@ def build_mjcf(model, params: AnchorParams) -> str:
             lines.append(f'<general name="spring_kl{i}" joint="slide{i}" gainprm="1"/>')
     lines.append("</actuator>")
     # the ground's net force on each leg (world frame; the sensor gives the leg's force on
-    # the ground), the body's contact (a fall) and each servo's torque
+    # the ground), the body's contact (a fall), each servo's torque, the robot's energy
     lines.append("<sensor>")
     for i in range(N_LEGS):
         lines.append(
@@ -333,6 +333,7 @@ def build_mjcf(model, params: AnchorParams) -> str:
     lines.append('<contact name="body_contact" body1="torso" data="found"/>')
     for i in range(N_LEGS):
         lines.append(f'<actuatorfrc name="torque{i}" actuator="servo{i}"/>')
+    lines += ['<e_kinetic name="kinetic"/>', '<e_potential name="potential"/>']
     lines += ["</sensor>", "</mujoco>"]
     return "\n".join(lines)
 

@@ -75,7 +75,8 @@ class AnchorParams:
     timestep : float
         Physics step (s).
     sample_dt : float
-        Interval between recorded samples (s), a whole number of ``control_dt``.
+        Interval between recorded samples (s), a whole number of ``control_dt`` and at least
+        two timesteps.
     control_dt : float
         Interval between updates of the angle-dependent spring laws k(phi), l0(phi) (s), a
         whole number of physics steps.  The clock needs no updates: the servo's integrator
@@ -155,6 +156,12 @@ class AnchorParams:
         v.positive("timestep", self.timestep, "s")
         v.positive("control_dt", self.control_dt, "s")
         v.positive("sample_dt", self.sample_dt, "s")
+        if self.sample_dt < 2 * self.timestep * (1 - 1e-9):
+            # MuJoCo's kinetic-energy sensor is read a step late: a sample needs two steps
+            raise SpringlegError(
+                f"sample_dt {v.short(self.sample_dt)} s is shorter than two timesteps "
+                f"({v.short(2 * self.timestep)} s): lengthen it"
+            )
         if self.sample_dt < self.control_dt * (1 - 1e-9):
             raise SpringlegError(
                 f"sample_dt {v.short(self.sample_dt)} s is shorter than control_dt "

@@ -62,6 +62,7 @@ from springleg.anchor.params import AnchorParams
 from springleg.errors import SpringlegError
 
 MAX_SECONDS = 600.0  # ten minutes of motion: more is a mistake, not a request
+KINETIC = 4 * N_LEGS + 1  # sensordata: 6 x 3 leg forces, body contact, 6 torques, energies
 LOAD_SHARE = 0.02  # a tripod is in stance while its ground force exceeds this share of M g
 TIP_ANGLE = math.radians(60.0)
 
@@ -247,7 +248,7 @@ def _law_tables(model, geo: LegGeometry):
     laws, interpolated at the control rate), per leg under the share."""
     leg = model.leg
     phi0 = leg.touchdown_angle
-    grid = np.linspace(-phi0, phi0, 2001)
+    grid = np.linspace(-phi0, phi0, 401)
     scale = geo.stiffness / leg.stiffness.stiffness
     k = np.array([leg.stiffness_at(float(p)) for p in grid]) * scale
     l0 = np.array([leg.rest_length_at(float(p)) for p in grid])
@@ -320,10 +321,10 @@ def simulate_anchor(
     hip_v = np.array([m.jnt_dofadr[jid(f"hip{i}")] for i in range(N_LEGS)])
     spring_name = "slide" if geo.kind == "spring" else "pivot"
     sp_q = np.array([m.jnt_qposadr[jid(f"{spring_name}{i}")] for i in range(N_LEGS)])
-    torso = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "torso")
     # sensordata: 6 x 3 leg forces (the leg's force on the ground), body contact, 6 torques
     s_force = slice(0, 3 * N_LEGS)
     s_body = 3 * N_LEGS
+    s_energy = KINETIC  # kinetic, then potential
     total_mass = float(np.sum(m.body_mass))
 
     # initial state and the clocks' start: the fall to the touchdown height
@@ -339,7 +340,12 @@ def simulate_anchor(
     kv_kp = params.kv / params.kp
     angle_laws = geo.kind == "spring" and not geo.native
     if geo.kind == "spring":
-        grid, k_tab, l0_tab = _law_tables(model, geo)
+        if geo.native:  # constant laws: two-point tables
+            grid = np.array([-phi0, phi0])
+            k_tab = np.full(2, geo.stiffness)
+            l0_tab = np.full(2, leg.rest_length.length)
+        else:
+            grid, k_tab, l0_tab = _law_tables(model, geo)
 
     def leg_laws(chord):
         """k and l0 at the chord angle: the laws over the stance sweep [-phi0, phi0]; over
@@ -414,18 +420,12 @@ def simulate_anchor(
             return out
 
         T, Q, V, SD, TAU, W = _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper)
-    # the robot's energy at each sample: kinetic from the mass matrix, gravitational from the
-    # centre of mass
-    KE = np.zeros(len(T))
-    COMZ = np.zeros(len(T))
-    for j in range(len(T)):
-        d.qpos[:] = Q[j]
-        d.qvel[:] = V[j]
-        mujoco.mj_kinematics(m, d)
-        mujoco.mj_comPos(m, d)
-        mujoco.mj_crb(m, d)
-        KE[j] = 0.5 * float(V[j] @ _mul_m(mujoco, m, d, V[j]))
-        COMZ[j] = d.subtree_com[torso, 2]
+    # the robot's kinetic and gravitational energy at each sample, from MuJoCo's energy
+    # sensors (its potential holds the joint springs too: they are taken out)
+    KE = SD[:, s_energy]
+    adr = m.jnt_qposadr  # every joint is a hinge or a slide: one coordinate each
+    spring_pot = 0.5 * np.sum(m.jnt_stiffness * (Q[:, adr] - m.qpos_spring[adr]) ** 2, axis=1)
+    PE = SD[:, s_energy + 1] - spring_pot
     wall = time.perf_counter() - w0
     cpu = time.process_time() - c0
 
@@ -444,7 +444,7 @@ def simulate_anchor(
             outcome, last = kind, int(idx[0])
     cut = slice(0, last + 1)
     T, Q, V, SD, TAU, W = T[cut], Q[cut], V[cut], SD[cut], TAU[cut], W[cut]
-    KE, COMZ = KE[cut], COMZ[cut]
+    KE, PE = KE[cut], PE[cut]
     steps = int(last * per_sample)
 
     pitch = Q[:, root[2]]
@@ -483,7 +483,7 @@ def simulate_anchor(
         deflection=defl,
         leg_length=length,
         spring_energy=u,
-        energy=KE + total_mass * g * COMZ,
+        energy=KE + PE,
         motor_work=W[:, 0],
         spring_work=W[:, 1],
         damper_loss=W[:, 2],
@@ -512,12 +512,6 @@ def simulate_anchor(
         cpu_time=cpu,
         mjcf=xml,
     )
-
-
-def _mul_m(mujoco, m, d, vec):
-    out = np.zeros(m.nv)
-    mujoco.mj_mulM(m, d, out, vec)
-    return out
 
 
 class _Stepper:
@@ -575,14 +569,25 @@ class _Stepper:
         return motor, spring, damper
 
 
+def _sensors_now(d) -> np.ndarray:
+    """The sensors after ``mj_forward``, the energies from the forward pass itself (the
+    energy sensors are read before it computes them)."""
+    out = d.sensordata.copy()
+    out[KINETIC] = d.energy[1]
+    out[KINETIC + 1] = d.energy[0]
+    return out
+
+
 def _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper):
     """MuJoCo-native legs: the whole run in C (``mujoco.rollout``), in chunks of steps.
 
     ``controls(times)`` gives the controls of the steps between ``times``: the servo's is
     the exact discrete rate of its activation, (A(t_{k+1}) - A(t_k)) / dt, so that the
     integrator holds the clock's target (with its feed-forward) at every step; work
-    integrals use every step.  Returns sample times, qpos, qvel, sensordata, hip torques and
-    the cumulative (motor work, damper loss) at the samples."""
+    integrals use every step.  A sample is the state at the start of a step, with that
+    step's sensors (computed on that state), torque and the work done before it.  Returns
+    sample times, qpos, qvel, sensordata, hip torques and the cumulative (motor, spring,
+    damper) work at the samples."""
     from mujoco import rollout
 
     dt = m.opt.timestep
@@ -590,39 +595,49 @@ def _run_rollout(mujoco, m, d, n_steps, per_sample, controls, stepper):
     state = np.zeros(mujoco.mj_stateSize(m, spec))
     mujoco.mj_getState(m, d, state, spec)
     nq, nv, na = m.nq, m.nv, m.na
-    mujoco.mj_forward(m, d)
-    T, Q, V, SD = [d.time], [d.qpos.copy()], [d.qvel.copy()], [d.sensordata.copy()]
-    TAU, W = [stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel, d.qvel)], [np.zeros(3)]
+    T, Q, V, SD, TAU, W = [], [], [], [], [], []
     work = np.zeros(3)
     chunk = max(per_sample, (2000 // per_sample) * per_sample)
     done = 0
-    t = d.time
+    t = float(state[0])
     while done < n_steps:
         k = min(chunk, n_steps - done)
         times = t + dt * np.arange(k + 1)
         ctrl = controls(times)
         out, sd = rollout.rollout(m, d, state[None], ctrl[None])
         out, sd = out[0], sd[0]
-        both = np.vstack([state[None], out])
+        both = np.vstack([state[None], out])  # states 0 .. k of this chunk
         qpos = both[:, 1 : 1 + nq]
         qvel = both[:, 1 + nq : 1 + nq + nv]
         act = both[:, 1 + nq + nv : 1 + nq + nv + na][:, :N_LEGS]
         tau = stepper.torque(qpos[:-1], act[:-1], qvel[:-1], qvel[1:])
         parts = stepper.work(tau, stepper.spring_force(qpos[:-1], ctrl), qvel[:-1], qvel[1:])
-        cum = work + np.cumsum(np.stack(parts, axis=1), axis=0)
-        pick = np.arange(per_sample - 1, k, per_sample)
-        T.extend(out[pick, 0])
-        Q.extend(qpos[1:][pick])
-        V.extend(qvel[1:][pick])
+        before = work + np.vstack([np.zeros(3), np.cumsum(np.stack(parts, axis=1), axis=0)])
+        # MuJoCo's kinetic-energy sensor is a step late (row i + 1 holds state i's)
+        sd = sd.copy()
+        sd[:-1, KINETIC] = sd[1:, KINETIC]
+        pick = np.arange(0, k - 1, per_sample)
+        T.extend(both[pick, 0])
+        Q.extend(qpos[pick])
+        V.extend(qvel[pick])
         SD.extend(sd[pick])
         TAU.extend(tau[pick])
-        W.extend(cum[pick])
-        work = cum[-1]
+        W.extend(before[pick])
+        work = before[-1]
         state = out[-1].copy()
         t = float(out[-1, 0])
         done += k
         if not np.all(np.isfinite(qpos)) or np.any(sd[:, 3 * N_LEGS] > 0):
             break  # fell or blew up: the outcome is read from the samples
+    # the last state, with its sensors
+    mujoco.mj_setState(m, d, state, spec)
+    mujoco.mj_forward(m, d)
+    T.append(d.time)
+    Q.append(d.qpos.copy())
+    V.append(d.qvel.copy())
+    SD.append(_sensors_now(d))
+    TAU.append(TAU[-1] if TAU else np.zeros(N_LEGS))
+    W.append(work)
     arrays = (T, Q, V, SD, TAU, W)
     return tuple(np.array(a) for a in arrays)
 
@@ -631,30 +646,32 @@ def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs, ste
     """Angle-dependent spring laws at the measured angle: Python sets k(phi) and
     k(phi) l0(phi) every ``nstep`` steps, and the servos' activation and rate on the clock's
     closed form (plain floats: this loop is the run's cost); one step per call, for the
-    work of each step."""
+    work of each step.  A sample is the state at the start of an interval, with the
+    sensors MuJoCo computes on it in the interval's first step (its kinetic energy in the
+    second, the sensor being a step late)."""
     dt = m.opt.timestep
     T = np.zeros(n)
     Q = np.zeros((n, m.nq))
     V = np.zeros((n, m.nv))
     SD = np.zeros((n, m.nsensordata))
     TAU = np.zeros((n, N_LEGS))
-    W = np.zeros((n, 3))
+    W = np.zeros((n, 2 + 1))
     h = nstep * dt
     act, ctrl = d.act, d.ctrl
     groups = [(TRIPOD_A, clocks[0]), (TRIPOD_B, clocks[1])]
     body = 3 * N_LEGS
     work = np.zeros(3)
-    tau = stepper.torque(d.qpos, d.act[:N_LEGS], d.qvel, d.qvel)
     for j in range(n):
         T[j] = d.time
         Q[j] = d.qpos
         V[j] = d.qvel
-        SD[j] = d.sensordata
-        TAU[j] = tau
         W[j] = work
-        if j == n - 1 or not math.isfinite(Q[j, 1]) or SD[j, body] > 0:
-            n = j + 1
+        if j == n - 1:  # the last state: its sensors from a forward pass
+            mujoco.mj_forward(m, d)
+            SD[j] = _sensors_now(d)
+            TAU[j] = TAU[j - 1] if j else 0.0
             break
+        step = 0
         for _ in range(n_sub):
             set_springs()
             t = d.time
@@ -671,6 +688,15 @@ def _run_stepwise(mujoco, m, d, n, nstep, n_sub, clocks, kv_kp, set_springs, ste
                 mujoco.mj_step(m, d)
                 tau = stepper.torque(q0, a0v, v0, d.qvel)
                 work += stepper.work(tau, f_spring, v0, d.qvel)
+                if step == 0:
+                    SD[j] = d.sensordata
+                    TAU[j] = tau
+                elif step == 1:
+                    SD[j, KINETIC] = d.sensordata[KINETIC]
+                step += 1
+        if not math.isfinite(Q[j, 1]) or SD[j, body] > 0:
+            n = j + 1
+            break
     return T[:n], Q[:n], V[:n], SD[:n], TAU[:n], W[:n]
 
 
