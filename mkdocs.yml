@@ -37,6 +37,7 @@ nav:
       - The C-leg: c-leg.md
       - The study's open readings: readings.md
       - Extending springleg: extending.md
+      - The hexapod anchor: anchor.md
   - API reference:
       - springleg: api/index.md
       - springleg.models: api/models.md
@@ -44,6 +45,7 @@ nav:
       - springleg.engine: api/engine.md
       - springleg.analysis: api/analysis.md
       - springleg.sweeps: api/sweeps.md
+      - springleg.anchor: api/anchor.md
       - springleg.io: api/io.md
 
 markdown_extensions:

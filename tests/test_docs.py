@@ -34,7 +34,7 @@ from springleg.cli import main
 
 DOCS = [ROOT / "README.md", *sorted((ROOT / "docs").rglob("*.md"))]
 TUTORIALS = sorted((ROOT / "docs" / "tutorials").glob("*.py"))
-SUBPACKAGES = ("analysis", "engine", "legs", "models", "sweeps", "io")
+SUBPACKAGES = ("analysis", "engine", "legs", "models", "sweeps", "anchor", "io")
 # sub-commands that take tens of seconds to minutes as the documents write them
 SLOW_COMMANDS = {"reproduce", "stability-map", "leg-stiffness"}
 

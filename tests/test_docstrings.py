@@ -26,7 +26,10 @@ PENDING = {
 }
 PACKAGES = (
     "springleg",
-    *(f"springleg.{p}" for p in ("models", "legs", "engine", "analysis", "sweeps", "io")),
+    *(
+        f"springleg.{p}"
+        for p in ("models", "legs", "engine", "analysis", "sweeps", "anchor", "io")
+    ),
 )
 _SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}\s*$", re.M)
 
