@@ -287,6 +287,30 @@ def test_angle_laws_measured_and_clock_agree_in_flight():
     assert np.allclose(a.samples.hip_angle, b.samples.hip_angle, atol=0.05)
 
 
+def test_mujoco_elastic_rod_converges_to_the_elastica_cantilever():
+    """The half-circle cantilever (K0 = pi, P = 1) as MuJoCo's elastic rod against
+    springleg's elastica solver (two independent methods): the tip error falls at second
+    order as the vertices double, and is below 0.5 % of the length at 17."""
+    from springleg.anchor import flex_cantilever
+    from springleg.legs.elastica import solve_elastica
+
+    exact = np.array(solve_elastica(math.pi, 0.0, -1.0).tip)
+    err = [
+        np.hypot(*(np.array(flex_cantilever(math.pi, 1.0, vertices=n)) - exact)) for n in (9, 17)
+    ]
+    assert err[1] < 5e-3
+    assert 1.5 < math.log2(err[0] / err[1]) < 2.5
+
+
+def test_rod_refuses_bad_readings():
+    from springleg.anchor import flex_cantilever
+
+    with pytest.raises(SpringlegError, match="curvature must lie in"):
+        flex_cantilever(4.0, 1.0)
+    with pytest.raises(SpringlegError, match="edge_timeconst"):
+        flex_cantilever(0.0, 1.0, edge_timeconst=1e-4)
+
+
 # ---------------------------------------------------------------- bad input
 @pytest.mark.parametrize(
     ("kw", "match"),

@@ -13,6 +13,8 @@ Public API:
 - ``simulate_anchor``, ``AnchorResult``, ``AnchorSamples``, ``AnchorOutcome``,
   ``steady_gait``, ``clocks_for``: a run and its strides.
 - ``contact_variation``: the gait under a table of contact parameters.
+- ``flex_cantilever``: the C-leg as a MuJoCo elastic rod on the static cantilever (the check
+  against ``springleg elastica``).
 
 MuJoCo (``pip install 'springleg[anchor]'``) is imported on use.
 """
@@ -20,6 +22,7 @@ MuJoCo (``pip install 'springleg[anchor]'``) is imported on use.
 from springleg.anchor.clock import BuehlerClock
 from springleg.anchor.model import LegGeometry, build_mjcf, compile_model, leg_geometry
 from springleg.anchor.params import AnchorParams
+from springleg.anchor.rod import flex_cantilever
 from springleg.anchor.run import (
     AnchorOutcome,
     AnchorResult,
@@ -41,6 +44,7 @@ __all__ = [
     "clocks_for",
     "compile_model",
     "contact_variation",
+    "flex_cantilever",
     "leg_geometry",
     "simulate_anchor",
     "steady_gait",
