@@ -30,13 +30,14 @@ import json
 import math
 import os
 import tomllib
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from springleg import _validate as v
 from springleg.anchor import AnchorParams, AnchorResult, steady_gait
 from springleg.errors import ConfigError, SpringlegError
-from springleg.io.config import Config, _build, _suggest, _tables
+from springleg.io.config import Config, _suggest, parse_config
 from springleg.io.output import write_strides_csv
 from springleg.io.runs import put, write_text
 
@@ -110,7 +111,21 @@ def _params(table: dict, label: str) -> tuple[AnchorParams, float]:
         raise ConfigError(f"{label}: [anchor] {exc}") from None
 
 
-def parse_anchor_config(text: str, source: str = "<config>") -> AnchorConfig:
+def _without_anchor(text: str) -> str:
+    """The TOML text without its ``[anchor]`` table (its header to the next header)."""
+    out, skip = [], False
+    for line in text.splitlines(keepends=True):
+        head = line.strip()
+        if head.startswith("["):
+            skip = head.split("#")[0].strip() == "[anchor]"
+        if not skip:
+            out.append(line)
+    return "".join(out)
+
+
+def parse_anchor_config(
+    text: str, source: str = "<config>", *, overrides: Sequence[str] = ()
+) -> AnchorConfig:
     """An :class:`AnchorConfig` from TOML text: the template's tables and ``[anchor]``.
 
     Parameters
@@ -119,6 +134,9 @@ def parse_anchor_config(text: str, source: str = "<config>") -> AnchorConfig:
         TOML text.
     source : str
         Its name in messages.
+    overrides : sequence of str
+        ``SECTION.KEY=VALUE`` items (``--set``): those of ``anchor`` set ``[anchor]`` keys,
+        the others go to ``springleg.io.config.parse_config``.
 
     Returns
     -------
@@ -130,27 +148,55 @@ def parse_anchor_config(text: str, source: str = "<config>") -> AnchorConfig:
         What ``springleg.io.config.parse_config`` refuses, or a bad ``[anchor]`` key.
     """
     label = v.path(source)
+    if not isinstance(text, str):
+        raise ConfigError(f"{label}: the config must be TOML text, got {type(text).__name__}")
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ConfigError(f"{label}: not valid TOML: {v.name(str(exc), 200)}") from None
     except RecursionError:
         raise ConfigError(f"{label}: not a usable config: nested too deeply to read") from None
-    params, seconds = _params(doc.pop("anchor", {}), label)
+    table = doc.pop("anchor", {})
+    rest = _without_anchor(text)
     try:
-        cfg = _build(_tables(doc))
-    except ConfigError as exc:
-        raise ConfigError(f"{label}: {exc}") from None
-    return AnchorConfig(dataclasses.replace(cfg, source=source), params, seconds)
+        same = tomllib.loads(rest) == doc
+    except tomllib.TOMLDecodeError:
+        same = False
+    if not same:
+        raise ConfigError(
+            f"{label}: write [anchor] as a table of its own (a '[anchor]' header and its keys)"
+        )
+    ours, theirs = [], []
+    for item in overrides if not isinstance(overrides, str) else [overrides]:
+        (ours if isinstance(item, str) and item.strip().startswith("anchor.") else theirs).append(
+            item
+        )
+    if isinstance(table, dict):
+        table = dict(table)
+        for item in ours:
+            target, sep, raw = item.partition("=")
+            key = target.strip()[len("anchor.") :]
+            try:
+                value = tomllib.loads(f"value = {raw.strip()}")["value"]
+            except (tomllib.TOMLDecodeError, KeyError):
+                value = raw.strip()
+            if not sep or not key:
+                raise ConfigError(f"--set {v.short(item)} must read anchor.KEY=VALUE")
+            table[key] = value
+    params, seconds = _params(table, label)
+    cfg = parse_config(rest, source, overrides=theirs)
+    return AnchorConfig(cfg, params, seconds)
 
 
-def load_anchor_config(path: str | Path) -> AnchorConfig:
+def load_anchor_config(path: str | Path, *, overrides: Sequence[str] = ()) -> AnchorConfig:
     """Read a config file for ``springleg anchor`` (see :func:`parse_anchor_config`).
 
     Parameters
     ----------
     path : str or os.PathLike
         The TOML file.
+    overrides : sequence of str
+        ``SECTION.KEY=VALUE`` items, as :func:`parse_anchor_config` takes them.
 
     Returns
     -------
@@ -173,7 +219,7 @@ def load_anchor_config(path: str | Path) -> AnchorConfig:
         raise ConfigError(f"{label}: is a folder, not a config file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ConfigError(f"{label}: cannot read it ({exc.__class__.__name__})") from None
-    return parse_anchor_config(text, str(p))
+    return parse_anchor_config(text, str(p), overrides=overrides)
 
 
 def _rows(path: Path, head, cols) -> Path:

@@ -64,7 +64,7 @@ LEG_LABELS = {
 }
 # layout of the checkpointed objects (gaits, metrics, optima, reading rows): raise it when one
 # changes, so that a resumed run never unpickles chunks of another layout
-CHECKPOINT_FORMAT = 5
+CHECKPOINT_FORMAT = 6
 TRENDS = ("2 slows and raises", "3 speeds up and lowers", "4 raises at about the same speed")
 
 # progress stages, in order
@@ -514,8 +514,9 @@ def compute(
                     seed,
                     ("stability",),
                     spec.bounds,
-                    **common,
+                    **{**common, "maxiter": spec.stability_maxiter},
                     search=spec.stability_search,
+                    restarts=spec.stability_restarts,
                     generations=spec.stability_generations,
                 )
             )

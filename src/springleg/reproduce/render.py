@@ -224,7 +224,7 @@ def optimisation_rows(result: StudyResult) -> list[dict]:
                     # a control at an edge of the box: the box's optimum, not the leg's
                     "at_bound": "; ".join(f"{k}={v}" for k, v in o.at_bound.items()),
                     "settled": settled,
-                    "flags": list(optimum_flags(o)),
+                    "flags": list(optimum_flags(o, result.spec)),
                 }
             )
     return rows
@@ -246,6 +246,10 @@ def _candidate_text(c) -> str:
             f" (mean speed {m.mean_speed:.4g} m/s, cost of transport "
             f"{m.cost_of_transport:.4g}, spectral radius {m.spectral_radius:.4g})"
         )
+    edges = getattr(c, "at_bound", None)
+    if edges:
+        # a candidate at an edge of the box is the box's, not the leg's (as optimum_at_bound)
+        text += " at the box's edge (" + ", ".join(f"{k} {v}" for k, v in edges.items()) + ")"
     return text
 
 
@@ -482,12 +486,22 @@ def report_blocks(result: StudyResult, *, media: Mapping[str, LegMedia] | None =
     # ---- optimisation
     lo_a, hi_a = spec.opt_touchdown_angle_deg
     lo_s, hi_s = spec.opt_sweep_rate
+    g = spec.opt_grid
     search = (
-        "A grid and Nelder-Mead from its best points (for stability: differential evolution "
-        "seeded from the grid first)"
-        if spec.stability_search == "global"
-        else "A grid and Nelder-Mead from its best points"
+        f"Nelder-Mead from the best point of each basin of a {g} x {g} grid "
+        f"({spec.opt_starts} starts, up to {spec.opt_maxiter} iterations) and once more at "
+        "the best"
     )
+    if spec.stability_search == "global":
+        search += (
+            f"; for stability also from a {g + 1} x {g + 1} grid, up to "
+            f"{spec.stability_maxiter} iterations"
+        )
+        if spec.stability_restarts:
+            search += (
+                f", and from {spec.stability_restarts} differential evolution runs over the box "
+                f"(seeds 0-{spec.stability_restarts - 1}, no grid point among their starts)"
+            )
     opt_rows = optimisation_rows(result)
     measured = any(r.get("settled") is not None for r in opt_rows)
     blocks += [
@@ -497,9 +511,8 @@ def report_blocks(result: StudyResult, *, media: Mapping[str, LegMedia] | None =
             f"{lo_s:g}-{hi_s:g} rad/s)",
         ),
         Para(
-            f"{search} ({spec.opt_grid} x {spec.opt_grid} grid, up to {spec.opt_maxiter} "
-            f"iterations from {spec.opt_starts} starts): the best gait found, not a proven "
-            "optimum.  `at bound` names a control that ends at an edge of its range (`low` or "
+            f"{search}: the best gait found, not a proven optimum.  `at bound` names a "
+            "control that ends at an edge of its range (`low` or "
             "`high`): the optimum there is the box's (flag `optimum_at_bound`); `settled` "
             "says whether independent searches found the same optimum (flag "
             "`optimum_unsettled` where not)"
