@@ -1,10 +1,13 @@
 """Run the anchor: the clock-driven hexapod in MuJoCo, its samples and its strides.
 
-The servo's target moves by the servo's own integrator activation at the clock's rate, and
-the run steps to each switch of the clock (slow to fast sweep and back) to change that rate,
-so the target follows the clock's closed form to within a physics step with no Python work
-in between.  Angle-dependent spring laws are updated every ``control_dt``; samples are taken
-every ``sample_dt``, each one ``mj_step`` call of several steps for MuJoCo-native legs.
+Each hip servo holds the clock's target in its integrator activation; its control is the
+activation's exact rate over each step.  The clock is open loop, so where the legs are
+MuJoCo-native (constant spring laws, the PRBM leg, or angle-dependent laws read at the
+clock's angle) every control is known in advance and the whole run is ``mujoco.rollout``
+calls; angle-dependent laws read at the measured angle are set from Python every
+``control_dt``.  Samples are taken every ``sample_dt``: the state at the start of a step, the
+sensors MuJoCo computes on it (the ground's force on each leg, the body's contact, the
+robot's energy) and the work done before it.
 
 Strides.  The template's stride runs from apex to apex; the anchor's does too, an apex being
 a maximum of the body's height (the vertical velocity of the body crossing zero downwards;
