@@ -42,7 +42,7 @@ TRIPOD_A = (0, 2, 4)
 TRIPOD_B = (1, 3, 5)
 HIP_OF_LEG = (0, 0, 1, 1, 2, 2)  # front, front, middle, middle, rear, rear
 FOOT_RADIUS = 0.008  # m: the spring leg's foot sphere
-SEGMENT_ANGLE = math.radians(20.0)  # the largest arc one capsule of a C-leg spans
+SEGMENT_ANGLE = math.radians(15.0)  # the largest arc one capsule of a C-leg spans
 
 
 @dataclass(frozen=True)
