@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import json
 import math
 
 import numpy as np
@@ -361,11 +362,13 @@ def _run(capsys, *argv):
     return code, out, err
 
 
-def test_cli_anchor_writes_simulate_stride_columns_and_a_video(capsys, tmp_path):
+def test_cli_anchor_writes_simulate_stride_columns(capsys, tmp_path):
     cfg = tmp_path / "tripod.toml"
     cfg.write_text(TRIPOD_TOML + '[anchor]\nshare = "tripod"\n')
     out = tmp_path / "run"
-    code, text, err = _run(capsys, "anchor", cfg, "--out", out, "--seconds", "1.0")
+    code, text, err = _run(
+        capsys, "anchor", cfg, "--out", out, "--seconds", "1.0", "--video", "none"
+    )
     assert code == 0, err
     assert "steady gait" in text
     with (out / "strides.csv").open() as fh:
@@ -378,14 +381,40 @@ def test_cli_anchor_writes_simulate_stride_columns_and_a_video(capsys, tmp_path)
                 assert math.isfinite(float(value))
     for name in ("trajectory.csv", "legs.csv", "summary.json", "model.xml", "figure4.png"):
         assert (out / name).stat().st_size > 0
-    from PIL import Image
-
-    with Image.open(out / "anchor.gif") as im:
-        # 1 s of motion at 0.25 s of motion per s of video, 25 frames a second
-        assert im.n_frames == 101
+    assert not (out / "anchor.gif").exists()
     with (out / "legs.csv").open() as fh:
         head = next(csv.reader(fh))
     assert head[0] == "t" and len(head) == 1 + 6 * N_LEGS
+    # the same command over its own finished folder is accepted; another run is refused
+    assert _run(capsys, "anchor", cfg, "--out", out, "--seconds", "1.0", "--video", "none")[0] == 0
+    code, _, err = _run(capsys, "anchor", cfg, "--out", out, "--seconds", "2.0", "--video", "none")
+    assert code == 2 and "--force" in err
+
+
+def test_cli_anchor_video_and_set(capsys, tmp_path):
+    out = tmp_path / "run"
+    code, text, err = _run(
+        capsys,
+        "anchor",
+        EXAMPLES / "anchor.toml",
+        "--out",
+        out,
+        "--seconds",
+        "0.3",
+        "--set",
+        "anchor.duty=0.45",
+        "--set",
+        "model.damping=9.0",
+    )
+    assert code == 0, err
+    from PIL import Image
+
+    with Image.open(out / "anchor.gif") as im:
+        # 0.3 s of motion at 0.25 s of motion per s of video, 25 frames a second
+        assert im.n_frames == 31
+    doc = json.loads((out / "summary.json").read_text())
+    # duty 0.45 at the study's sweep rate: T = 2 phi0 / (C1 D)
+    assert math.isclose(doc["clock_period"], 2 * math.radians(20) / (4.19 * 0.45), rel_tol=1e-12)
 
 
 @pytest.mark.parametrize(
