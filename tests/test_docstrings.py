@@ -21,8 +21,10 @@ import springleg
 PENDING: set[str] = set()
 PACKAGES = (
     "springleg",
-    *(f"springleg.{p}" for p in ("models", "legs", "engine", "analysis", "sweeps", "io")),
-    "springleg.anchor",
+    *(
+        f"springleg.{p}"
+        for p in ("models", "legs", "engine", "analysis", "sweeps", "anchor", "io")
+    ),
 )
 _SECTION = re.compile(r"^(\w[\w ]*)\n-{3,}\s*$", re.M)
 
