@@ -38,6 +38,8 @@ nav:
       - The study's open readings: readings.md
       - The template identified: identify.md
       - Extending springleg: extending.md
+      - The hexapod anchor: anchor.md
+      - MuJoCo checks springleg: crosscheck.md
   - API reference:
       - springleg: api/index.md
       - springleg.models: api/models.md
@@ -45,6 +47,7 @@ nav:
       - springleg.engine: api/engine.md
       - springleg.analysis: api/analysis.md
       - springleg.sweeps: api/sweeps.md
+      - springleg.anchor: api/anchor.md
       - springleg.io: api/io.md
 
 markdown_extensions:
