@@ -22,7 +22,13 @@ import numpy as np  # noqa: E402
 from springleg import _validate as v  # noqa: E402
 from springleg.anchor.model import HIP_OF_LEG, N_LEGS, TRIPOD_A, _arc_point  # noqa: E402
 from springleg.errors import SpringlegError  # noqa: E402
-from springleg.plots.animation import MAX_FRAMES, _write_gif, _write_mp4, check_output  # noqa: E402
+from springleg.plots.animation import (  # noqa: E402
+    MAX_FRAMES,
+    _write_gif,
+    _write_mp4,
+    check_output,
+    gif_rate,
+)
 
 __all__ = ["anchor_figure4", "anchor_video"]
 
@@ -205,7 +211,8 @@ def anchor_video(
     path : str or os.PathLike
         ``.gif`` or ``.mp4``.
     fps : float
-        Frames per second of video, in (0, 100].
+        Frames per second of video, in (0, 100]; a GIF is written at the nearest rate it
+        plays, 100 / n for a whole n >= 2 (``animation.gif_rate``).
     speed : float
         Seconds of motion per second of video (0.25: four times slower than life).
     size : (int, int)
@@ -228,6 +235,8 @@ def anchor_video(
     fps = v.positive("fps", fps, "frames per second")
     if fps > 100:
         raise SpringlegError(f"fps must be at most 100, got {v.short(fps)}")
+    if out.suffix.lower() == ".gif":
+        fps = gif_rate(fps)  # a GIF's delays are whole hundredths of a second
     speed = v.positive("speed", speed, "s of motion per s of video")
     v.choice("renderer", renderer, ("auto", "mujoco", "matplotlib"))
     w, h = size
