@@ -55,7 +55,7 @@ COMMANDS = [
     (
         "animate",
         "springleg animate examples/edubot-rolling.toml --out {out}/gait.gif --duration 2 "
-        "--fps 15 --size 640x320",
+        "--fps 12.5 --size 640x320",
         "A run animated: the body, the leg as it is (here the C-leg's half circle rolling on "
         "the ground), the contact, and the leg force and angle against time.",
     ),
@@ -104,7 +104,7 @@ CAPTIONS = {
     "stability-map/map.png": "stable, unstable, no gait and fell across the grid",
     "leg-stiffness/leg-stiffness.png": "stiffness against slider position and through stance, "
     "PRBM and elastica",
-    "animate/gait.gif": "three strides of the rolling C-leg in 2 s at 15 frames a second",
+    "animate/gait.gif": "three strides of the rolling C-leg in 2 s at 12.5 frames a second",
     "gait-plots/phase-portraits.png": "height against vertical speed, and leg length against "
     "its rate in stance, stride by stride",
     "gait-plots/return-map.png": "the apex return map's slices through the fixed point, the "

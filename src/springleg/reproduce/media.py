@@ -22,8 +22,9 @@ from springleg.reproduce.render import LegMedia
 
 STRIDES = 2
 """Strides of each leg's animation (from its periodic gait: every stride alike)."""
-FPS = 15.0
-"""Frames per second of the report's GIFs."""
+FPS = 100.0 / 7.0
+"""Frames per second of the report's GIFs (14.3): a rate a GIF plays, 100 / n, its frame
+delay being whole hundredths of a second (15 would be written at this rate)."""
 SPEED = 0.25
 """Seconds of gait per second of the GIFs: a quarter of real time, so that a stance of a tenth
 of a second spans six frames."""
