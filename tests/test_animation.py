@@ -339,7 +339,7 @@ def test_cli_help_gives_defaults_and_units(capsys):
         "default 25",
         "default 0.25",
         "default 960x480",
-        "default 3",
+        "default: the config's [run] strides, else 3",
         "pixels",
         "seconds of video",
     ):

@@ -133,13 +133,14 @@ BAD = {
     "decay too large": (
         {
             'stiffness_law = "constant"': 'stiffness_law = "cosine"',
-            "stiffness_decay = 0.0": "stiffness_decay = 3.0",
+            "# stiffness_decay = 0.0": "stiffness_decay = 3.0",
         },
         "reach zero before the sweep limit",
     ),
     "c-leg conflict": (
         {
             'rest_length_law = "constant"': 'rest_length_law = "c-leg"',
+            "# radius = 0.0675": "radius = 0.0675",
             "rest_length = 0.135": "rest_length = 0.2",
         },
         "conflicts with the c-leg law",

@@ -147,7 +147,7 @@ def test_a_run_folder_is_named_by_its_overrides(capsys, tmp_path):
 # ---------------------------------------------------------------- keys with no effect
 # each rule of io.config.NO_EFFECT, as a config that has it: (file, overrides, warned key)
 CASES = [
-    (TRIPOD, [], ("leg", "radius")),
+    (TRIPOD, ["leg.radius=0.0675"], ("leg", "radius")),
     (ROLLING, ["leg.rest_length=0.135"], ("leg", "rest_length")),
     (TRIPOD, ["leg.stiffness_decay=0"], ("leg", "stiffness_decay")),
     (ELASTICA, ["leg.foot_motion=roll"], ("leg", "foot_motion")),
@@ -277,19 +277,24 @@ def test_and_a_key_that_acts_changes_the_run():
 
 
 def test_warning_is_one_line_on_stderr_not_an_error(capsys):
-    code, out, err = _run(capsys, "simulate", TRIPOD, "--strides", 1, "--json")
+    radius = ("--set", "leg.radius=0.08")
+    code, out, err = _run(capsys, "simulate", TRIPOD, "--strides", 1, "--json", *radius)
     assert code == 0 and json.loads(out)["strides_completed"] == 1
     assert err.splitlines() == [
-        f"springleg: warning: {TRIPOD}: [leg] radius has no effect: rest_length sets the "
-        "straight leg's length (radius is read by rest_length_law 'c-leg' or 'c-leg-toe' and "
-        "the beam legs)"
+        f"springleg: warning: {TRIPOD}: [leg] radius (from --set) has no effect: rest_length "
+        "sets the straight leg's length (radius is read by rest_length_law 'c-leg' or "
+        "'c-leg-toe' and the beam legs)"
     ]
-    code, _, err = _run(capsys, "simulate", TRIPOD, "--strides", 1, "--set", "leg.radius=0.08")
-    assert code == 0 and "[leg] radius (from --set) has no effect" in err
+
+
+@pytest.mark.parametrize("example", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
+def test_the_examples_have_no_key_without_effect(example):
+    """A warning on every command of an example would teach users to ignore warnings."""
+    assert load_config(example).warnings == ()
 
 
 def test_bad_input_stays_one_line_with_a_warned_config(capsys):
-    code, _, err = _run(capsys, "fixed-points", TRIPOD, "--box", "x:y")
+    code, _, err = _run(capsys, "fixed-points", TRIPOD, "--set", "leg.radius=0.08", "--box", "x:y")
     assert code == 2 and err.count("\n") == 1 and err.startswith("springleg: error: ")
 
 
@@ -533,3 +538,139 @@ def test_bars_on_a_terminal_only_and_never_in_json_mode_unless_asked():
     assert _bars(argparse.Namespace(json=True, progress=False)).enabled is False
     assert _bars(argparse.Namespace(json=True, progress=True)).enabled is True
     assert _bars(argparse.Namespace(json=False, progress=True)).enabled is True
+
+
+# ---------------------------------------------------------------- [run] strides and --strides
+def _strides_of(argv) -> tuple[int | None, list[str]]:
+    """The strides a command runs (None: it runs no number of them) and its warnings, as the
+    command's config is loaded (no work done)."""
+    from springleg import cli
+
+    args = build_parser().parse_args([str(a) for a in argv])
+    cli._WARNINGS.clear()
+    cli._load(args)
+    notes = list(cli._WARNINGS)
+    cli._WARNINGS.clear()
+    return getattr(args, "strides", None) if args.command in cli.STRIDE_DEFAULTS else None, notes
+
+
+@pytest.mark.parametrize(
+    ("command", "default"), [("simulate", 50), ("animate", 3), ("gait-plots", 20)]
+)
+def test_run_strides_is_the_default_of_strides(command, default, tmp_path):
+    out = ["--out", tmp_path / "x.gif" if command == "animate" else tmp_path]
+    # the config gives no [run] strides: the command's own default, no warning
+    assert _strides_of([command, TRIPOD, *out]) == (default, [])
+    # the config's value, when --strides is not given
+    assert _strides_of([command, TRIPOD, *out, "--set", "run.strides=1"]) == (1, [])
+    # --strides given: it wins, and the config's key is named as having no effect
+    n, notes = _strides_of([command, TRIPOD, *out, "--set", "run.strides=5", "--strides", 2])
+    assert n == 2
+    assert notes == [f"{TRIPOD}: [run] strides (from --set) has no effect: --strides 2 is given"]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["fixed-point", TRIPOD],
+        ["fixed-points", TRIPOD],
+        ["continue", TRIPOD, "--param", "stiffness", "--from", "4000", "--to", "4200"],
+        [
+            "stability-map",
+            TRIPOD,
+            "--x",
+            "stiffness=4000:4200:2",
+            "--y",
+            "damping=9:10:2",
+            "--out",
+            "never",
+        ],
+        ["identify", EXAMPLES / "tripod-strides.csv", "--config", TRIPOD, "--fit", "stiffness"],
+    ],
+    ids=lambda argv: argv[0],
+)
+def test_run_strides_on_a_command_that_runs_no_number_of_strides_is_named(argv):
+    _, notes = _strides_of([*argv, "--set", "run.strides=5"])
+    assert notes == [
+        f"{TRIPOD}: [run] strides (from --set) has no effect: {argv[0]} runs no number of "
+        "strides (simulate, animate and gait-plots do)"
+    ]
+    assert _strides_of(argv)[1] == []
+
+
+def test_the_run_the_warning_names_is_the_run_made(capsys):
+    """simulate --set run.strides=5 --strides 2 runs 2 strides, and says the key did nothing."""
+    code, out, err = _run(
+        capsys, "simulate", TRIPOD, "--json", "--set", "run.strides=5", "--strides", 2
+    )
+    assert code == 0 and json.loads(out)["strides_completed"] == 2
+    assert err == (
+        f"springleg: warning: {TRIPOD}: [run] strides (from --set) has no effect: "
+        "--strides 2 is given\n"
+    )
+    code, out, err = _run(capsys, "simulate", TRIPOD, "--json", "--set", "run.strides=1")
+    assert code == 0 and json.loads(out)["strides_completed"] == 1 and err == ""
+
+
+def test_run_strides_beyond_what_a_dense_run_keeps_is_refused(capsys, tmp_path):
+    from springleg.limits import MAX_DENSE_STRIDES
+
+    n = MAX_DENSE_STRIDES + 1
+    code, out, err = _run(
+        capsys, "gait-plots", TRIPOD, "--out", tmp_path / "g", "--set", f"run.strides={n}"
+    )
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert f"[run] strides = {n:,} is more than gait-plots runs" in err and "--strides" in err
+    assert not (tmp_path / "g").exists()
+
+
+def test_each_strides_help_names_its_default_and_the_config_key():
+    for command, default in (("simulate", 50), ("animate", 3), ("gait-plots", 20)):
+        sub = _subparser(command)
+        text = " ".join(next(a for a in sub._actions if a.dest == "strides").help.split())
+        assert f"(default: the config's [run] strides, else {default})" in text, command
+
+
+def _subparser(command: str):
+    parser = build_parser()
+    choices = next(a for a in parser._actions if hasattr(a, "choices") and a.choices).choices
+    return choices[command]
+
+
+def test_progress_help_mentions_json_only_where_the_command_has_it():
+    parser = build_parser()
+    choices = next(a for a in parser._actions if hasattr(a, "choices") and a.choices).choices
+    with_progress = 0
+    for command, sub in choices.items():
+        dests = {a.dest: a for a in sub._actions}
+        if "progress" not in dests:
+            continue
+        with_progress += 1
+        says_json = "--json" in dests["progress"].help
+        assert says_json == ("json" in dests), command
+    assert with_progress == 6
+
+
+def test_the_reproduce_closing_lines_say_apex_height_and_fragile_with_reasons(tmp_path):
+    from springleg.cli import _study_lines
+    from springleg.reproduce import FRAGILE
+
+    leg = {"mean_speed": 0.63, "max_height": 0.1215, "stable": True}
+    summary = {
+        "legs": {
+            "1-linear": {**leg, "flags": ["optimum_at_bound"]},
+            "6-elastica": {**leg, "flags": ["basin_share_zero", "short_stance"]},
+            "3-falling-stiffness": {**leg, "stable": False, "flags": []},
+        },
+        "rankings": {"mean_speed": {"order": ["1-linear"], "apart": {}}},
+    }
+    lines = _study_lines(summary, tmp_path)
+    assert lines[0] == (
+        "  leg 1-linear: mean speed 0.6300 m/s, apex height 0.1215 m, stable "
+        "(flags: optimum_at_bound)"
+    )
+    reasons = f"{FRAGILE['basin_share_zero']}, {FRAGILE['short_stance']}"
+    assert lines[1].endswith(f"apex height 0.1215 m, stable, fragile ({reasons})")
+    assert lines[2].endswith("unstable")
+    assert not any("max height" in line for line in lines)
+    assert lines[-1] == f"report (HTML, self-contained): {tmp_path / 'report.html'}"

@@ -22,9 +22,13 @@ gallery's commands are ones the command line accepts.  The build itself (``make 
 
 from __future__ import annotations
 
+import ast
+import enum
 import importlib
+import io
 import re
 import shlex
+import tokenize
 from pathlib import Path
 
 import pytest
@@ -94,15 +98,112 @@ def _make_recipe(target: str) -> list[str]:
     return recipe
 
 
+def _comments(block: str) -> dict[int, str]:
+    """The comment ending each line of a Python block, by line number (from 1)."""
+    tokens = tokenize.generate_tokens(io.StringIO(block).readline)
+    return {t.start[0]: t.string[1:].strip() for t in tokens if t.type == tokenize.COMMENT}
+
+
+_STATED_NUMBER = re.compile(r"^[-+]?\d+(?:\.(\d+))?(?:e[-+]?\d+)?$")
+
+
+def _check_stated(value, comment: str, where: str) -> int:
+    """A comment that states the value of the expression it ends (``x, y  # 0.1795 m, True``):
+    each stated number equals the value to its stated digits, each True/False and each enum
+    member (``Outcome.STRIDE_LIMIT``) is the value.  Returns how many it checked (a comment
+    that states no value, e.g. ``# one value per stride``, checks nothing)."""
+    values = value if isinstance(value, tuple) else (value,)
+    items = [item.split() for item in comment.split(",")]
+    if len(items) != len(values) or not all(items):
+        return 0
+    checks = []
+    for words, val in zip(items, values, strict=True):
+        word = words[0].rstrip(":;")
+        number = _STATED_NUMBER.match(word)
+        if number:
+            digits = len(number.group(1) or "")
+            checks.append(
+                (abs(float(val) - float(word)) <= 0.5 * 10.0**-digits * (1 + 1e-9), word, val)
+            )
+        elif word in ("True", "False"):
+            checks.append((bool(val) == (word == "True"), word, val))
+        elif isinstance(val, enum.Enum) and "." in word:
+            checks.append((word == f"{type(val).__name__}.{val.name}", word, val))
+        else:
+            return 0  # not a statement of the value
+    for ok, word, val in checks:
+        assert ok, f"{where}: the comment says {word}, the value is {val!r}"
+    return len(checks)
+
+
+_FRAMES = re.compile(r"(\d+) frames at (\d+) fps")
+
+
+def _check_frames(value, comment: str, where: str) -> int:
+    """A call whose comment says ``N frames at F fps`` wrote a GIF of N frames, F a second."""
+    stated = _FRAMES.search(comment)
+    if not (stated and isinstance(value, Path) and value.suffix == ".gif"):
+        return 0
+    from PIL import Image
+
+    with Image.open(value) as gif:
+        frames = gif.n_frames
+        ms = gif.info["duration"]
+    assert frames == int(stated.group(1)), f"{where}: {frames} frames, not {stated.group(1)}"
+    assert ms == pytest.approx(1000 / int(stated.group(2)), abs=10), f"{where}: {ms} ms a frame"
+    return 1
+
+
+def _run_python_blocks(path: Path) -> int:
+    """Run the blocks of ``path`` statement by statement, checking each comment that states
+    the value of the statement it ends; returns how many stated values it checked."""
+    namespace: dict = {"__name__": "__docs__"}
+    checked = 0
+    for k, block in enumerate(_blocks(path, "python")):
+        name = f"{path.name}, python block {k + 1}"
+        comments = _comments(block)
+        for stmt in ast.parse(block).body:
+            where = f"{name}, line {stmt.end_lineno}"
+            comment = comments.get(stmt.end_lineno)
+            if isinstance(stmt, ast.Expr) and comment:
+                expr = ast.Expression(stmt.value)
+                code = compile(expr, name, "eval", dont_inherit=True)
+                value = eval(code, namespace)  # noqa: S307 - the documents' own examples
+                if any(isinstance(node, ast.Call) for node in ast.walk(stmt.value)):
+                    checked += _check_frames(value, comment, where)
+                else:
+                    checked += _check_stated(value, comment, where)
+                continue
+            # not under this module's ``from __future__ import annotations``: a document's
+            # dataclass reads its annotations as written
+            module = ast.Module(body=[stmt], type_ignores=[])
+            code = compile(module, name, "exec", dont_inherit=True)
+            exec(code, namespace)  # noqa: S102 - the documents' own examples
+    return checked
+
+
 @pytest.mark.parametrize("path", _python_files())
 def test_python_blocks_run(path, monkeypatch):
     monkeypatch.chdir(ROOT)
-    namespace: dict = {"__name__": "__docs__"}
-    for k, block in enumerate(_blocks(path, "python")):
-        # not under this module's ``from __future__ import annotations``: a document's
-        # dataclass reads its annotations as written
-        code = compile(block, f"{path.name}, python block {k + 1}", "exec", dont_inherit=True)
-        exec(code, namespace)  # noqa: S102 - the documents' own examples
+    checked = _run_python_blocks(path)
+    if path.name == "README.md":
+        # fp.apex_height, fp.stable, fp.spectral_radius; res.outcome; the GIF's frames
+        assert checked >= 5
+
+
+def test_a_stated_value_that_is_stale_fails():
+    """The comment check can fail: a wrong digit, a wrong truth value, a wrong member."""
+    from springleg.engine.outcomes import Outcome
+
+    assert _check_stated((0.17953, True), "0.1795 m, True", "here") == 2
+    assert _check_stated(0.5, "one value per stride", "here") == 0
+    for value, comment in (
+        ((0.17953, True), "0.1796 m, True"),
+        ((0.17953, True), "0.1795 m, False"),
+        (Outcome.FELL, "Outcome.STRIDE_LIMIT: the normal end"),
+    ):
+        with pytest.raises(AssertionError, match="the comment says"):
+            _check_stated(value, comment, "here")
 
 
 def _check_conservative_search(path: Path, out: Path) -> None:
@@ -147,10 +248,102 @@ def test_shell_commands_run(path, line, tmp_path, monkeypatch, capsys):
         return
     assert words[0] == "springleg", f"{line!r}: a documented command the test cannot run"
     code = _run_springleg(words, tmp_path)
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
     assert code == 0, f"{line!r} exited {code}: {err}"
+    _check_shell_comment(_shell_comment(path, line), out, line)
     if path.name == "periodic-gaits.md" and words[1] == "stability-map":
         _check_conservative_search(path, tmp_path / words[words.index("--out") + 1])
+
+
+def _shell_comment(path: Path, line: str) -> str:
+    """The comment of the documented command ``line`` (one physical line), or ''."""
+    for body in _blocks(path, "sh"):
+        for raw in body.splitlines():
+            command, _, comment = raw.partition(" #")
+            if command.strip().endswith("\\"):
+                continue  # a command continued on the next line: its comment is there
+            if command.strip() and _shell_lines(command) == [line]:
+                return comment.strip()
+    return ""
+
+
+def _check_shell_comment(comment: str, out: str, line: str) -> None:
+    """What a command's comment says of its run is what the run printed: ``N strides``
+    (the strides it ran), ``Nx slower than life`` (its seconds of gait per second)."""
+    strides = re.search(r"\b(\d+) strides?\b", comment)
+    if strides:
+        n = int(strides.group(1))
+        assert re.search(rf"\bafter {n} strides?\b|\b{n} strides?\b", out), (line, out)
+    slower = re.search(r"\b(\d+)x slower than life", comment)
+    if slower:
+        assert f"({1 / int(slower.group(1)):.3g} s of gait per s)" in out, (line, out)
+
+
+def _output_blocks(path: Path) -> list[tuple[str, str]]:
+    """``text`` blocks that open with ``$ springleg ...``: (the command, its output)."""
+    out = []
+    for body in _blocks(path, "text"):
+        first, _, rest = body.partition("\n")
+        if first.startswith("$ springleg "):
+            out.append((first[2:], rest))
+    return out
+
+
+@pytest.mark.parametrize(
+    ("path", "command", "shown"),
+    [pytest.param(p, c, o, id=f"{p.name}: {c[:60]}") for p in DOCS for c, o in _output_blocks(p)],
+)
+def test_shown_outputs_are_what_the_commands_print(path, command, shown, capsys, monkeypatch):
+    """An output a document shows is the output of the command it names, modulo spacing:
+    a changed number or a changed layout fails here."""
+    monkeypatch.chdir(ROOT)
+    words = shlex.split(command)
+    assert words[1] not in SLOW_COMMANDS and "--out" not in words, command
+    code = main(words[1:])
+    out, err = capsys.readouterr()
+    assert code == 0, f"{command!r} exited {code}: {err}"
+    assert out.split() == shown.split(), f"{path.name} shows another output of {command!r}"
+
+
+def test_the_readme_shows_outputs_of_commands():
+    assert [c for c, _ in _output_blocks(ROOT / "README.md")] == [
+        "springleg simulate examples/edubot-tripod.toml --strides 3"
+    ]
+
+
+def test_readme_states_the_tripod_gait():
+    """The README's sentence on examples/edubot-tripod.toml: the periodic gait's apex, apex
+    speed, mean speed and multiplier to the digits it gives, and the stride after which the
+    run from the config's initial state first comes within 1 mm of that apex."""
+    import springleg as sl
+    from springleg.analysis import find_fixed_point, gait_metrics
+
+    text = " ".join((ROOT / "README.md").read_text().split())
+    m = re.search(
+        r"apex (\d+\.\d+) m at an apex speed of (\d+\.\d+) m/s; mean speed (\d+\.\d+) m/s\): "
+        r"within "
+        r"1 mm of that apex after (\d+) strides, since its multiplier is (\d+\.\d+)",
+        text,
+    )
+    assert m, "the README no longer states the tripod gait in the form this test reads"
+    height, speed, mean, strides, mult = m.groups()
+    cfg = sl.load_config(ROOT / "examples" / "edubot-tripod.toml")
+    fp = find_fixed_point(cfg.model, (cfg.initial.height, cfg.initial.speed))
+    assert fp.stable
+    met = gait_metrics(cfg.model, fp)
+
+    def same(stated: str, value: float) -> bool:
+        digits = len(stated.partition(".")[2])
+        return abs(value - float(stated)) <= 0.5 * 10.0**-digits
+
+    assert same(height, fp.apex_height), (height, fp.apex_height)
+    assert same(speed, fp.apex_speed), (speed, fp.apex_speed)
+    assert same(mean, met.mean_speed), (mean, met.mean_speed)
+    assert same(mult, fp.spectral_radius), (mult, fp.spectral_radius)
+    res = sl.simulate(cfg.model, cfg.initial, 50, settings=cfg.settings)
+    off = abs(res.strides["apex_height"] - fp.apex_height)
+    first = int(next(i for i, d in enumerate(off) if d < 1e-3 and (off[i:] < 1e-3).all())) + 1
+    assert first == int(strides), f"within 1 mm after {first} strides, not {strides}"
 
 
 def test_the_documents_have_commands_and_examples():

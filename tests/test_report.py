@@ -509,3 +509,13 @@ def test_the_report_media_animate_each_legs_periodic_gait(tiny, tmp_path):
         period = leg.metrics.stride_time
         assert abs(frames - STRIDES * period / SPEED * FPS) <= 1, (leg.name, frames, period)
         assert media[leg.name].strip.stat().st_size > 0
+
+
+@pytest.mark.parametrize(("n", "words"), [(1, "runs 1 stride ("), (3, "runs 3 strides (")])
+def test_the_literal_gaits_stride_count_takes_the_plural_rule(tiny, n, words):
+    from springleg.engine.outcomes import Outcome
+
+    literal = SimpleNamespace(n_strides=n, outcome=Outcome.STRIDE_LIMIT)
+    result = dataclasses.replace(tiny, figure4_literal=literal)
+    text = " ".join(render_markdown(result).split())
+    assert words in text

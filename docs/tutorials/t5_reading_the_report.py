@@ -54,7 +54,7 @@ plt.show()
 # ## The numbers behind it
 #
 # `summary.json` holds every leg's gait by name (the same numbers as `legs.csv` and the
-# report's tables).  Mean speed is stride length over stride time (m/s), max height the apex
+# report's tables).  Mean speed is stride length over stride time (m/s), apex height the apex
 # of the periodic gait (m), cost of transport the actuator work over M g times the stride
 # length (1), and the multipliers say how fast a disturbance dies out (stable: all inside the
 # unit circle).
@@ -73,19 +73,25 @@ for name, leg in legs.items():
 # %% [markdown]
 # ## Fragile results
 #
-# A flag marks a result that does not stand on equal terms with the others.  A gait no start
-# of the robustness grid settles on (`basin_share_zero`) or whose stance sweeps a sliver of
-# the leg's range (`short_stance`) is degenerate: stable on paper, not a way to run.  The
-# legs the report flags so:
+# A flag marks a result that does not stand on equal terms with the others.  The report's
+# fragile flags (`springleg.reproduce.FRAGILE`) mark a gait that is stable on paper but not a
+# way to run: no or almost no start of the robustness grid settles on it, it survives steps of
+# millimetres only, or its stance is a sliver of the leg's range or far shorter than the other
+# legs'.  The report's rankings set such legs apart; the legs it flags so:
 
 # %%
-DEGENERATE = {"basin_share_zero", "short_stance"}
-degenerate = {n for n, leg in legs.items() if DEGENERATE & set(leg["flags"])}
+from springleg.reproduce import FRAGILE
+
+for flag, words in FRAGILE.items():
+    print(f"{flag:<28}{words}")
+fragile = {n: [f for f in leg["flags"] if f in FRAGILE] for n, leg in legs.items()}
+fragile = {n: flags for n, flags in fragile.items() if flags}
 stance = {n: leg["stance_time"] for n, leg in legs.items()}
-for n in sorted(degenerate):
+print()
+for n, flags in sorted(fragile.items()):
     others = [t for m, t in stance.items() if m != n]
     print(
-        f"{n}: {', '.join(sorted(DEGENERATE & set(legs[n]['flags'])))}; stance "
+        f"{n}: {', '.join(FRAGILE[f] for f in flags)}; stance "
         f"{stance[n] * 1e3:.1f} ms against {min(others) * 1e3:.1f}-{max(others) * 1e3:.1f} ms "
         f"for the others, basin share {legs[n]['basin_share']}"
     )
@@ -95,10 +101,14 @@ print(f"optimum at the edge of its search box: {len(at_bound)} of {len(legs)} le
 # %% [markdown]
 # ## Which leg runs best
 #
-# Ranked among the stable gaits that are not degenerate, per objective:
+# Ranked among the stable gaits that are not fragile, per objective: the report's own
+# rankings (`summary.json`'s `rankings`), and the same order computed here from the legs'
+# numbers.
 
 # %%
-fair = {n: leg for n, leg in legs.items() if leg["stable"] and n not in degenerate}
+for key, ranking in summary["rankings"].items():
+    print(f"{key.replace('_', ' ')}: {' > '.join(ranking['order'])}")
+fair = {n: leg for n, leg in legs.items() if leg["stable"] and n not in fragile}
 
 
 def best(key, reverse):
@@ -107,6 +117,7 @@ def best(key, reverse):
     return first, fair[first][key], second, fair[second][key]
 
 
+print()
 for key, reverse, what in (
     ("mean_speed", True, "fastest (m/s)"),
     ("max_height", True, "highest apex (m)"),
@@ -122,12 +133,30 @@ print(
 )
 
 # %% [markdown]
+# ## The report's conclusions
+#
+# The report opens with its conclusions: what the numbers above say, leg by leg and claim by
+# claim, with the fragile legs set apart.  The section as `report.md` holds it (the same text,
+# with the figures and the animations embedded, is `report.html`, one self-contained file to
+# open in a browser or send):
+
+# %%
+lines = report.splitlines()
+start = lines.index("## Conclusions")
+end = next(
+    (i for i in range(start + 1, len(lines)) if lines[i].startswith("## ")), len(lines)
+)
+print("\n".join(lines[start:end]).strip())
+print()
+print(f"the whole report as one page: {out / 'report.html'}")
+
+# %% [markdown]
 # The study's claim that a growing rest length raises the gait (leg 2 against leg 1), checked
 # on these numbers:
 
 # %%
 l1, l2 = legs["1-linear"], legs["2-growing-length"]
 print(
-    f"leg 2 against leg 1: max height {l2['max_height'] / l1['max_height']:.2f} x, mean speed "
+    f"leg 2 against leg 1: apex height {l2['max_height'] / l1['max_height']:.2f} x, mean speed "
     f"{(l2['mean_speed'] / l1['mean_speed'] - 1) * 100:+.1f} %"
 )

@@ -34,6 +34,7 @@ from pathlib import Path
 
 from springleg import __version__
 from springleg._validate import name as _cut
+from springleg._validate import path as _label
 from springleg._validate import short
 from springleg.errors import SpringlegError
 from springleg.limits import (
@@ -246,13 +247,40 @@ def _bars(args) -> ProgressBars:
     return ProgressBars(enabled=None if not getattr(args, "json", False) else False)
 
 
+# the commands that run a number of strides, each with its --strides default when the config
+# gives no [run] strides (simulate's is the config's own default)
+STRIDE_DEFAULTS = {"simulate": 50, "animate": 3, "gait-plots": 20}
+
+
 def _load(args):
     """The command's config with its --set overrides; each key that has no effect named on
-    stderr (a warning, not an error)."""
+    stderr (a warning, not an error).
+
+    ``[run] strides`` is the default of --strides where a command has it (``args.strides``
+    is set to the strides to run), and has no effect where --strides is given or the command
+    runs no number of strides."""
     from springleg.io.config import load_config
 
     cfg = load_config(args.config, overrides=args.overrides)
     _WARNINGS.extend(cfg.warnings)
+    default = STRIDE_DEFAULTS.get(args.command)
+    if default is None:
+        reason = f"{args.command} runs no number of strides (simulate, animate and gait-plots do)"
+    elif args.strides is not None:
+        reason = f"--strides {args.strides} is given"
+    else:
+        reason = None
+        given = ("run", "strides") in cfg.given
+        args.strides = cfg.strides if given else default
+        if given and args.command != "simulate" and args.strides > MAX_DENSE_STRIDES:
+            raise SpringlegError(
+                f"{_label(cfg.source)}: [run] strides = {args.strides:,} is more than "
+                f"{args.command} runs (at most {MAX_DENSE_STRIDES:,}, it keeps dense samples): "
+                "give --strides"
+            )
+    note = cfg.unread("run", "strides", reason) if reason else None
+    if note:
+        _WARNINGS.append(note)
     return cfg
 
 
@@ -279,8 +307,10 @@ _SET_HELP = (
 )
 _PROGRESS_HELP = (
     "show the stages with a percentage and the time left on stderr even when it is not a "
-    "terminal (default: only on a terminal, and never with --json)"
+    "terminal (default: only on a terminal%s)"
 )
+_PROGRESS_HELP_JSON = _PROGRESS_HELP % ", and never with --json"
+_PROGRESS_HELP_TEXT = _PROGRESS_HELP % ""
 _JSON_HELP = "print one JSON object on stdout instead of text (default: text)"
 
 
@@ -335,7 +365,7 @@ def build_parser() -> argparse.ArgumentParser:
         type=_whole(MAX_STRIDES),
         default=None,
         help=f"strides to run, at most {MAX_STRIDES:,} ({MAX_DENSE_STRIDES:,} with --out) "
-        "(default: [run] strides, or 50)",
+        "(default: the config's [run] strides, else 50)",
     )
     s.add_argument("--json", action="store_true", help=_JSON_HELP)
     s.add_argument(
@@ -345,7 +375,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="folder for strides.csv, trajectory.csv and figure4.png (default: none, no files)",
     )
     s.add_argument("--force", action="store_true", help=_FORCE_HELP)
-    s.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
+    s.add_argument("--progress", action="store_true", help=_PROGRESS_HELP_JSON)
 
     f = sub.add_parser("fixed-point", help="the periodic gait nearest the config's initial state")
     _config_args(f)
@@ -380,7 +410,7 @@ def build_parser() -> argparse.ArgumentParser:
         "all (default: 40)",
     )
     fs.add_argument("--json", action="store_true", help=_JSON_HELP)
-    fs.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
+    fs.add_argument("--progress", action="store_true", help=_PROGRESS_HELP_JSON)
 
     c = sub.add_parser(
         "continue",
@@ -422,7 +452,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     c.add_argument("--force", action="store_true", help=_FORCE_HELP)
     c.add_argument("--json", action="store_true", help=_JSON_HELP)
-    c.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
+    c.add_argument("--progress", action="store_true", help=_PROGRESS_HELP_JSON)
 
     m = sub.add_parser(
         "stability-map",
@@ -470,7 +500,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="threads or processes (default: all cores)",
     )
-    m.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
+    m.add_argument("--progress", action="store_true", help=_PROGRESS_HELP_TEXT)
 
     e = sub.add_parser("elastica", help="large deflection of a (curved) cantilever, unit length")
     e.add_argument(
@@ -555,7 +585,7 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         help="d at slider position 10, m (default: the last valid d, short of the contact arc)",
     )
-    ls.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
+    ls.add_argument("--progress", action="store_true", help=_PROGRESS_HELP_TEXT)
 
     q = sub.add_parser(
         "reproduce",
@@ -576,7 +606,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="folder for the report and its files (default: out/reproduce)",
     )
     q.add_argument("--force", action="store_true", help=_FORCE_HELP)
-    q.add_argument("--progress", action="store_true", help=_PROGRESS_HELP)
+    q.add_argument("--progress", action="store_true", help=_PROGRESS_HELP_TEXT)
     _add_gait_commands(sub)
     _add_identify_command(sub)
     return p
@@ -624,8 +654,9 @@ def _add_gait_commands(sub) -> None:
     a.add_argument(
         "--strides",
         type=_whole(MAX_DENSE_STRIDES),
-        default=3,
-        help="strides to run and animate (default 3)",
+        default=None,
+        help=f"strides to run and animate, at most {MAX_DENSE_STRIDES:,} "
+        "(default: the config's [run] strides, else 3)",
     )
     a.add_argument(
         "--fps",
@@ -663,8 +694,9 @@ def _add_gait_commands(sub) -> None:
     g.add_argument(
         "--strides",
         type=_whole(MAX_DENSE_STRIDES),
-        default=20,
-        help="strides of the run drawn in the portraits and on the map (default 20)",
+        default=None,
+        help=f"strides of the run drawn in the portraits and on the map, at most "
+        f"{MAX_DENSE_STRIDES:,} (default: the config's [run] strides, else 20)",
     )
 
 
@@ -1053,19 +1085,35 @@ def _reproduce(args) -> int:
                 )
             run.complete(result=summary)
             print(f"done in {time.perf_counter() - t0:.0f} s")
+    for line in _study_lines(summary, args.out):
+        print(line)
+    return 0
+
+
+def _study_lines(summary: dict, out: Path) -> list[str]:
+    """The closing lines of ``reproduce``: each leg in the report's words (apex height; a
+    stable but fragile gait says so, with the reasons), the rankings, the report's files."""
+    from springleg.reproduce import FRAGILE
+
+    lines = []
     for name, leg in summary["legs"].items():
-        print(
+        flags = leg.get("flags") or []
+        reasons = [FRAGILE[f] for f in flags if f in FRAGILE]
+        others = [f for f in flags if f not in FRAGILE]
+        state = "stable" if leg["stable"] else "unstable"
+        if reasons:
+            state += f", fragile ({', '.join(reasons)})"
+        lines.append(
             f"  leg {name}: mean speed {leg['mean_speed']:.4f} m/s, "
-            f"max height {leg['max_height']:.4f} m, "
-            f"{'stable' if leg['stable'] else 'unstable'}"
-            + (f" (flags: {', '.join(leg['flags'])})" if leg.get("flags") else "")
+            f"apex height {leg['max_height']:.4f} m, {state}"
+            + (f" (flags: {', '.join(others)})" if others else "")
         )
     for key, ranking in summary.get("rankings", {}).items():
         order = " > ".join(n.split("-")[0] for n in ranking["order"]) or "-"
-        print(f"  best {key.replace('_', ' ')}: {order}")
-    print(f"report: {args.out / 'report.md'}")
-    print(f"report (HTML, self-contained): {args.out / 'report.html'}")
-    return 0
+        lines.append(f"  best {key.replace('_', ' ')}: {order}")
+    lines.append(f"report: {out / 'report.md'}")
+    lines.append(f"report (HTML, self-contained): {out / 'report.html'}")
+    return lines
 
 
 def _elastica(args) -> int:
@@ -1235,8 +1283,7 @@ def _simulate(args) -> int:
 
         check_out(args.out)
     cfg = _load(args)
-    n = args.strides or cfg.strides
-    args.strides = n  # the run is named by the strides run, however they were given
+    n = args.strides  # _load set it; the run is named by the strides run, however given
     if args.out is not None:
         _check_run(args, "simulate", _run_keys(args, ("strides",)), {"config": args.config})
     with _bars(args) as bars:  # the input is checked: the run starts

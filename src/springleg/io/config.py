@@ -22,7 +22,9 @@ that a law needs.  An unknown key is an error (with the nearest known key sugges
 Overrides (``SECTION.KEY=VALUE``, the command line's ``--set``) replace or add one key of the
 file before it is checked, exactly as if the file said so.  A key that is accepted but changes
 nothing (``radius`` beside ``rest_length`` of a straight leg, ...) is not an error: the
-:class:`Config` lists it in ``warnings`` (the rules are :data:`NO_EFFECT`).
+:class:`Config` lists it in ``warnings`` (the rules are :data:`NO_EFFECT`).  A key that only
+some uses read (``[run] strides``: ``simulate``, ``animate``, ``gait-plots``) is for the user of
+the config to name: :meth:`Config.unread`.
 """
 
 from __future__ import annotations
@@ -299,7 +301,9 @@ class Config:
     settings : SolverSettings
         The engine settings of a simulation (``[solver]`` over the defaults).
     strides : int
-        ``[run] strides``, the strides of ``simulate`` (default 50).
+        ``[run] strides`` (default 50): the strides of ``simulate``; ``animate`` and
+        ``gait-plots`` run it too when the config gives it (``given``), and ``--strides``
+        replaces it on each of the three.
     source : str
         Where the config came from (its path), for messages.
     solver : mapping
@@ -307,6 +311,10 @@ class Config:
     warnings : tuple of str
         One line per key that is accepted but has no effect (:data:`NO_EFFECT`), for the
         caller to show.
+    given : frozenset of (str, str)
+        The (section, key) pairs the file or the overrides give.
+    overridden : frozenset of (str, str)
+        Those the overrides (``--set``) give.
     """
 
     model: ConservativeSLIP | ClockDrivenSLIP
@@ -316,6 +324,30 @@ class Config:
     source: str = "<config>"
     solver: MappingProxyType = field(default_factory=lambda: MappingProxyType({}))
     warnings: tuple[str, ...] = ()
+    given: frozenset = frozenset()
+    overridden: frozenset = frozenset()
+
+    def unread(self, section: str, key: str, reason: str) -> str | None:
+        """The warning that a key the config gives has no effect on what the caller does
+        (a command that does not read it, an option that replaces it), or None when the
+        config does not give the key.
+
+        Parameters
+        ----------
+        section, key : str
+            The key, e.g. ``("run", "strides")``.
+        reason : str
+            Why it has no effect, e.g. ``"--strides 2 is given"``.
+
+        Returns
+        -------
+        str or None
+            One line in the form of :attr:`warnings`.
+        """
+        if (section, key) not in self.given:
+            return None
+        origin = " (from --set)" if (section, key) in self.overridden else ""
+        return f"{v.path(self.source)}: [{section}] {key}{origin} has no effect: {reason}"
 
     def analysis_settings(self) -> SolverSettings:
         """Settings for fixed points, continuation and maps: the analyses' defaults
@@ -726,7 +758,10 @@ def parse_config(text: str, source: str = "<config>", *, overrides: Sequence[str
     except ConfigError as exc:
         raise ConfigError(f"{label}: {exc}") from None
     notes = tuple(f"{label}: {note}" for note in no_effect_warnings(tables, cfg.model, overridden))
-    return dataclasses.replace(cfg, source=source, warnings=notes)
+    given = frozenset((name, key) for name, table in tables.items() for key in table)
+    return dataclasses.replace(
+        cfg, source=source, warnings=notes, given=given, overridden=overridden
+    )
 
 
 def load_config(path: str | Path, *, overrides: Sequence[str] = ()) -> Config:

@@ -393,7 +393,7 @@ def report_blocks(result: StudyResult, *, media: Mapping[str, LegMedia] | None =
         f"does not run: {lit.outcome.label} ({lit.outcome.message}) after {lit.n_strides} "
         f"complete stride{'s' if lit.n_strides != 1 else ''}"
         if not lit.outcome.ok
-        else f"runs {lit.n_strides} strides ({lit.outcome.label})"
+        else f"runs {lit.n_strides} stride{'s' if lit.n_strides != 1 else ''} ({lit.outcome.label})"
     )
     blocks += [
         Heading(2, "Figure 4"),
