@@ -290,7 +290,12 @@ def test_warning_is_one_line_on_stderr_not_an_error(capsys):
 @pytest.mark.parametrize("example", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.name)
 def test_the_examples_have_no_key_without_effect(example):
     """A warning on every command of an example would teach users to ignore warnings."""
-    assert load_config(example).warnings == ()
+    if "[anchor]" in example.read_text():  # the anchor command's config
+        from springleg.io.anchor import load_anchor_config
+
+        assert load_anchor_config(example).config.warnings == ()
+    else:
+        assert load_config(example).warnings == ()
 
 
 def test_bad_input_stays_one_line_with_a_warned_config(capsys):
@@ -674,3 +679,23 @@ def test_the_reproduce_closing_lines_say_apex_height_and_fragile_with_reasons(tm
     assert lines[2].endswith("unstable")
     assert not any("max height" in line for line in lines)
     assert lines[-1] == f"report (HTML, self-contained): {tmp_path / 'report.html'}"
+
+
+def test_run_strides_on_anchor_is_named(capsys, tmp_path, monkeypatch):
+    """anchor runs --seconds of motion: a [run] strides is named before the run starts (the
+    run is stopped at its start here, as by Ctrl-C)."""
+    import springleg.anchor
+
+    def stop(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(springleg.anchor, "simulate_anchor", stop)
+    argv = ("anchor", TRIPOD, "--out", tmp_path / "a", "--video", "none")
+    code, _, err = _run(capsys, *argv, "--set", "run.strides=5")
+    assert code == 130
+    assert err.splitlines()[0] == (
+        f"springleg: warning: {TRIPOD}: [run] strides (from --set) has no effect: anchor runs "
+        "no number of strides (simulate, animate and gait-plots do)"
+    )
+    code, _, err = _run(capsys, *argv, "--force")
+    assert code == 130 and "warning" not in err
