@@ -132,7 +132,7 @@ def test_shell_commands_run(path, line, tmp_path, monkeypatch, capsys):
         if words[1] == "test":
             # this suite is what `make test` runs (after the linters), then the site
             assert any("pytest" in r for r in recipe), recipe
-            assert any("make" in r and "docs" in r.split() for r in recipe), recipe
+            assert any("make" in r.lower() and "docs" in r.split() for r in recipe), recipe
             return
         if words[1] == "docs":
             # the site's build (tens of seconds): make test runs it; here, that it is strict
