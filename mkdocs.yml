@@ -39,6 +39,7 @@ nav:
       - The template identified: identify.md
       - Extending springleg: extending.md
       - The hexapod anchor: anchor.md
+      - MuJoCo checks springleg: crosscheck.md
   - API reference:
       - springleg: api/index.md
       - springleg.models: api/models.md

@@ -125,6 +125,7 @@ def test_set_unknown_key_names_every_valid_one(capsys):
         ["leg-stiffness", TRIPOD, "--out", "o"],
         ["animate", TRIPOD, "--out", "o.gif"],
         ["gait-plots", TRIPOD, "--out", "o"],
+        ["crosscheck", TRIPOD, "--out", "o", "--no-sweeps"],
     ],
 )
 def test_every_config_command_takes_set(capsys, argv, tmp_path, monkeypatch):

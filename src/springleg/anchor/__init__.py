@@ -1,4 +1,5 @@
-"""The anchor: a sagittal-plane hexapod of the RHex family in MuJoCo, built from a template.
+"""The anchor: a sagittal-plane hexapod of the RHex family in MuJoCo, built from a template,
+and the template's engine checked by MuJoCo.
 
 Reference: Full and Koditschek, "Templates and anchors: neuromechanical hypotheses of legged
 locomotion on land", J. Exp. Biol. 202, 1999; Saranli, Buehler and Koditschek, "RHex: a
@@ -16,11 +17,35 @@ Public API:
 - ``flex_cantilever``: the C-leg as a MuJoCo elastic rod on the static cantilever (the check
   against ``springleg elastica``).
 
+The one-leg cross-check (:mod:`springleg.anchor.oneleg`, docs/crosscheck.md):
+
+- ``OneLegSettings`` (foot mass, contact, time step, hip drive), ``build_oneleg`` (the
+  MJCF), ``simulate_oneleg`` (strides in MuJoCo, an ``OneLegResult``);
+- ``compare_strides`` (against the template's strides, an ``OneLegComparison``);
+- ``convergence`` (the difference as one setting goes to its limit, a ``Convergence``), its
+  standard sweeps ``default_sweep``, the order by ``fit_order``.
+
+The PRBM C-leg's statics (:mod:`springleg.anchor.statics`): ``prbm_statics`` (MuJoCo's
+force against deflection, a ``PRBMStatics``), ``exact_force`` (the mechanism's equilibrium
+in closed form), ``statics_stiffness`` (the slider curve of ``springleg leg-stiffness``).
+
 MuJoCo (``pip install 'springleg[anchor]'``) is imported on use.
 """
 
 from springleg.anchor.clock import BuehlerClock
 from springleg.anchor.model import LegGeometry, build_mjcf, compile_model, leg_geometry
+from springleg.anchor.oneleg import (
+    Convergence,
+    OneLegComparison,
+    OneLegResult,
+    OneLegSettings,
+    build_oneleg,
+    compare_strides,
+    convergence,
+    default_sweep,
+    fit_order,
+    simulate_oneleg,
+)
 from springleg.anchor.params import AnchorParams
 from springleg.anchor.rod import flex_cantilever
 from springleg.anchor.run import (
@@ -31,6 +56,7 @@ from springleg.anchor.run import (
     simulate_anchor,
     steady_gait,
 )
+from springleg.anchor.statics import PRBMStatics, exact_force, prbm_statics, statics_stiffness
 from springleg.anchor.variation import contact_variation
 
 __all__ = [
@@ -39,13 +65,27 @@ __all__ = [
     "AnchorResult",
     "AnchorSamples",
     "BuehlerClock",
+    "Convergence",
     "LegGeometry",
+    "OneLegComparison",
+    "OneLegResult",
+    "OneLegSettings",
+    "PRBMStatics",
     "build_mjcf",
+    "build_oneleg",
     "clocks_for",
+    "compare_strides",
     "compile_model",
     "contact_variation",
+    "convergence",
+    "default_sweep",
+    "exact_force",
+    "fit_order",
     "flex_cantilever",
     "leg_geometry",
+    "prbm_statics",
     "simulate_anchor",
+    "simulate_oneleg",
+    "statics_stiffness",
     "steady_gait",
 ]
