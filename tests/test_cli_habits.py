@@ -561,7 +561,8 @@ def _strides_of(argv) -> tuple[int | None, list[str]]:
 
 
 @pytest.mark.parametrize(
-    ("command", "default"), [("simulate", 50), ("animate", 3), ("gait-plots", 20)]
+    ("command", "default"),
+    [("simulate", 50), ("animate", 3), ("gait-plots", 20), ("crosscheck", 3)],
 )
 def test_run_strides_is_the_default_of_strides(command, default, tmp_path):
     out = ["--out", tmp_path / "x.gif" if command == "animate" else tmp_path]
@@ -599,7 +600,7 @@ def test_run_strides_on_a_command_that_runs_no_number_of_strides_is_named(argv):
     _, notes = _strides_of([*argv, "--set", "run.strides=5"])
     assert notes == [
         f"{TRIPOD}: [run] strides (from --set) has no effect: {argv[0]} runs no number of "
-        "strides (simulate, animate and gait-plots do)"
+        "strides (simulate, animate, gait-plots and crosscheck do)"
     ]
     assert _strides_of(argv)[1] == []
 
@@ -628,10 +629,19 @@ def test_run_strides_beyond_what_a_dense_run_keeps_is_refused(capsys, tmp_path):
     assert code == 2 and out == "" and err.count("\n") == 1
     assert f"[run] strides = {n:,} is more than gait-plots runs" in err and "--strides" in err
     assert not (tmp_path / "g").exists()
+    code, _, err = _run(
+        capsys, "crosscheck", TRIPOD, "--out", tmp_path / "c", "--set", "run.strides=1001"
+    )
+    assert code == 2 and "[run] strides = 1,001 is more than crosscheck runs (at most 1,000)" in err
 
 
 def test_each_strides_help_names_its_default_and_the_config_key():
-    for command, default in (("simulate", 50), ("animate", 3), ("gait-plots", 20)):
+    for command, default in (
+        ("simulate", 50),
+        ("animate", 3),
+        ("gait-plots", 20),
+        ("crosscheck", 3),
+    ):
         sub = _subparser(command)
         text = " ".join(next(a for a in sub._actions if a.dest == "strides").help.split())
         assert f"(default: the config's [run] strides, else {default})" in text, command
@@ -696,7 +706,7 @@ def test_run_strides_on_anchor_is_named(capsys, tmp_path, monkeypatch):
     assert code == 130
     assert err.splitlines()[0] == (
         f"springleg: warning: {TRIPOD}: [run] strides (from --set) has no effect: anchor runs "
-        "no number of strides (simulate, animate and gait-plots do)"
+        "no number of strides (simulate, animate, gait-plots and crosscheck do)"
     )
     code, _, err = _run(capsys, *argv, "--force")
     assert code == 130 and "warning" not in err

@@ -249,10 +249,16 @@ def _bars(args) -> ProgressBars:
     return ProgressBars(enabled=None if not getattr(args, "json", False) else False)
 
 
-# the commands that run a number of strides, each with its --strides default when the config
-# gives no [run] strides (simulate's is the config's own default)
-STRIDE_DEFAULTS = {"simulate": 50, "animate": 3, "gait-plots": 20}
-_NO_STRIDES = "%s runs no number of strides (simulate, animate and gait-plots do)"
+# the commands that run a number of strides: each one's --strides default when the config
+# gives no [run] strides (simulate's is the config's own default), and the most it runs
+# (animate and gait-plots keep dense samples)
+STRIDE_DEFAULTS = {"simulate": 50, "animate": 3, "gait-plots": 20, "crosscheck": 3}
+STRIDE_MAXIMA = {"animate": MAX_DENSE_STRIDES, "gait-plots": MAX_DENSE_STRIDES, "crosscheck": 1000}
+_NO_STRIDES = (
+    "%s runs no number of strides ("
+    + ", ".join(list(STRIDE_DEFAULTS)[:-1])
+    + f" and {list(STRIDE_DEFAULTS)[-1]} do)"
+)
 
 
 def _load(args):
@@ -275,11 +281,11 @@ def _load(args):
         reason = None
         given = ("run", "strides") in cfg.given
         args.strides = cfg.strides if given else default
-        if given and args.command != "simulate" and args.strides > MAX_DENSE_STRIDES:
+        most = STRIDE_MAXIMA.get(args.command, MAX_STRIDES)
+        if args.strides > most:
             raise SpringlegError(
                 f"{_label(cfg.source)}: [run] strides = {args.strides:,} is more than "
-                f"{args.command} runs (at most {MAX_DENSE_STRIDES:,}, it keeps dense samples): "
-                "give --strides"
+                f"{args.command} runs (at most {most:,}): give --strides"
             )
     note = cfg.unread("run", "strides", reason) if reason else None
     if note:
@@ -605,7 +611,12 @@ def build_parser() -> argparse.ArgumentParser:
     _config_args(cc)
     cc.add_argument("--out", type=_out_dir, required=True, help="folder for the results")
     cc.add_argument("--force", action="store_true", help=_FORCE_HELP)
-    cc.add_argument("--strides", type=_whole(1000), default=3, help="strides compared (default 3)")
+    cc.add_argument(
+        "--strides",
+        type=_whole(1000),
+        default=None,
+        help="strides compared, at most 1,000 (default: the config's [run] strides, else 3)",
+    )
     cc.add_argument(
         "--foot-mass-ratio",
         type=_positive_number("m_f / M, dimensionless"),

@@ -23,8 +23,8 @@ Overrides (``SECTION.KEY=VALUE``, the command line's ``--set``) replace or add o
 file before it is checked, exactly as if the file said so.  A key that is accepted but changes
 nothing (``radius`` beside ``rest_length`` of a straight leg, ...) is not an error: the
 :class:`Config` lists it in ``warnings`` (the rules are :data:`NO_EFFECT`).  A key that only
-some uses read (``[run] strides``: ``simulate``, ``animate``, ``gait-plots``) is for the user of
-the config to name: :meth:`Config.unread`.
+some uses read (``[run] strides``: the commands that run strides) is for the user of the
+config to name: :meth:`Config.unread`.
 """
 
 from __future__ import annotations
@@ -301,9 +301,9 @@ class Config:
     settings : SolverSettings
         The engine settings of a simulation (``[solver]`` over the defaults).
     strides : int
-        ``[run] strides`` (default 50): the strides of ``simulate``; ``animate`` and
-        ``gait-plots`` run it too when the config gives it (``given``), and ``--strides``
-        replaces it on each of the three.
+        ``[run] strides`` (default 50): the strides of ``simulate``; ``animate``,
+        ``gait-plots`` and ``crosscheck`` run it too when the config gives it (``given``),
+        and ``--strides`` replaces it on each of them.
     source : str
         Where the config came from (its path), for messages.
     solver : mapping
