@@ -301,6 +301,7 @@ def test_reproduce_flags_stand_exactly_where_their_condition_holds(quick_report)
     import statistics
     import tomllib
 
+    from springleg.io.config import load_config
     from springleg.reproduce import QUICK
 
     out = quick_report
@@ -345,6 +346,24 @@ def test_reproduce_flags_stand_exactly_where_their_condition_holds(quick_report)
             "step_up_at_bound": float(r["step_up"]) == float(r["step_up_bound"]),
             "optimum_at_bound": bool(at_edge),
         }
+        # the gait's flight clearance, from its config's touchdown height
+        base_model = load_config(out / "legs" / f"{name}.toml").model
+        expected["grazing_flight"] = (
+            float(legs[name]["max_height"]) - base_model.touchdown_height < QUICK.small_step
+        )
+        # each optimum: barely stable, grazing or tall, from its own written config
+        for o in optima:
+            m = load_config(out / "legs" / f"{name}-best-{o['objective']}.toml").model
+            clearance = float(o["max_height"]) - m.touchdown_height
+            marks = {
+                "optimum_marginal": float(o["spectral_radius"]) >= QUICK.marginal_radius,
+                "optimum_grazing": clearance < QUICK.small_step,
+                "optimum_tall_flight": clearance >= QUICK.small_step
+                and clearance > QUICK.tall_flight * m.touchdown_height,
+            }
+            for k, v in marks.items():
+                assert (k in o["flags"]) == v, (name, o["objective"], k)
+                expected[k] = expected.get(k, False) or v
         want = {k for k, v in expected.items() if v}
         # the optimiser's own verdict, where it gives one (Optimum.settled)
         unsettled = any(o.get("settled") == "false" for o in optima)
