@@ -678,9 +678,17 @@ def test_the_reproduce_closing_lines_say_apex_height_and_fragile_with_reasons(tm
             "6-elastica": {**leg, "flags": ["basin_share_zero", "short_stance"]},
             "3-falling-stiffness": {**leg, "stable": False, "flags": []},
         },
-        "rankings": {"mean_speed": {"order": ["1-linear"], "apart": {}}},
+        "rankings": {
+            "mean_speed": {"order": ["1-linear"], "apart": {}},
+            "robustness": {
+                "order": ["2-growing-length", "4-both", "1-linear"],
+                "groups": [["2-growing-length", "4-both"], ["1-linear"]],
+                "apart": {},
+            },
+        },
     }
     lines = _study_lines(summary, tmp_path)
+    assert "  best robustness: 2 = 4 > 1" in lines  # a tie shares its place
     assert lines[0] == (
         "  leg 1-linear: mean speed 0.6300 m/s, apex height 0.1215 m, stable "
         "(flags: optimum_at_bound)"

@@ -1200,7 +1200,9 @@ def _study_lines(summary: dict, out: Path) -> list[str]:
             + (f" (flags: {', '.join(others)})" if others else "")
         )
     for key, ranking in summary.get("rankings", {}).items():
-        order = " > ".join(n.split("-")[0] for n in ranking["order"]) or "-"
+        # legs that tie share a place ("2 = 4 > 1"); a summary of 0.1 has no groups
+        groups = ranking.get("groups") or [[n] for n in ranking["order"]]
+        order = " > ".join(" = ".join(n.split("-")[0] for n in g) for g in groups) or "-"
         lines.append(f"  best {key.replace('_', ' ')}: {order}")
     lines.append(f"report: {out / 'report.md'}")
     lines.append(f"report (HTML, self-contained): {out / 'report.html'}")
