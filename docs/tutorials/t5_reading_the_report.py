@@ -23,6 +23,8 @@ from pathlib import Path
 import matplotlib.image as mpimg
 import matplotlib.pyplot as plt
 
+from springleg.reproduce import FRAGILE
+
 out = Path("out/docs/reproduce")
 cmd = [sys.executable, "-m", "springleg", "reproduce", "--quick", "--out", str(out)]
 proc = subprocess.run(cmd, capture_output=True, text=True, check=True)
@@ -80,8 +82,6 @@ for name, leg in legs.items():
 # legs'.  The report's rankings set such legs apart; the legs it flags so:
 
 # %%
-from springleg.reproduce import FRAGILE
-
 for flag, words in FRAGILE.items():
     print(f"{flag:<28}{words}")
 fragile = {n: [f for f in leg["flags"] if f in FRAGILE] for n, leg in legs.items()}
