@@ -570,3 +570,13 @@ def test_robustness_ties_are_ties_and_search_bounds_order_nothing():
     assert (r.readings_held, r.readings_compared) == (0, 0)
     # two distinct shares order nothing by association
     assert not any("rank correlation" in s for s in r.statements)
+
+
+@pytest.mark.parametrize(("n", "words"), [(1, "runs 1 stride ("), (3, "runs 3 strides (")])
+def test_the_literal_gaits_stride_count_takes_the_plural_rule(tiny, n, words):
+    from springleg.engine.outcomes import Outcome
+
+    literal = SimpleNamespace(n_strides=n, outcome=Outcome.STRIDE_LIMIT)
+    result = dataclasses.replace(tiny, figure4_literal=literal)
+    text = " ".join(render_markdown(result).split())
+    assert words in text
