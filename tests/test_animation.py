@@ -419,7 +419,7 @@ def test_cli_gait_plots_bad_path_is_one_line_exit_2(capsys, tmp_path):
 
 def test_cli_gait_plots_warns_before_its_results(tmp_path, monkeypatch):
     """The config's warnings come first, as in the other commands (here a key with no
-    effect: the straight leg's radius)."""
+    effect: a radius set on the straight leg)."""
     import sys
 
     import springleg.cli as cli
@@ -431,7 +431,7 @@ def test_cli_gait_plots_warns_before_its_results(tmp_path, monkeypatch):
 
     monkeypatch.setattr(cli, "print", record, raising=False)
     argv = ["gait-plots", str(EXAMPLES / "edubot-tripod.toml"), "--out", str(tmp_path / "p"),
-            "--strides", "2"]  # fmt: skip
+            "--strides", "2", "--set", "leg.radius=0.05"]  # fmt: skip
     assert main(argv) == 0
     warnings = [i for i, (f, text) in enumerate(lines) if "warning:" in text]
     results = [i for i, (f, _) in enumerate(lines) if f == "out"]
