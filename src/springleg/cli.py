@@ -1741,9 +1741,9 @@ def _gait_plots(args) -> int:
     from springleg.plots._gait import writable
     from springleg.plots.phase import phase_portraits, return_map_figure
 
+    cfg = _load(args)
     for figure in ("phase-portraits.png", "return-map.png"):
         writable(args.out / figure)  # a path that cannot be written before the run
-    cfg = _load(args)
     result = simulate(cfg.model, cfg.initial, args.strides, settings=cfg.settings, dense=True)
     _flush_warnings()  # the input is checked: the figures are drawn
     name = Path(args.config).name
