@@ -23,8 +23,8 @@ demo: $(VENV)/.installed
 # give other last bits, which no test may depend on; then the documentation, built strictly
 test: $(VENV)/.installed lint
 	$(PY) -m pytest -q
-	$(MAKE) --no-print-directory test-generic
 	$(MAKE) --no-print-directory docs
+	$(MAKE) --no-print-directory test-generic
 
 test-generic: $(VENV)/.installed
 	NUMBA_CPU_NAME=generic $(PY) -m pytest -q -m "not slow" -p no:cacheprovider
