@@ -20,7 +20,8 @@ demo: $(VENV)/.installed
 	@echo "outputs in $(OUT)/: reproduce/report.md and report.html (the study redone), edubot-literal (its gait as given), edubot-tripod (a gait that runs)"
 
 # the whole suite, then the fast suite compiled for a generic x86-64 CPU: other instructions
-# give other last bits, which no test may depend on; then the documentation, built strictly
+# give other last bits, which no test may depend on; between them the documentation, built
+# strictly
 test: $(VENV)/.installed lint
 	$(PY) -m pytest -q
 	$(MAKE) --no-print-directory docs
