@@ -16,7 +16,7 @@ If the run starts at an apex (``[initial] section = "apex"``) its start is the f
 A stride's stance is the stance of the tripod that carries it (the larger vertical impulse
 between the two apexes): the time interval around that tripod's peak load in which its
 ground force stays above 2 % of the robot's weight.  ``strides`` holds the columns of
-``springleg simulate``'s strides.csv (springleg.io.output.STRIDE_CSV_COLUMNS), defined for
+``springleg simulate``'s strides.csv (springleg.engine.results.STRIDE_COLUMNS), defined for
 the anchor as follows (SI units, angles in rad):
 
 - ``apex_height``, ``apex_speed``, ``apex_time``: the body at the apex ending the stride;
@@ -62,6 +62,7 @@ from springleg.anchor.model import (
     leg_geometry,
 )
 from springleg.anchor.params import AnchorParams
+from springleg.engine.results import STRIDE_COLUMNS
 from springleg.errors import SpringlegError
 
 MAX_SECONDS = 600.0  # ten minutes of motion: more is a mistake, not a request
@@ -851,30 +852,7 @@ def anchor_strides(
     return MappingProxyType(out)
 
 
-_COLUMNS = (
-    "apex_height",
-    "apex_speed",
-    "energy",
-    "touchdown_time",
-    "liftoff_time",
-    "apex_time",
-    "stance_time",
-    "flight_time",
-    "liftoff_event",
-    "touchdown_leg_angle",
-    "liftoff_leg_angle",
-    "touchdown_vy",
-    "liftoff_vx",
-    "liftoff_vy",
-    "max_compression",
-    "touchdown_work",
-    "motor_work",
-    "damper_loss",
-    "spring_work",
-    "slide_work",
-    "spring_energy_lost",
-    "steps",
-)
+_COLUMNS = STRIDE_COLUMNS
 
 
 def steady_gait(result: AnchorResult, fraction: float = 0.5) -> dict[str, float]:

@@ -12,6 +12,33 @@ from springleg._kernels import layout as L
 from springleg.engine.outcomes import END_EVENTS, Outcome
 
 # column name -> record index; the names are the public vocabulary of a stride
+STRIDE_COLUMNS = (
+    "apex_height",
+    "apex_speed",
+    "energy",
+    "touchdown_time",
+    "liftoff_time",
+    "apex_time",
+    "stance_time",
+    "flight_time",
+    "liftoff_event",
+    "touchdown_leg_angle",
+    "liftoff_leg_angle",
+    "touchdown_vy",
+    "liftoff_vx",
+    "liftoff_vy",
+    "max_compression",
+    "touchdown_work",
+    "motor_work",
+    "damper_loss",
+    "spring_work",
+    "slide_work",
+    "spring_energy_lost",
+    "steps",
+)
+"""The per-stride quantities a run reports, in the order of ``strides.csv`` (the engine's
+strides and the anchor's alike; SI units, angles in rad)."""
+
 _COLUMNS = {
     "start_time": L.R_T_START,
     "touchdown_time": L.R_T_TD,

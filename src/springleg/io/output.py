@@ -5,33 +5,10 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from springleg.engine.results import SimulationResult
+from springleg.engine.results import STRIDE_COLUMNS, SimulationResult
 
-STRIDE_CSV_COLUMNS = (
-    "stride",
-    "apex_height",
-    "apex_speed",
-    "energy",
-    "touchdown_time",
-    "liftoff_time",
-    "apex_time",
-    "stance_time",
-    "flight_time",
-    "liftoff_event",
-    "touchdown_leg_angle",
-    "liftoff_leg_angle",
-    "touchdown_vy",
-    "liftoff_vx",
-    "liftoff_vy",
-    "max_compression",
-    "touchdown_work",
-    "motor_work",
-    "damper_loss",
-    "spring_work",
-    "slide_work",
-    "spring_energy_lost",
-    "steps",
-)
+STRIDE_CSV_COLUMNS = ("stride", *STRIDE_COLUMNS)
+"""The columns of ``strides.csv``: the stride's number, then :data:`STRIDE_COLUMNS`."""
 
 
 def write_strides_csv(result: SimulationResult, path: str | Path) -> Path:
