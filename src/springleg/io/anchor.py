@@ -28,7 +28,6 @@ import csv
 import dataclasses
 import json
 import math
-import os
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -37,7 +36,7 @@ from pathlib import Path
 from springleg import _validate as v
 from springleg.anchor import AnchorParams, AnchorResult, steady_gait
 from springleg.errors import ConfigError, SpringlegError
-from springleg.io.config import Config, _suggest, parse_config
+from springleg.io.config import Config, _suggest, parse_config, read_config_text
 from springleg.io.output import write_strides_csv
 from springleg.io.runs import put, write_text
 
@@ -207,19 +206,8 @@ def load_anchor_config(path: str | Path, *, overrides: Sequence[str] = ()) -> An
     ConfigError
         A missing or unreadable file, or a bad config.
     """
-    if not isinstance(path, (str, os.PathLike)):
-        raise ConfigError(f"the config path must be a str or Path, got {v.short(path)}")
-    p = Path(path)
-    label = v.path(p)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ConfigError(f"{label}: no such file: check the path") from None
-    except IsADirectoryError:
-        raise ConfigError(f"{label}: is a folder, not a config file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{label}: cannot read it ({exc.__class__.__name__})") from None
-    return parse_anchor_config(text, str(p), overrides=overrides)
+    text, source = read_config_text(path)
+    return parse_anchor_config(text, source, overrides=overrides)
 
 
 def _rows(path: Path, head, cols) -> Path:

@@ -783,12 +783,19 @@ def load_config(path: str | Path, *, overrides: Sequence[str] = ()) -> Config:
     ConfigError
         A missing or unreadable file, or what :func:`parse_config` refuses.
     """
+    text, source = read_config_text(path)
+    return parse_config(text, source, overrides=overrides)
+
+
+def read_config_text(path) -> tuple[str, str]:
+    """The text of config file ``path`` and its name for messages; a missing, unreadable or
+    non-text file is one :class:`ConfigError` line."""
     if not isinstance(path, (str, os.PathLike)):
         raise ConfigError(f"the config path must be a str or Path, got {v.short(path)}")
     p = Path(path)
     label = v.path(p)
     try:
-        text = p.read_text(encoding="utf-8")
+        return p.read_text(encoding="utf-8"), str(p)
     except FileNotFoundError:
         raise ConfigError(f"{label}: no such file: check the path") from None
     except IsADirectoryError:
@@ -797,7 +804,6 @@ def load_config(path: str | Path, *, overrides: Sequence[str] = ()) -> Config:
         raise ConfigError(
             f"{label}: cannot read it ({exc.__class__.__name__}): check the file"
         ) from None
-    return parse_config(text, str(p), overrides=overrides)
 
 
 def dump_config(model, initial, *, comment: str = "") -> str:
