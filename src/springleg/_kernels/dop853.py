@@ -51,6 +51,8 @@ E3 = np.ascontiguousarray(_c.E3, dtype=np.float64)
 E5 = np.ascontiguousarray(_c.E5, dtype=np.float64)
 D = np.ascontiguousarray(_c.D, dtype=np.float64)  # (4, 16)
 
+TMP = work.K0 + 15  # scratch row for stage states (a dense-output stage, formed later)
+
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -64,62 +66,61 @@ def controller():
 
 
 @njit(inline=True)
-def _stage(family, law, P, T, phi_td, t, y, h, K, s, nd, tmp):
-    """Stage ``s`` into K[s]: the flow at t + C[s] h and y + h sum_j A[s, j] K[j].  Only the
-    dynamic components of the stage state are formed (the quadratures are read by no flow)."""
+def _stage(family, law, P, T, phi_td, t, W, h, s, nd):
+    """Stage ``s`` into row K0 + s of W: the flow at t + C[s] h and y + h sum_j A[s, j] K[j].
+    Only the dynamic components of the stage state are formed (the quadratures are read by
+    no flow); the state goes to row TMP."""
     for i in range(nd):
         acc = 0.0
         for j in range(s):
-            acc += A[s, j] * K[j, i]
-        tmp[i] = y[i] + h * acc
-    families.flow(family, law, P, T, phi_td, t + C[s] * h, tmp, K[s])
+            acc += A[s, j] * W[work.K0 + j, i]
+        W[TMP, i] = W[work.Y, i] + h * acc
+    families.flow(family, law, P, T, phi_td, t + C[s] * h, W, TMP, work.K0 + s)
 
 
 @njit(inline=True)
-def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
-    """One DOP853 step of size h from (t, y) with f0 = f(t, y).
+def step(family, law, P, T, phi_td, t, W, h, iyn, ifn):
+    """One DOP853 step of size h from the state (t, W[Y]) with its flow in W[F].
 
-    Writes the 8th-order solution to ``ynew``, f at it to ``fnew`` (FSAL, also K[12]) and the
-    5th- and 3rd-order error estimates (without the factor h) to ``yerr[0]``, ``yerr[1]``.
-    ``K`` is a (16, n) work array whose row 15 serves as scratch for stage states.
+    Writes the 8th-order solution to row ``iyn`` of W, f at it to row ``ifn`` (FSAL, also
+    stage 12) and the 5th- and 3rd-order error estimates (without the factor h) to rows YE and
+    YE + 1.  The stages are rows K0..K0 + 15; row K0 + 15 serves as scratch for stage states.
     """
-    n = y.shape[0]
+    n = W.shape[1]
     nd = families.n_dynamic(family, law)
-    tmp = K[15]
     for i in range(n):
-        K[0, i] = f0[i]
+        W[work.K0, i] = W[work.F, i]
     for s in range(1, N_STAGES):
-        _stage(family, law, P, T, phi_td, t, y, h, K, s, nd, tmp)
+        _stage(family, law, P, T, phi_td, t, W, h, s, nd)
     for i in range(n):
         acc = 0.0
         for j in range(N_STAGES):
-            acc += B[j] * K[j, i]
-        ynew[i] = y[i] + h * acc
-    families.flow(family, law, P, T, phi_td, t + h, ynew, fnew)
+            acc += B[j] * W[work.K0 + j, i]
+        W[iyn, i] = W[work.Y, i] + h * acc
+    families.flow(family, law, P, T, phi_td, t + h, W, iyn, ifn)
     for i in range(n):
-        K[N_STAGES, i] = fnew[i]
-    e5 = yerr[0]
-    e3 = yerr[1]
+        W[work.K0 + N_STAGES, i] = W[ifn, i]
     for i in range(nd):
         a5 = 0.0
         a3 = 0.0
         for j in range(N_STAGES + 1):
-            a5 += E5[j] * K[j, i]
-            a3 += E3[j] * K[j, i]
-        e5[i] = a5
-        e3[i] = a3
+            a5 += E5[j] * W[work.K0 + j, i]
+            a3 += E3[j] * W[work.K0 + j, i]
+        W[work.YE, i] = a5
+        W[work.YE + 1, i] = a3
 
 
 @njit(inline=True)
-def error(y, ynew, yerr, n_err, rtol, atol, h):
-    """The DOP853 error norm: |h| e5^2 / sqrt(n (e5^2 + 0.01 e3^2)), each e the RMS-free sum
-    of squares of its estimate scaled by the tolerance (Hairer et al., sec. II.10)."""
+def error(W, n_err, rtol, atol, h):
+    """The DOP853 error norm of the step from W[Y] to W[YN]: |h| e5^2 / sqrt(n (e5^2 +
+    0.01 e3^2)), each e the RMS-free sum of squares of its estimate scaled by the tolerance
+    (Hairer et al., sec. II.10)."""
     s5 = 0.0
     s3 = 0.0
     for i in range(n_err):
-        sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-        a = yerr[0, i] / sc
-        b = yerr[1, i] / sc
+        sc = atol + rtol * max(abs(W[work.Y, i]), abs(W[work.YN, i]))
+        a = W[work.YE, i] / sc
+        b = W[work.YE + 1, i] / sc
         s5 += a * a
         s3 += b * b
     if s5 == 0.0 and s3 == 0.0:
@@ -131,59 +132,53 @@ def error(y, ynew, yerr, n_err, rtol, atol, h):
 def prepare_dense(family, law, P, T, phi_td, t, W, h):
     """The 7th-order dense output of the step just taken (its three extra stages, then the
     coefficients into W[D0:D0 + 7])."""
-    y = W[work.Y]
-    f0 = W[work.F]
-    yn = W[work.YN]
-    fn = W[work.FN]
-    K = W[work.K0 : work.K0 + work.N_STAGES]
-    Fd = W[work.D0 : work.D0 + work.N_DENSE_COEF]
-    n = y.shape[0]
-    tmp = W[work.YT]
+    n = W.shape[1]
+    K0 = work.K0
+    D0 = work.D0
     for s in range(N_STAGES + 1, work.N_STAGES):
         for i in range(n):
             acc = 0.0
             for j in range(s):
-                acc += A[s, j] * K[j, i]
-            tmp[i] = y[i] + h * acc
-        families.flow(family, law, P, T, phi_td, t + C[s] * h, tmp, K[s])
+                acc += A[s, j] * W[K0 + j, i]
+            W[work.YT, i] = W[work.Y, i] + h * acc
+        families.flow(family, law, P, T, phi_td, t + C[s] * h, W, work.YT, K0 + s)
     for i in range(n):
-        dy = yn[i] - y[i]
-        Fd[0, i] = dy
-        Fd[1, i] = h * f0[i] - dy
-        Fd[2, i] = 2.0 * dy - h * (fn[i] + f0[i])
+        dy = W[work.YN, i] - W[work.Y, i]
+        W[D0, i] = dy
+        W[D0 + 1, i] = h * W[work.F, i] - dy
+        W[D0 + 2, i] = 2.0 * dy - h * (W[work.FN, i] + W[work.F, i])
         for r in range(4):
             acc = 0.0
             for j in range(work.N_STAGES):
-                acc += D[r, j] * K[j, i]
-            Fd[3 + r, i] = h * acc
+                acc += D[r, j] * W[K0 + j, i]
+            W[D0 + 3 + r, i] = h * acc
 
 
 @njit
-def interpolate(W, x, out):
-    """The dense output at the fraction x of the step into ``out``."""
-    y = W[work.Y]
-    Fd = W[work.D0 : work.D0 + work.N_DENSE_COEF]
-    n = y.shape[0]
+def interpolate(W, x, io):
+    """The dense output at the fraction x of the step into row ``io`` of W."""
+    n = W.shape[1]
     for i in range(n):
         acc = 0.0
         for k in range(work.N_DENSE_COEF):
-            acc += Fd[work.N_DENSE_COEF - 1 - k, i]
+            acc += W[work.D0 + work.N_DENSE_COEF - 1 - k, i]
             acc *= x if k % 2 == 0 else 1.0 - x
-        out[i] = y[i] + acc
+        W[io, i] = W[work.Y, i] + acc
 
 
 @njit
-def _trial(family, law, P, T, phi_td, t, W, h, s, gt, dgt):
-    """State, flow and guards at the sub-step s of the step of size h (into W[YT], W[FT])."""
-    yt = W[work.YT]
-    ft = W[work.FT]
-    interpolate(W, s / h, yt)
-    families.flow(family, law, P, T, phi_td, t + s, yt, ft)
-    families.guards(family, law, P, T, phi_td, t + s, yt, ft, gt, dgt)
+def _trial(family, law, P, T, phi_td, t, W, h, s):
+    """State, flow and guards at the sub-step s of the step of size h (into rows YT, FT,
+    GUARD_T and RATE_T of W)."""
+    interpolate(W, s / h, work.YT)
+    families.flow(family, law, P, T, phi_td, t + s, W, work.YT, work.FT)
+    families.guards(
+        family, law, P, T, phi_td, t + s, W, work.YT, work.FT, work.GUARD_T, work.RATE_T
+    )
 
 
 @njit
-def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, gt, dgt, tol, max_iter, h):
+def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, tol, max_iter, h):
     """Root of guard ``i`` in the step of size h from (t, y), on the dense output.
 
     The bracket [0, hb] (guard < 0 at 0, >= 0 at hb) keeps every iterate of the safeguarded
@@ -191,15 +186,17 @@ def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, gt, dgt, tol, ma
     interpolant.  Returns (the sub-step length of the event to ``tol``, or -1 if the
     interpolant's hint of a crossing was a false alarm; the iterations spent).
     """
-    _trial(family, law, P, T, phi_td, t, W, h, hb, gt, dgt)
-    gb = gt[i]
+    _trial(family, law, P, T, phi_td, t, W, h, hb)
+    gb = W[work.GUARD_T, i]
     if not gb >= 0.0:
         return -1.0, 1
     ha = 0.0
     s = h_guess if 0.0 < h_guess < hb else 0.5 * hb
     for it in range(max_iter):
-        _trial(family, law, P, T, phi_td, t, W, h, s, gt, dgt)
-        sn, ha, ga, hb, gb, done = newton_update(s, gt[i], dgt[i], ha, ga, hb, gb, tol)
+        _trial(family, law, P, T, phi_td, t, W, h, s)
+        g = W[work.GUARD_T, i]
+        dg = W[work.RATE_T, i]
+        sn, ha, ga, hb, gb, done = newton_update(s, g, dg, ha, ga, hb, gb, tol)
         if done:
             return sn, it + 2
         s = sn
@@ -207,12 +204,10 @@ def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, gt, dgt, tol, ma
 
 
 @njit
-def advance_to(family, law, P, T, phi_td, t, W, he, yn, fn, h):
-    """The state and its derivative a sub-step ``he`` into the step of size h: a real step of
-    that length, so that the event's state lies on the 8th-order solution (the dense output,
-    one order lower, only locates it)."""
+def advance_to(family, law, P, T, phi_td, t, W, he, h):
+    """The state and its derivative a sub-step ``he`` into the step of size h, into rows YN
+    and FN: a real step of that length, so that the event's state lies on the 8th-order
+    solution (the dense output, one order lower, only locates it)."""
     if he == h:
         return
-    K = W[work.K0 : work.K0 + work.N_STAGES]
-    ye = W[work.YE : work.YE + 2]
-    step(family, law, P, T, phi_td, t, W[work.Y], W[work.F], he, K, yn, fn, ye)
+    step(family, law, P, T, phi_td, t, W, he, work.YN, work.FN)

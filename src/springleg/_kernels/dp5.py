@@ -47,84 +47,95 @@ def controller():
 
 
 @njit(inline=True)
-def step(family, law, P, T, phi_td, t, y, f0, h, K, ynew, fnew, yerr):
-    """One Dormand-Prince step of size h from (t, y) with f0 = f(t, y).
+def step(family, law, P, T, phi_td, t, W, h, iyn, ifn):
+    """One Dormand-Prince step of size h from the state (t, W[Y]) with its flow in W[F].
 
-    Writes the 5th-order solution to ``ynew``, f at it to ``fnew`` (FSAL) and the embedded
-    error estimate of the dynamic components to ``yerr[0]``.  ``K`` is a (>= 6, n) work array.
-    The components past ``n_dynamic(family)`` are quadratures (works) that no flow reads, so
-    their intermediate stage values are never formed: only their final combination.
+    Writes the 5th-order solution to row ``iyn`` of W, f at it to row ``ifn`` (FSAL) and the
+    embedded error estimate of the dynamic components to row YE.  The stages k2..k6 are rows
+    K0..K0 + 4, the stage state row K0 + 5.  The components past ``n_dynamic(family)`` are
+    quadratures (works) that no flow reads, so their intermediate stage values are never
+    formed: only their final combination.
     """
-    n = y.shape[0]
+    n = W.shape[1]
     nd = families.n_dynamic(family, law)
-    k2 = K[0]
-    k3 = K[1]
-    k4 = K[2]
-    k5 = K[3]
-    k6 = K[4]
-    tmp = K[5]
+    y = work.Y
+    f0 = work.F
+    k2 = work.K0
+    k3 = work.K0 + 1
+    k4 = work.K0 + 2
+    k5 = work.K0 + 3
+    k6 = work.K0 + 4
+    tmp = work.K0 + 5
     for i in range(nd):
-        tmp[i] = y[i] + h * A21 * f0[i]
-    families.flow(family, law, P, T, phi_td, t + C2 * h, tmp, k2)
+        W[tmp, i] = W[y, i] + h * A21 * W[f0, i]
+    families.flow(family, law, P, T, phi_td, t + C2 * h, W, tmp, k2)
     for i in range(nd):
-        tmp[i] = y[i] + h * (A31 * f0[i] + A32 * k2[i])
-    families.flow(family, law, P, T, phi_td, t + C3 * h, tmp, k3)
+        W[tmp, i] = W[y, i] + h * (A31 * W[f0, i] + A32 * W[k2, i])
+    families.flow(family, law, P, T, phi_td, t + C3 * h, W, tmp, k3)
     for i in range(nd):
-        tmp[i] = y[i] + h * (A41 * f0[i] + A42 * k2[i] + A43 * k3[i])
-    families.flow(family, law, P, T, phi_td, t + C4 * h, tmp, k4)
+        W[tmp, i] = W[y, i] + h * (A41 * W[f0, i] + A42 * W[k2, i] + A43 * W[k3, i])
+    families.flow(family, law, P, T, phi_td, t + C4 * h, W, tmp, k4)
     for i in range(nd):
-        tmp[i] = y[i] + h * (A51 * f0[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i])
-    families.flow(family, law, P, T, phi_td, t + C5 * h, tmp, k5)
+        W[tmp, i] = W[y, i] + h * (
+            A51 * W[f0, i] + A52 * W[k2, i] + A53 * W[k3, i] + A54 * W[k4, i]
+        )
+    families.flow(family, law, P, T, phi_td, t + C5 * h, W, tmp, k5)
     for i in range(nd):
-        tmp[i] = y[i] + h * (A61 * f0[i] + A62 * k2[i] + A63 * k3[i] + A64 * k4[i] + A65 * k5[i])
-    families.flow(family, law, P, T, phi_td, t + h, tmp, k6)
+        W[tmp, i] = W[y, i] + h * (
+            A61 * W[f0, i] + A62 * W[k2, i] + A63 * W[k3, i] + A64 * W[k4, i] + A65 * W[k5, i]
+        )
+    families.flow(family, law, P, T, phi_td, t + h, W, tmp, k6)
     for i in range(n):
-        ynew[i] = y[i] + h * (B1 * f0[i] + B3 * k3[i] + B4 * k4[i] + B5 * k5[i] + B6 * k6[i])
-    families.flow(family, law, P, T, phi_td, t + h, ynew, fnew)
-    e = yerr[0]
+        W[iyn, i] = W[y, i] + h * (
+            B1 * W[f0, i] + B3 * W[k3, i] + B4 * W[k4, i] + B5 * W[k5, i] + B6 * W[k6, i]
+        )
+    families.flow(family, law, P, T, phi_td, t + h, W, iyn, ifn)
     for i in range(nd):
-        e[i] = h * (E1 * f0[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * fnew[i])
+        W[work.YE, i] = h * (
+            E1 * W[f0, i] + E3 * W[k3, i] + E4 * W[k4, i] + E5 * W[k5, i] + E6 * W[k6, i]
+            + E7 * W[ifn, i]
+        )  # fmt: skip
 
 
 @njit(inline=True)
-def error(y, ynew, yerr, n_err, rtol, atol, h):
-    """RMS of the error estimate over the first ``n_err`` components, scaled by tolerance."""
+def error(W, n_err, rtol, atol, h):
+    """RMS of the error estimate (row YE of W) of the step from W[Y] to W[YN] over the first
+    ``n_err`` components, scaled by tolerance."""
     acc = 0.0
     for i in range(n_err):
-        sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-        e = yerr[0, i] / sc
+        sc = atol + rtol * max(abs(W[work.Y, i]), abs(W[work.YN, i]))
+        e = W[work.YE, i] / sc
         acc += e * e
     return math.sqrt(acc / n_err)
 
 
 @njit
-def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, gt, dgt, tol, max_iter, h):
+def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, tol, max_iter, h):
     """Root of guard ``i`` in a step from (t, y): safeguarded Newton on real sub-steps.
 
-    Each trial time is reached by a Dormand-Prince step of that length from the step start, so
-    the located state lies on the integrator's own solution; the guard's time derivative along
-    the flow gives the Newton step, and the bracket [0, hb] (guard < 0 at 0, >= 0 at hb) keeps
-    every iterate inside.  The first trial is ``h_guess``, the root of the guard's cubic
-    interpolant.  Returns (the sub-step length of the event to ``tol``, or -1 if the
-    interpolant's hint of a crossing was a false alarm; the iterations spent).
+    Each trial time is reached by a Dormand-Prince step of that length from the step start
+    (into rows YT, FT of W), so the located state lies on the integrator's own solution; the
+    guard's time derivative along the flow gives the Newton step, and the bracket [0, hb]
+    (guard < 0 at 0, >= 0 at hb) keeps every iterate inside.  The first trial is ``h_guess``,
+    the root of the guard's cubic interpolant.  Returns (the sub-step length of the event to
+    ``tol``, or -1 if the interpolant's hint of a crossing was a false alarm; the iterations
+    spent).
     """
-    y = W[work.Y]
-    f = W[work.F]
-    yt = W[work.YT]
-    ft = W[work.FT]
-    K = W[work.K0 : work.K0 + 6]
-    ye = W[work.YE : work.YE + 2]
-    step(family, law, P, T, phi_td, t, y, f, hb, K, yt, ft, ye)
-    families.guards(family, law, P, T, phi_td, t + hb, yt, ft, gt, dgt)
-    gb = gt[i]
+    yt = work.YT
+    ft = work.FT
+    gt = work.GUARD_T
+    dgt = work.RATE_T
+    step(family, law, P, T, phi_td, t, W, hb, yt, ft)
+    families.guards(family, law, P, T, phi_td, t + hb, W, yt, ft, gt, dgt)
+    gb = W[gt, i]
     if not gb >= 0.0:
         return -1.0, 1
     ha = 0.0
     h = h_guess if 0.0 < h_guess < hb else 0.5 * hb
     for it in range(max_iter):
-        step(family, law, P, T, phi_td, t, y, f, h, K, yt, ft, ye)
-        families.guards(family, law, P, T, phi_td, t + h, yt, ft, gt, dgt)
-        hn, ha, ga, hb, gb, done = newton_update(h, gt[i], dgt[i], ha, ga, hb, gb, tol)
+        step(family, law, P, T, phi_td, t, W, h, yt, ft)
+        families.guards(family, law, P, T, phi_td, t + h, W, yt, ft, gt, dgt)
+        hn, ha, ga, hb, gb, done = newton_update(h, W[gt, i], W[dgt, i], ha, ga, hb, gb, tol)
         if done:
             return hn, it + 2
         h = hn
@@ -132,14 +143,12 @@ def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, gt, dgt, tol, ma
 
 
 @njit
-def advance_to(family, law, P, T, phi_td, t, W, he, yn, fn, h):
-    """The state and its derivative a sub-step ``he`` into the step of size h: a real step
-    of that length, on the integrator's own solution."""
+def advance_to(family, law, P, T, phi_td, t, W, he, h):
+    """The state and its derivative a sub-step ``he`` into the step of size h, into rows YN
+    and FN: a real step of that length, on the integrator's own solution."""
     if he == h:
         return
-    K = W[work.K0 : work.K0 + 6]
-    ye = W[work.YE : work.YE + 2]
-    step(family, law, P, T, phi_td, t, W[work.Y], W[work.F], he, K, yn, fn, ye)
+    step(family, law, P, T, phi_td, t, W, he, work.YN, work.FN)
 
 
 @njit

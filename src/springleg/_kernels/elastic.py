@@ -111,10 +111,17 @@ def leg_forces(P, T, psi, dr, dt):
     for a in range(3):
         for b in range(3):
             w = wa[a] * wb[b]
-            X = T[ia + a, ib + b]
-            fr += w * (c0 * X[ic, EL_FR] + c1 * X[ic + 1, EL_FR] + c2 * X[ic + 2, EL_FR])
-            ft += w * (c0 * X[ic, EL_FT] + c1 * X[ic + 1, EL_FT] + c2 * X[ic + 2, EL_FT])
-            m0 += w * (c0 * X[ic, EL_M0] + c1 * X[ic + 1, EL_M0] + c2 * X[ic + 2, EL_M0])
+            i = ia + a
+            j = ib + b  # T[i, j, k, field]: no view of T[i, j] (its reference count)
+            fr += w * (
+                c0 * T[i, j, ic, EL_FR] + c1 * T[i, j, ic + 1, EL_FR] + c2 * T[i, j, ic + 2, EL_FR]
+            )
+            ft += w * (
+                c0 * T[i, j, ic, EL_FT] + c1 * T[i, j, ic + 1, EL_FT] + c2 * T[i, j, ic + 2, EL_FT]
+            )
+            m0 += w * (
+                c0 * T[i, j, ic, EL_M0] + c1 * T[i, j, ic + 1, EL_M0] + c2 * T[i, j, ic + 2, EL_M0]
+            )
     return fr, ft, m0
 
 
@@ -142,13 +149,14 @@ def leg_forces_slopes(P, T, psi, dr, dt):
             wab = wa[a] * wb[b]
             dab = da[a] * wb[b]
             adb = wa[a] * db[b]
-            X = T[ia + a, ib + b]
-            r0 = X[ic, EL_FR]
-            r1 = X[ic + 1, EL_FR]
-            r2 = X[ic + 2, EL_FR]
-            q0 = X[ic, EL_FT]
-            q1 = X[ic + 1, EL_FT]
-            q2 = X[ic + 2, EL_FT]
+            i = ia + a
+            j = ib + b
+            r0 = T[i, j, ic, EL_FR]
+            r1 = T[i, j, ic + 1, EL_FR]
+            r2 = T[i, j, ic + 2, EL_FR]
+            q0 = T[i, j, ic, EL_FT]
+            q1 = T[i, j, ic + 1, EL_FT]
+            q2 = T[i, j, ic + 2, EL_FT]
             sr = c0 * r0 + c1 * r1 + c2 * r2
             st = c0 * q0 + c1 * q1 + c2 * q2
             fr += wab * sr
@@ -193,7 +201,7 @@ def contact_and_energy(P, T, phi_td, t, y):
     at the state; outside the table the leg is overloaded."""
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
-    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y)
+    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y[0], y[1])
     ia, ib, ic, ta, tb, tc, inside = stencil(P, psi, dr, dt)
     wa = _weights(ta)
     wb = _weights(tb)
@@ -204,9 +212,10 @@ def contact_and_energy(P, T, phi_td, t, y):
 
 
 @njit
-def compression(P, phi_td, t, y):
-    """(chord-wise compression in m, inside the table): the per-step record, no lookup."""
-    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, y)
+def compression(P, phi_td, t, x, y):
+    """(chord-wise compression in m, inside the table) at the body's place (x, y) relative
+    to the contact origin: the per-step record, no lookup."""
+    psi, _, _, _, _, _, dr, dt, _, _, _, _ = frame(P, phi_td, t, x, y)
     _, _, _, _, _, _, inside = stencil(P, psi, dr, dt)
     return -dr * P[P_RADIUS], inside
 
@@ -245,11 +254,12 @@ def kinematics(P, phi_td, t):
 
 
 @njit(inline=True)
-def frame(P, phi_td, t, y):
-    """Kinematics at the stance state: (psi, psi', a, a', sin a, cos a, d_r, d_t, and the
-    unloaded hip's first and second psi-derivatives hx1, hy1, hx2, hy2)."""
+def frame(P, phi_td, t, x, y):
+    """Kinematics with the body at (x, y) relative to the contact origin: (psi, psi', a, a',
+    sin a, cos a, d_r, d_t, and the unloaded hip's first and second psi-derivatives hx1, hy1,
+    hx2, hy2)."""
     rl = P[P_RADIUS]
     psi, w, a, da, sa, ca, hx, hy, hx1, hy1, hx2, hy2 = kinematics(P, phi_td, t)
-    ex = y[0] / rl - hx
-    ey = y[1] / rl - hy
+    ex = x / rl - hx
+    ey = y / rl - hy
     return psi, w, a, da, sa, ca, ex * sa + ey * ca, ex * ca - ey * sa, hx1, hy1, hx2, hy2

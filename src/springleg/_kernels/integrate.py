@@ -47,10 +47,6 @@ from springleg._kernels.records import dense_row
 
 TINY = 1e-300  # a guard at zero that is falling counts as just below it
 
-# rows of the guard work array G
-_G0, _D0, _G1, _D1, _GT, _DT = 0, 1, 2, 3, 4, 5
-N_GUARD_ROWS = 6
-
 
 @njit(inline=True)
 def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps):
@@ -81,19 +77,15 @@ def try_step(method, family, law, P, T, S, phi_td, t, W, hh, n_err, ctl):
     """One step of size hh from W[Y] into W[YN]: (accepted, the step to go on with, failed).
     The stance runs on its own clock (t from touchdown), so the smallest step is measured
     against it, not against the run's time."""
-    y = W[work.Y]
-    yn = W[work.YN]
-    ye = W[work.YE : work.YE + 2]
-    K = W[work.K0 : work.K0 + work.N_STAGES]
-    methods.step(method, family, law, P, T, phi_td, t, y, W[work.F], hh, K, yn, W[work.FN], ye)
+    methods.step(method, family, law, P, T, phi_td, t, W, hh, work.YN, work.FN)
     finite = True
-    for j in range(y.shape[0]):
-        if not math.isfinite(yn[j]):
+    for j in range(W.shape[1]):
+        if not math.isfinite(W[work.YN, j]):
             finite = False
     if S[S_FIXED_STEP] > 0.0:
         return finite, hh, not finite
     if finite:
-        err = methods.error(method, y, yn, ye, n_err, S[S_RTOL], S[S_ATOL], hh)
+        err = methods.error(method, W, n_err, S[S_RTOL], S[S_ATOL], hh)
     else:
         err = 1e10
     if err > 1.0:
@@ -103,13 +95,10 @@ def try_step(method, family, law, P, T, S, phi_td, t, W, hh, n_err, ctl):
 
 
 @njit(inline=True)
-def first_event(method, family, law, P, T, S, phi_td, t, W, G, hh):
-    """The earliest guard crossing inside the accepted step of size hh: (guard index or -1,
-    its sub-step, locator iterations)."""
-    g0 = G[_G0]
-    d0 = G[_D0]
-    g1 = G[_G1]
-    d1 = G[_D1]
+def first_event(method, family, law, P, T, S, phi_td, t, W, hh):
+    """The earliest guard crossing inside the accepted step of size hh (the guards at its
+    ends in rows GUARD0, RATE0, GUARD1, RATE1 of W): (guard index or -1, its sub-step,
+    locator iterations)."""
     best = math.inf
     which = -1
     iters = 0
@@ -117,15 +106,19 @@ def first_event(method, family, law, P, T, S, phi_td, t, W, G, hh):
     tol = S[S_EVENT_TOL] * max(t + hh, 1.0)  # stance time: the stance's own clock
     max_iter = int(S[S_MAX_EVENT_ITER])
     for i in range(N_GUARDS):
-        s = crossing_fraction(g0[i], d0[i], g1[i], d1[i], hh)
+        g0 = W[work.GUARD0, i]
+        d0 = W[work.RATE0, i]
+        g1 = W[work.GUARD1, i]
+        d1 = W[work.RATE1, i]
+        s = crossing_fraction(g0, d0, g1, d1, hh)
         if s > 0.0:
             if not prepared:
                 methods.prepare_dense(method, family, law, P, T, phi_td, t, W, hh)
                 prepared = True
-            guess = hermite_root(g0[i], d0[i], g1[i], d1[i], hh, s) * hh
+            guess = hermite_root(g0, d0, g1, d1, hh, s) * hh
             he, k = methods.locate(
-                method, family, law, P, T, phi_td, t, W, i, g0[i], s * hh, guess,
-                G[_GT], G[_DT], tol, max_iter, hh,
+                method, family, law, P, T, phi_td, t, W, i, g0, s * hh, guess,
+                tol, max_iter, hh,
             )  # fmt: skip
             iters += k
             if he >= 0.0 and he < best:
@@ -149,24 +142,20 @@ def stance_end(family, law, P, which):
 
 
 @njit
-def integrate_stance(
-    method, family, law, P, T, S, phi_td, t_abs0, foot0, W, G, h, dense, nd, stats
-):
+def integrate_stance(method, family, law, P, T, S, phi_td, t_abs0, foot0, W, h, dense, nd, stats):
     """Integrate one stance from the state in ``W[Y]`` until a guard fires.
 
     Returns (status, end_event, t, h, max_compression, nd): ``status`` is OUT_STRIDE_LIMIT
     when stance ended normally (``end_event`` says how), or the failure outcome.  The final
     stance state is left in ``W[Y]``; ``stats`` gets (accepted, rejected, event iterations).
     """
-    y = W[work.Y]
-    f = W[work.F]
-    yn = W[work.YN]
-    fn = W[work.FN]
-    g0 = G[_G0]
-    d0 = G[_D0]
-    g1 = G[_G1]
-    d1 = G[_D1]
-    n = y.shape[0]
+    Y = work.Y
+    F = work.F
+    YN = work.YN
+    FN = work.FN
+    G0 = work.GUARD0
+    D0 = work.RATE0
+    n = W.shape[1]
     n_err = families.n_dynamic(family, law)
     ctl = methods.controller(method)
     max_steps = int(S[S_MAX_STEPS])
@@ -178,15 +167,15 @@ def integrate_stance(
     maxcomp = 0.0
     t_kink = families.kink_time(family, law, P, phi_td)
     jumps = families.jumps_at_kink(family, law, P)
-    families.flow(family, law, P, T, phi_td, t, y, f)
-    families.guards(family, law, P, T, phi_td, t, y, f, g0, d0)
-    if g0[G_LIFTOFF] >= 0.0 and d0[G_LIFTOFF] > 0.0:
+    families.flow(family, law, P, T, phi_td, t, W, Y, F)
+    families.guards(family, law, P, T, phi_td, t, W, Y, F, G0, D0)
+    if W[G0, G_LIFTOFF] >= 0.0 and W[D0, G_LIFTOFF] > 0.0:
         return OUT_STRIDE_LIMIT, END_NOT_LOADED, t, h, maxcomp, nd
-    if g0[G_LIFTOFF] >= 0.0:
+    if W[G0, G_LIFTOFF] >= 0.0:
         # the liftoff guard starts at zero (rest length) and falls: armed from the start, so
         # that a stance ending inside its first step is found (a guard must start below zero)
-        g0[G_LIFTOFF] = -TINY
-    c0, dc0, _ = families.compression(family, law, P, T, phi_td, t, y)
+        W[G0, G_LIFTOFF] = -TINY
+    c0, dc0, _ = families.compression(family, law, P, T, phi_td, t, W, Y)
     while True:
         attempts += 1
         if attempts > max_steps:
@@ -198,13 +187,13 @@ def integrate_stance(
         if not ok:
             stats[1] += 1
             continue
-        families.guards(family, law, P, T, phi_td, t + hh, yn, fn, g1, d1)
-        which, he, iters = first_event(method, family, law, P, T, S, phi_td, t, W, G, hh)
+        families.guards(family, law, P, T, phi_td, t + hh, W, YN, FN, work.GUARD1, work.RATE1)
+        which, he, iters = first_event(method, family, law, P, T, S, phi_td, t, W, hh)
         stats[2] += iters
         if which >= 0:
-            methods.advance_to(method, family, law, P, T, phi_td, t, W, he, yn, fn, hh)
+            methods.advance_to(method, family, law, P, T, phi_td, t, W, he, hh)
             hh = he
-        c1, dc1, inside = families.compression(family, law, P, T, phi_td, t + hh, yn)
+        c1, dc1, inside = families.compression(family, law, P, T, phi_td, t + hh, W, YN)
         if not inside:
             return OUT_OVERLOADED, -1, t, h, maxcomp, nd
         # the deepest compression: the cubic through the step's ends, values and rates
@@ -213,21 +202,21 @@ def integrate_stance(
         dc0 = dc1
         t += hh
         for j in range(n):
-            y[j] = yn[j]
-            f[j] = fn[j]
+            W[Y, j] = W[YN, j]
+            W[F, j] = W[FN, j]
         for j in range(N_GUARDS):
-            g0[j] = g1[j]
-            d0[j] = d1[j]
+            W[G0, j] = W[work.GUARD1, j]
+            W[D0, j] = W[work.RATE1, j]
         stats[0] += 1
         if to_kink and which < 0:
             # past the kink from here: the state's jump, and the flow's new piece
             t = np.nextafter(t_kink, math.inf)
-            families.at_kink(family, law, P, T, phi_td, t, y)
-            families.flow(family, law, P, T, phi_td, t, y, f)
-            families.guards(family, law, P, T, phi_td, t, y, f, g0, d0)
-            c0, dc0, _ = families.compression(family, law, P, T, phi_td, t, y)
+            families.at_kink(family, law, P, T, phi_td, t, W[Y])
+            families.flow(family, law, P, T, phi_td, t, W, Y, F)
+            families.guards(family, law, P, T, phi_td, t, W, Y, F, G0, D0)
+            c0, dc0, _ = families.compression(family, law, P, T, phi_td, t, W, Y)
         if dense.shape[0] > 0:
-            xg, yg, vxg, vyg, foot = families.to_ground(family, law, P, T, phi_td, t, y, foot0)
+            xg, yg, vxg, vyg, foot = families.to_ground(family, law, P, T, phi_td, t, W[Y], foot0)
             nd = dense_row(dense, nd, t_abs0 + t, xg, yg, vxg, vyg, PHASE_STANCE, foot)
         status, end = stance_end(family, law, P, which)
         if status >= 0:

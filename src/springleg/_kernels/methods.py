@@ -3,11 +3,14 @@
 | function | what it does |
 |---|---|
 | ``controller()`` | the step controller (safety factor, step factor bounds, exponent) |
-| ``step(fam, law, P, T, phi_td, t, y, f, h, K, ynew, fnew, yerr)`` | one step, FSAL |
-| ``error(y, ynew, yerr, n_err, rtol, atol, h)`` | the error norm (accept when <= 1) |
+| ``step(fam, law, P, T, phi_td, t, W, h, iyn, ifn)`` | one step, FSAL |
+| ``error(W, n_err, rtol, atol, h)`` | the error norm (accept when <= 1) |
 | ``prepare_dense(fam, law, P, T, phi_td, t, W, h)`` | what event location needs |
 | ``locate(fam, law, ..., tol, max_iter, h)`` | a guard's root inside the step |
-| ``advance_to(fam, law, P, T, phi_td, t, W, he, yn, fn, h)`` | the state at the event |
+| ``advance_to(fam, law, P, T, phi_td, t, W, he, h)`` | the state at the event |
+
+They work on rows of the stance work array ``W`` (``work.py``): a step goes from the state in
+row Y with its flow in row F to rows ``iyn``, ``ifn``.
 
 The generic functions take the method's tag first (``tags.DP5``, ``tags.DOP853``).
 """
@@ -21,11 +24,11 @@ METHODS = {tags.DP5: dp5, tags.DOP853: dop853}
 
 _ARITY = {
     "controller": 0,
-    "step": 13,
-    "error": 7,
+    "step": 10,
+    "error": 5,
     "prepare_dense": 8,
-    "locate": 16,
-    "advance_to": 11,
+    "locate": 14,
+    "advance_to": 9,
 }
 
 

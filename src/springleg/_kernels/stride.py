@@ -14,10 +14,9 @@ import numpy as np
 from springleg._kernels import families, laws, work
 from springleg._kernels._jit import njit
 from springleg._kernels.control import FIRST_STEP
-from springleg._kernels.integrate import N_GUARD_ROWS, integrate_stance
+from springleg._kernels.integrate import integrate_stance
 from springleg._kernels.layout import (
     LOW_APEX_FAIL,
-    N_GUARDS,
     N_REC,
     N_STANCE,
     OUT_BACKWARDS,
@@ -88,7 +87,6 @@ def run_strides(family, law, method, P, T, S, section, z0, n_strides, rec, dense
     g = P[P_GRAVITY]
     phi0 = P[P_TD_ANGLE]
     W = np.empty((work.N_WORK, N_STANCE))
-    G = np.empty((N_GUARD_ROWS, N_GUARDS))
     stats = np.zeros(3, dtype=np.int64)
     nd = 0
     sample_dt = S[S_SAMPLE_DT]
@@ -152,7 +150,7 @@ def run_strides(family, law, method, P, T, S, section, z0, n_strides, rec, dense
             set_final(final, t0, x0, y0, vx0, vy0, PHASE_FLIGHT)
             return end(OUT_NON_FINITE, n_done, nd, final, h, t0, x0, y0, vx0, vy0)
         status, end_event, ts, h, maxcomp, nd = integrate_stance(
-            method, family, law, P, T, S, phi_td, t_td, foot, W, G, h, dense, nd, stats
+            method, family, law, P, T, S, phi_td, t_td, foot, W, h, dense, nd, stats
         )
         xl, yl, vxl, vyl, foot_lo = families.to_ground(family, law, P, T, phi_td, ts, ys, foot)
         if status != OUT_STRIDE_LIMIT:

@@ -362,16 +362,17 @@ class ModelBase:
 
     def stance_flow(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
         """The family's stance vector field and work quadratures (t since the run began)."""
-        out = np.empty(L.N_STANCE)
-        self._call("flow", ctx, t, np.ascontiguousarray(z, dtype=float), out)
-        return out
+        W = np.empty((2, L.N_STANCE))  # the kernels' rows: state, its flow
+        W[0] = z
+        self._call("flow", ctx, t, W, 0, 1)
+        return W[1]
 
     def _guard_values(self, t: float, z: np.ndarray, ctx: StanceContext) -> np.ndarray:
-        z = np.ascontiguousarray(z, dtype=float)
-        f = self.stance_flow(t, z, ctx)
-        g, dg = np.empty(L.N_GUARDS), np.empty(L.N_GUARDS)
-        self._call("guards", ctx, t, z, f, g, dg)
-        return g
+        W = np.empty((4, L.N_STANCE))  # the kernels' rows: state, flow, guards, their rates
+        W[0] = z
+        self._call("flow", ctx, t, W, 0, 1)
+        self._call("guards", ctx, t, W, 0, 1, 2, 3)
+        return W[2, : L.N_GUARDS].copy()
 
     def stance_guards(self, ctx: StanceContext) -> tuple[Guard, ...]:
         """Liftoff, ground and sweep, each firing as it rises through zero."""

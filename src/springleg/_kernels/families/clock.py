@@ -113,8 +113,9 @@ def toe_impulse(P, r):
 
 
 @njit(inline=True)
-def flow(law, P, T, phi_td, t, y, out):
-    """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work."""
+def flow(law, P, T, phi_td, t, W, iy, io):
+    """Eq. (4) with the optional centripetal term; motor, damper, spring, slide work: the
+    derivative of the state in row ``iy`` of ``W`` into row ``io``."""
     m = P[P_MASS]
     g = P[P_GRAVITY]
     b = P[P_DAMPING]
@@ -127,8 +128,8 @@ def flow(law, P, T, phi_td, t, y, out):
         vf = P[P_ROLL_SPEED]
     s = math.sin(phi)
     c = math.cos(phi)
-    r = y[R]
-    rd = y[RDOT]
+    r = W[iy, R]
+    rd = W[iy, RDOT]
     fs = laws.force(law, P, r, phi)  # eq. (6)
     fd_r = -b * rd  # eq. (3)/(4): damper along the leg
     if int(P[P_DAMPING_MODE]) == DAMP_VELOCITY:
@@ -142,16 +143,16 @@ def flow(law, P, T, phi_td, t, y, out):
         rdd += r * w * w
     f_motor = m * (2.0 * rd * w - g * s) - fd_t  # holds phi'' = 0
     contact = vf * ((fs + fd_r) * s + (f_motor + fd_t) * c)  # leg force's power through the foot
-    out[R] = rd
-    out[RDOT] = rdd
-    out[W_DAMPER] = diss
-    out[W_SPRING] = fs * rd
+    W[io, R] = rd
+    W[io, RDOT] = rdd
+    W[io, W_DAMPER] = diss
+    W[io, W_SPRING] = fs * rd
     if roll:
-        out[W_MOTOR] = f_motor * r * w + contact
-        out[W_SLIDE] = 0.0
+        W[io, W_MOTOR] = f_motor * r * w + contact
+        W[io, W_SLIDE] = 0.0
     else:
-        out[W_MOTOR] = f_motor * r * w
-        out[W_SLIDE] = contact
+        W[io, W_MOTOR] = f_motor * r * w
+        W[io, W_SLIDE] = contact
 
 
 @njit(inline=True)
@@ -162,26 +163,28 @@ def polar(law, P, T, phi_td, t, y):
 
 
 @njit(inline=True)
-def guards(law, P, T, phi_td, t, y, f, gv, dgv):
+def guards(law, P, T, phi_td, t, W, iy, jf, ig, jg):
     """Liftoff (r - l0(phi), or minus the axial leg force), ground (clearance - height), sweep
-    (phi - limit), and their time derivatives along the flow; each fires on - to +."""
+    (phi - limit), and their time derivatives along the flow; each fires on - to +.  The
+    state is row ``iy`` of ``W`` and its derivative row ``jf``; the guards go to row ``ig``,
+    their rates to row ``jg``."""
     phi, phid, _, _ = sweep(law, P, phi_td, t)
-    r = y[R]
-    rd = y[RDOT]
+    r = W[iy, R]
+    rd = W[iy, RDOT]
     if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
         b = P[P_DAMPING]
         fs, dfdr, dfdphi = laws.force_slopes(law, P, r, phi)
-        gv[G_LIFTOFF] = -(fs - b * rd)
-        dgv[G_LIFTOFF] = -(dfdr * rd + dfdphi * phid - b * f[RDOT])
+        W[ig, G_LIFTOFF] = -(fs - b * rd)
+        W[jg, G_LIFTOFF] = -(dfdr * rd + dfdphi * phid - b * W[jf, RDOT])
     else:
         l0, dl0 = laws.rest_length(law, P, phi)
-        gv[G_LIFTOFF] = r - l0
-        dgv[G_LIFTOFF] = rd - dl0 * phid
+        W[ig, G_LIFTOFF] = r - l0
+        W[jg, G_LIFTOFF] = rd - dl0 * phid
     c = math.cos(phi)
-    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - r * c
-    dgv[G_GROUND] = -(rd * c - r * phid * math.sin(phi))
-    gv[G_SWEEP] = phi - P[P_SWEEP_LIMIT]
-    dgv[G_SWEEP] = phid
+    W[ig, G_GROUND] = P[P_GROUND_CLEARANCE] - r * c
+    W[jg, G_GROUND] = -(rd * c - r * phid * math.sin(phi))
+    W[ig, G_SWEEP] = phi - P[P_SWEEP_LIMIT]
+    W[jg, G_SWEEP] = phid
 
 
 @njit
@@ -222,11 +225,12 @@ def to_ground(law, P, T, phi_td, t, y, foot0):
 
 
 @njit(inline=True)
-def compression(law, P, T, phi_td, t, y):
-    """(l0 - r, its rate, True): the leg's compression, never out of range."""
+def compression(law, P, T, phi_td, t, W, iy):
+    """(l0 - r, its rate, True) at the state in row ``iy`` of ``W``: the leg's compression,
+    never out of range."""
     phi, phid, _, _ = sweep(law, P, phi_td, t)
     l0, dl0 = laws.rest_length(law, P, phi)
-    return l0 - y[R], dl0 * phid - y[RDOT], True
+    return l0 - W[iy, R], dl0 * phid - W[iy, RDOT], True
 
 
 @njit

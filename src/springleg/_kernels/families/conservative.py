@@ -54,54 +54,60 @@ def n_dynamic(law):
 
 
 @njit(inline=True)
-def flow(law, P, T, phi_td, t, y, out):
-    """Eq. (2) in the foot frame, with the spring and slide work as quadratures."""
+def flow(law, P, T, phi_td, t, W, iy, io):
+    """Eq. (2) in the foot frame, with the spring and slide work as quadratures: the
+    derivative of the state in row ``iy`` of ``W`` into row ``io``."""
     m = P[P_MASS]
-    dx = y[DX]
-    yy = y[Y]
-    u = y[U]
-    v = y[VY]
+    dx = W[iy, DX]
+    yy = W[iy, Y]
+    u = W[iy, U]
+    v = W[iy, VY]
     r = math.sqrt(dx * dx + yy * yy)
     f = laws.force(law, P, r, math.atan2(dx, yy))  # eq. (6): pushing when positive
     s = dx / r
     c = yy / r
-    out[DX] = u
-    out[Y] = v
-    out[U] = f / m * s  # eq. (2)
-    out[VY] = -P[P_GRAVITY] + f / m * c  # eq. (2)
-    out[W_SPRING] = f * (s * u + c * v)
-    out[W_SLIDE] = P[P_ROLL_SPEED] * f * s
+    W[io, DX] = u
+    W[io, Y] = v
+    W[io, U] = f / m * s  # eq. (2)
+    W[io, VY] = -P[P_GRAVITY] + f / m * c  # eq. (2)
+    W[io, W_SPRING] = f * (s * u + c * v)
+    W[io, W_SLIDE] = P[P_ROLL_SPEED] * f * s
 
 
 @njit(inline=True)
 def polar(law, P, T, phi_td, t, y):
     """(r, r', theta, theta') of the hip about the foot."""
-    dx = y[DX]
-    yy = y[Y]
-    r2 = dx * dx + yy * yy
-    r = math.sqrt(r2)
-    rd = (dx * y[U] + yy * y[VY]) / r
-    return r, rd, math.atan2(dx, yy), (y[U] * yy - dx * y[VY]) / r2
+    return _polar(y[DX], y[Y], y[U], y[VY])
 
 
 @njit(inline=True)
-def guards(law, P, T, phi_td, t, y, f, gv, dgv):
+def _polar(dx, yy, u, v):
+    r2 = dx * dx + yy * yy
+    r = math.sqrt(r2)
+    rd = (dx * u + yy * v) / r
+    return r, rd, math.atan2(dx, yy), (u * yy - dx * v) / r2
+
+
+@njit(inline=True)
+def guards(law, P, T, phi_td, t, W, iy, jf, ig, jg):
     """Liftoff (r - l0(theta), or minus the leg force), ground (clearance - y), sweep
-    (theta - limit), and their time derivatives along the flow; each fires on - to +."""
-    r, rd, phi, phid = polar(law, P, T, phi_td, t, y)
+    (theta - limit), and their time derivatives along the flow; each fires on - to +.  The
+    state is row ``iy`` of ``W`` (its derivative row ``jf``, unused); the guards go to row
+    ``ig``, their rates to row ``jg``."""
+    r, rd, phi, phid = _polar(W[iy, DX], W[iy, Y], W[iy, U], W[iy, VY])
     if int(P[P_LIFTOFF_RULE]) == LIFTOFF_ZERO_FORCE:
         # r'' from the Cartesian acceleration: r'' = (a . e_r) + r phi'^2
         fs, dfdr, dfdphi = laws.force_slopes(law, P, r, phi)
-        gv[G_LIFTOFF] = -fs
-        dgv[G_LIFTOFF] = -(dfdr * rd + dfdphi * phid)
+        W[ig, G_LIFTOFF] = -fs
+        W[jg, G_LIFTOFF] = -(dfdr * rd + dfdphi * phid)
     else:
         l0, dl0 = laws.rest_length(law, P, phi)
-        gv[G_LIFTOFF] = r - l0
-        dgv[G_LIFTOFF] = rd - dl0 * phid
-    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - y[Y]
-    dgv[G_GROUND] = -y[VY]
-    gv[G_SWEEP] = phi - P[P_SWEEP_LIMIT]
-    dgv[G_SWEEP] = phid
+        W[ig, G_LIFTOFF] = r - l0
+        W[jg, G_LIFTOFF] = rd - dl0 * phid
+    W[ig, G_GROUND] = P[P_GROUND_CLEARANCE] - W[iy, Y]
+    W[jg, G_GROUND] = -W[iy, VY]
+    W[ig, G_SWEEP] = phi - P[P_SWEEP_LIMIT]
+    W[jg, G_SWEEP] = phid
 
 
 @njit
@@ -129,9 +135,10 @@ def to_ground(law, P, T, phi_td, t, y, foot0):
 
 
 @njit(inline=True)
-def compression(law, P, T, phi_td, t, y):
-    """(l0 - r, its rate, True): the leg's compression, never out of range."""
-    r, rd, phi, phid = polar(law, P, T, phi_td, t, y)
+def compression(law, P, T, phi_td, t, W, iy):
+    """(l0 - r, its rate, True) at the state in row ``iy`` of ``W``: the leg's compression,
+    never out of range."""
+    r, rd, phi, phid = _polar(W[iy, DX], W[iy, Y], W[iy, U], W[iy, VY])
     l0, dl0 = laws.rest_length(law, P, phi)
     return l0 - r, dl0 * phid - rd, True
 

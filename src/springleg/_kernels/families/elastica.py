@@ -61,42 +61,45 @@ def n_dynamic(law):
 
 
 @njit(inline=True)
-def flow(law, P, T, phi_td, t, y, out):
-    """Stance flow of the elastica C-leg (module docstring)."""
+def flow(law, P, T, phi_td, t, W, iy, io):
+    """Stance flow of the elastica C-leg (module docstring): the derivative of the state in
+    row ``iy`` of ``W`` into row ``io``."""
     m = P[P_MASS]
     g = P[P_GRAVITY]
     b = P[P_DAMPING]
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
-    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
+    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, W[iy, X], W[iy, Y])
     vfr, vft, vm0 = leg_forces(P, T, psi, dr, dt)
     fscale = ei / (rl * rl)
     fr = fscale * vfr
     ft = fscale * vft
     vrx = rl * hx1 * w  # velocity of the hip on the unloaded leg
     vry = rl * hy1 * w
-    ddr = (y[VX] - vrx) * sa + (y[VY] - vry) * ca  # chord-wise deflection rate
+    ddr = (W[iy, VX] - vrx) * sa + (W[iy, VY] - vry) * ca  # chord-wise deflection rate
     fd = -b * ddr
     fx = (fr + fd) * sa + ft * ca
     fy = (fr + fd) * ca - ft * sa
-    out[X] = y[VX]
-    out[Y] = y[VY]
-    out[VX] = fx / m
-    out[VY] = fy / m - g
-    out[W_MOTOR] = ei / rl * vm0 * w - b * ddr * (vrx * sa + vry * ca)
-    out[W_DAMPER] = b * ddr * ddr
+    W[io, X] = W[iy, VX]
+    W[io, Y] = W[iy, VY]
+    W[io, VX] = fx / m
+    W[io, VY] = fy / m - g
+    W[io, W_MOTOR] = ei / rl * vm0 * w - b * ddr * (vrx * sa + vry * ca)
+    W[io, W_DAMPER] = b * ddr * ddr
 
 
 @njit(inline=True)
-def guards(law, P, T, phi_td, t, y, f, gv, dgv):
-    """Liftoff (normal force falls to zero), ground, sweep limit, and their rates."""
+def guards(law, P, T, phi_td, t, W, iy, jf, ig, jg):
+    """Liftoff (normal force falls to zero), ground, sweep limit, and their rates: the state
+    in row ``iy`` of ``W`` and its derivative in row ``jf``; the guards to row ``ig``, their
+    rates to row ``jg``."""
     b = P[P_DAMPING]
     rl = P[P_RADIUS]
     ei = P[P_BENDING]
-    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, y)
+    psi, w, a, da, sa, ca, dr, dt, hx1, hy1, hx2, hy2 = frame(P, phi_td, t, W[iy, X], W[iy, Y])
     # rates of the table coordinates; e_r' = a' e_t, e_t' = -a' e_r
-    dex = y[VX] / rl - hx1 * w
-    dey = y[VY] / rl - hy1 * w
+    dex = W[iy, VX] / rl - hx1 * w
+    dey = W[iy, VY] / rl - hy1 * w
     ddr_ = dex * sa + dey * ca + da * dt
     ddt_ = dex * ca - dey * sa - da * dr
     vfr, fr_a, fr_b, fr_c, vft, ft_a, ft_b, ft_c = leg_forces_slopes(P, T, psi, dr, dt)
@@ -108,23 +111,23 @@ def guards(law, P, T, phi_td, t, y, f, gv, dgv):
     # damper: fd = -b q with q = (V - v_rigid) . e_r
     vrx = rl * hx1 * w
     vry = rl * hy1 * w
-    q = (y[VX] - vrx) * sa + (y[VY] - vry) * ca
-    ax = f[VX]
-    ay = f[VY]
+    q = (W[iy, VX] - vrx) * sa + (W[iy, VY] - vry) * ca
+    ax = W[jf, VX]
+    ay = W[jf, VY]
     arx = rl * hx2 * w * w
     ary = rl * hy2 * w * w
-    dq = (ax - arx) * sa + (ay - ary) * ca + da * ((y[VX] - vrx) * ca - (y[VY] - vry) * sa)
+    dq = (ax - arx) * sa + (ay - ary) * ca + da * ((W[iy, VX] - vrx) * ca - (W[iy, VY] - vry) * sa)
     fa = fr - b * q
     dfa = dfr - b * dq
     # normal force F_y = fa cos(a) - ft sin(a)
     fy = fa * ca - ft * sa
     dfy = dfa * ca - fa * sa * da - dft * sa - ft * ca * da
-    gv[G_LIFTOFF] = -fy
-    dgv[G_LIFTOFF] = -dfy
-    gv[G_GROUND] = P[P_GROUND_CLEARANCE] - y[Y]
-    dgv[G_GROUND] = -y[VY]
-    gv[G_SWEEP] = a - P[P_SWEEP_LIMIT]
-    dgv[G_SWEEP] = da
+    W[ig, G_LIFTOFF] = -fy
+    W[jg, G_LIFTOFF] = -dfy
+    W[ig, G_GROUND] = P[P_GROUND_CLEARANCE] - W[iy, Y]
+    W[jg, G_GROUND] = -W[iy, VY]
+    W[ig, G_SWEEP] = a - P[P_SWEEP_LIMIT]
+    W[jg, G_SWEEP] = da
 
 
 @njit
@@ -169,10 +172,10 @@ def to_ground(law, P, T, phi_td, t, y, foot0):
 
 
 @njit(inline=True)
-def compression(law, P, T, phi_td, t, y):
+def compression(law, P, T, phi_td, t, W, iy):
     """(chord-wise compression in m, 0 for its rate (the record takes step points), inside
-    the table): outside, the leg is overloaded."""
-    comp, inside = _compression(P, phi_td, t, y)
+    the table) at the state in row ``iy`` of ``W``: outside, the leg is overloaded."""
+    comp, inside = _compression(P, phi_td, t, W[iy, X], W[iy, Y])
     return comp, 0.0, inside
 
 
