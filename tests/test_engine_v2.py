@@ -30,7 +30,7 @@ def test_every_family_law_and_method_has_every_function():
             assert callable(getattr(module, name)), (module.__name__, name)
     for row in laws.KINDS.values():
         assert set(row) == {"rest_length", "force", "force_slopes", "energy", "knot_after",
-                            "has_toe"}  # fmt: skip
+                            "has_toe", "angle_free"}  # fmt: skip
     for module in methods.METHODS.values():
         for name in methods._ARITY:
             assert callable(getattr(module, name)), (module.__name__, name)

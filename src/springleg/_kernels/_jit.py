@@ -113,16 +113,24 @@ _GENERICS: list = []  # (generic, arity, impls, inline) of every dispatch()
 _COMPILED: dict = {}  # plain function -> its dispatcher, once active
 
 
-def njit(func=None, *, inline=False):
+def njit(func=None, *, inline=False, borrows=False):
     """Mark ``func`` a kernel: compiled in nopython mode once :func:`activate` runs, cached on
     disk (in ``cache_folder()``), plain Python before; ``inline=True`` inlines it into its
     callers (the hot path's small pieces, whose calls would cost more than they do).
+
+    ``borrows=True``: the kernel allocates no array and keeps none; it only works on arrays
+    its caller holds.  It is compiled without reference counting (numba's ``_nrt=False``):
+    every array that enters one of its inlined pieces would otherwise be counted with an
+    atomic instruction on the way in and out, a tenth of a stance's time.  A kernel marked so
+    that allocates fails to compile, so the mark cannot hide a leak or a dangling array.
     Returns ``func`` itself, or its dispatcher once active."""
     if func is None:
-        return lambda f: njit(f, inline=inline)
+        return lambda f: njit(f, inline=inline, borrows=borrows)
     if DISABLED:
         return func
     opts = dict(OPTIONS, inline="always") if inline else dict(OPTIONS)
+    if borrows:
+        opts["_nrt"] = False
     with LOCK:
         _KERNELS[func] = opts
         if ACTIVE:

@@ -128,7 +128,7 @@ def error(W, n_err, rtol, atol, h):
     return abs(h) * s5 / math.sqrt((s5 + 0.01 * s3) * n_err)
 
 
-@njit
+@njit(borrows=True)
 def prepare_dense(family, law, P, T, phi_td, t, W, h):
     """The 7th-order dense output of the step just taken (its three extra stages, then the
     coefficients into W[D0:D0 + 7])."""
@@ -154,7 +154,7 @@ def prepare_dense(family, law, P, T, phi_td, t, W, h):
             W[D0 + 3 + r, i] = h * acc
 
 
-@njit
+@njit(borrows=True)
 def interpolate(W, x, io):
     """The dense output at the fraction x of the step into row ``io`` of W."""
     n = W.shape[1]
@@ -166,7 +166,7 @@ def interpolate(W, x, io):
         W[io, i] = W[work.Y, i] + acc
 
 
-@njit
+@njit(borrows=True)
 def _trial(family, law, P, T, phi_td, t, W, h, s):
     """State, flow and guards at the sub-step s of the step of size h (into rows YT, FT,
     GUARD_T and RATE_T of W)."""
@@ -177,7 +177,7 @@ def _trial(family, law, P, T, phi_td, t, W, h, s):
     )
 
 
-@njit
+@njit(borrows=True)
 def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, tol, max_iter, h):
     """Root of guard ``i`` in the step of size h from (t, y), on the dense output.
 
@@ -203,7 +203,7 @@ def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, tol, max_iter, h
     return hb, max_iter + 1
 
 
-@njit
+@njit(borrows=True)
 def advance_to(family, law, P, T, phi_td, t, W, he, h):
     """The state and its derivative a sub-step ``he`` into the step of size h, into rows YN
     and FN: a real step of that length, so that the event's state lies on the 8th-order

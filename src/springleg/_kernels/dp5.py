@@ -109,7 +109,7 @@ def error(W, n_err, rtol, atol, h):
     return math.sqrt(acc / n_err)
 
 
-@njit
+@njit(borrows=True)
 def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, tol, max_iter, h):
     """Root of guard ``i`` in a step from (t, y): safeguarded Newton on real sub-steps.
 
@@ -142,7 +142,7 @@ def locate(family, law, P, T, phi_td, t, W, i, ga, hb, h_guess, tol, max_iter, h
     return hb, max_iter + 1
 
 
-@njit
+@njit(borrows=True)
 def advance_to(family, law, P, T, phi_td, t, W, he, h):
     """The state and its derivative a sub-step ``he`` into the step of size h, into rows YN
     and FN: a real step of that length, on the integrator's own solution."""
@@ -151,7 +151,7 @@ def advance_to(family, law, P, T, phi_td, t, W, he, h):
     step(family, law, P, T, phi_td, t, W, he, work.YN, work.FN)
 
 
-@njit
+@njit(borrows=True)
 def prepare_dense(family, law, P, T, phi_td, t, W, h):
     """Nothing to prepare: events are located on real sub-steps."""
     return None

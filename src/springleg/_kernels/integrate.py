@@ -141,7 +141,7 @@ def stance_end(family, law, P, which):
     return -1, -1
 
 
-@njit
+@njit(borrows=True)
 def integrate_stance(method, family, law, P, T, S, phi_td, t_abs0, foot0, W, h, dense, nd, stats):
     """Integrate one stance from the state in ``W[Y]`` until a guard fires.
 

@@ -63,7 +63,8 @@ def flow(law, P, T, phi_td, t, W, iy, io):
     u = W[iy, U]
     v = W[iy, VY]
     r = math.sqrt(dx * dx + yy * yy)
-    f = laws.force(law, P, r, math.atan2(dx, yy))  # eq. (6): pushing when positive
+    theta = 0.0 if laws.angle_free(law, P) else math.atan2(dx, yy)
+    f = laws.force(law, P, r, theta)  # eq. (6): pushing when positive
     s = dx / r
     c = yy / r
     W[io, DX] = u

@@ -8,6 +8,7 @@
 | ``energy(P, r, phi)`` | energy stored in the leg (J) |
 | ``knot_after(P, phi)`` | the next leg angle where the law's third derivative jumps |
 | ``has_toe(P)`` | whether the law kinks at phi = 0 (the C-leg on its toe) |
+| ``angle_free(P)`` | whether the force ignores the leg angle (then a flow need not form it) |
 
 The generic functions below take the kind's tag (``tags.py``) first; ``KINDS`` is the table of
 which module serves which tag.  The elastica leg's forces come from its table
@@ -43,6 +44,11 @@ def _always(P):
     return True
 
 
+@njit
+def _never(P):
+    return False
+
+
 KINDS = {
     tags.Spring: {
         "rest_length": spring.rest_length,
@@ -51,6 +57,7 @@ KINDS = {
         "energy": spring.energy,
         "knot_after": spring.knot_after,
         "has_toe": spring.has_toe,
+        "angle_free": spring.angle_free,
     },
     tags.Prbm: {
         "rest_length": prbm.rest_length,
@@ -59,6 +66,7 @@ KINDS = {
         "energy": prbm.energy,
         "knot_after": prbm.knot_after,
         "has_toe": prbm.has_toe,
+        "angle_free": _never,
     },
     tags.ElasticaTable: {
         "rest_length": spring.cleg_toe,
@@ -67,11 +75,12 @@ KINDS = {
         "energy": _no_force,
         "knot_after": _no_knot,
         "has_toe": _always,
+        "angle_free": _never,
     },
 }
 
 
-_INLINE = ("rest_length", "force")  # read by the flows, many times a step
+_INLINE = ("rest_length", "force", "angle_free")  # read by the flows, many times a step
 
 
 _ARITY = {
@@ -81,6 +90,7 @@ _ARITY = {
     "energy": 3,
     "knot_after": 2,
     "has_toe": 1,
+    "angle_free": 1,
 }
 _GENERIC = generics(KINDS, _ARITY, _INLINE)
 rest_length = _GENERIC["rest_length"]
@@ -89,6 +99,7 @@ force_slopes = _GENERIC["force_slopes"]
 energy = _GENERIC["energy"]
 knot_after = _GENERIC["knot_after"]
 has_toe = _GENERIC["has_toe"]
+angle_free = _GENERIC["angle_free"]
 
 
 @njit

@@ -32,6 +32,8 @@ from springleg._kernels.layout import (
     P_TD_ANGLE,
     REST_CLEG,
     REST_CLEG_TOE,
+    REST_CONSTANT,
+    STIFF_CONSTANT,
     STIFF_COSINE,
     STIFF_LINEAR,
 )
@@ -115,3 +117,11 @@ def knot_after(P, phi):
 def has_toe(P):
     """Whether the leg reaches a toe at phi = 0, where the law kinks (c-leg-toe)."""
     return int(P[P_REST_LAW]) == REST_CLEG_TOE
+
+
+@njit(inline=True)
+def angle_free(P):
+    """Whether the force ignores the leg angle (a constant rest length and stiffness): a
+    family whose leg angle costs a transcendental (the conservative SLIP's atan2) then skips
+    it.  Any other law, a new one included, reads the angle."""
+    return int(P[P_REST_LAW]) == REST_CONSTANT and int(P[P_STIFF_LAW]) == STIFF_CONSTANT
