@@ -577,6 +577,29 @@ def test_a_chunk_cut_into_lines_is_the_chunk(tmp_path):
         atlas_mod.compute_lines(spec, 0, 3, 9)
 
 
+def test_the_run_ends_in_small_tasks_that_cover_every_line_once(tmp_path):
+    # 15 chunks on 2 workers: the first 13 whole, the last chunk per worker in parts, so
+    # that a worker done early takes a part instead of waiting for a whole chunk
+    text = SPEC.replace('"16:24:3"', '"14:26:5"').replace("[5.0, 10.0]", "[5.0, 7.5, 10.0]")
+    spec = read_spec(_write(tmp_path, text))
+    assert spec.n_chunks == 15
+    tasks = atlas_mod.plan_tasks(spec, range(spec.n_chunks), 2)
+    order = list(dict.fromkeys(cid for cid, _, _ in tasks))
+    whole, cut = order[:13], order[13:]
+    lines = {cid: atlas_mod._chunk_lines(spec, cid) for cid in order}
+    for cid in order:
+        mine = [(a, b) for c, a, b in tasks if c == cid]
+        want = 1 if cid in whole else min(atlas_mod.TAIL_PARTS, lines[cid])
+        assert len(mine) == want, (cid, mine)
+        assert mine[0][0] == 0 and mine[-1][1] == lines[cid]
+        assert all(p[1] == q[0] for p, q in zip(mine[:-1], mine[1:], strict=True))
+    assert len(cut) == atlas_mod.TAIL_CHUNKS * 2
+    # one worker: every chunk whole
+    assert [(a, b) for _, a, b in atlas_mod.plan_tasks(spec, range(15), 1)] == [
+        (0, lines[c]) for c in sorted(lines, key=lambda c: -atlas_mod._chunk_size(spec, c))
+    ]
+
+
 def test_the_steady_rate_counts_the_window_where_all_workers_compute():
     # worker a computes 0-4 s and 4-6 s, b starts late (1 s) and computes to 5 s; every
     # worker computes from 1 s to 5 s: a's tasks give 3/4 of 100 and 1/2 of 100 points

@@ -806,7 +806,7 @@ class RunStats:
         their last (s): ``spans - busy`` is the time workers waited between tasks.
     tasks : int
         Tasks run: a chunk each, or a part of a chunk's lines where the chunks are fewer
-        than ``MIN_TASKS`` per worker.
+        than ``MIN_TASKS`` per worker, and in the last ``TAIL_CHUNKS`` per worker.
     startup : float
         Time from the call to the first task submitted (s): the compiled kernels loaded,
         the pool's processes or the cluster's workers started and warmed.
@@ -884,13 +884,20 @@ def _chunk_lines(spec: AtlasSpec, cid: int) -> int:
 # worker has work and the end's imbalance is a part, not a chunk.  Parts are searched in
 # smaller batches, which costs more per point, so chunks are cut only where they are few.
 MIN_TASKS = 2
+# the run's end in small tasks: the last TAIL_CHUNKS chunks per worker that are submitted are
+# cut into TAIL_PARTS parts each, so that a worker that finishes early takes a part instead
+# of waiting for the last whole chunk of another (a chunk's cost varies with its share of
+# gaits: at 10 chunks on 2 workers the end left a worker idle for a tenth of the run)
+TAIL_CHUNKS = 1
+TAIL_PARTS = 4
 
 
 def plan_tasks(spec: AtlasSpec, todo, workers: int) -> list[tuple[int, int, int]]:
     """The tasks that compute the chunks ``todo`` on ``workers`` workers: ``(chunk, first
     line, end line)`` each, the largest chunks first (a grid whose axes do not divide by the
     chunk shape ends in smaller chunks: they go last, where they fill the gaps), each chunk
-    whole or, where there are fewer than ``MIN_TASKS`` chunks per worker, cut into parts.
+    whole or, where there are fewer than ``MIN_TASKS`` chunks per worker, cut into parts;
+    the last ``TAIL_CHUNKS`` chunks per worker are cut into ``TAIL_PARTS`` parts each.
 
     Parameters
     ----------
@@ -909,10 +916,11 @@ def plan_tasks(spec: AtlasSpec, todo, workers: int) -> list[tuple[int, int, int]
     todo = sorted((int(c) for c in todo), key=lambda c: -_chunk_size(spec, c))
     workers = v.whole("workers", workers, 1)
     parts = 1 if workers == 1 or not todo else -(-MIN_TASKS * workers // len(todo))
+    tail = len(todo) - TAIL_CHUNKS * workers if workers > 1 else len(todo)
     tasks = []
-    for cid in todo:
+    for n, cid in enumerate(todo):
         lines = _chunk_lines(spec, cid)
-        k = max(1, min(parts, lines))
+        k = max(1, min(max(parts, TAIL_PARTS) if n >= tail else parts, lines))
         cuts = [round(i * lines / k) for i in range(k + 1)]
         tasks.extend((cid, a, b) for a, b in zip(cuts[:-1], cuts[1:], strict=True) if b > a)
     return tasks
