@@ -3301,10 +3301,18 @@ def _atlas_timing(stats) -> str:
         else f"on {_plural(stats.workers, 'worker')}"
     )
     return (
-        f"computed {points:,} points in {stats.wall:.1f} s ({rate:,.0f} points/s{steady}; "
-        f"{stats.cpu:.1f} processor-s, {_plural(stats.tasks, 'task')} {where}) after a "
-        f"start-up of {stats.startup:.1f} s (kernels loaded, workers started)"
+        f"computed {points:,} points in {_secs(stats.wall)} s ({rate:,.0f} points/s{steady}; "
+        f"{_secs(stats.cpu)} processor-s, {_plural(stats.tasks, 'task')} {where}) after a "
+        f"start-up of {_secs(stats.startup)} s (kernels loaded, workers started)"
     )
+
+
+def _secs(t: float) -> str:
+    """Seconds to a tenth, or to two significant digits below a second (a small atlas
+    computes in hundredths: "0.0" would read as no time at all)."""
+    if t >= 1.0:
+        return f"{t:.1f}"
+    return f"{t:.2g}" if t >= 1e-3 else f"{t:.3f}"
 
 
 ATLAS_COMMANDS = {
