@@ -525,12 +525,11 @@ def startup_benchmark(spec: Spec):
     # the target is the first stride's time: a cold process has its stride from the plain
     # copy while the kernel compiles, then waits at exit for the compile (``rest``); a warm
     # one must also be out within the target, so it is judged on its wall
-    for (label, wall, t_import, t_stride, _, loaded), target, judged in (
-        (cold, TARGET_COLD, "first stride"),
-        (warm, TARGET_WARM, "wall"),
+    for (label, wall, t_import, t_stride, _, loaded), target, judged, value in (
+        (cold, TARGET_COLD, "first stride", cold[2] + cold[3]),
+        (warm, TARGET_WARM, "wall", warm[1]),
     ):
         rest = wall - t_import - t_stride
-        value = t_import + t_stride if judged == "first stride" else wall
         print(
             f"   {label:12s} {wall:7.2f}s {t_import:7.2f}s {t_stride:15.2f}s {rest:18.2f}s  "
             f"{judged} {value:.2f} s <= {target:g} s: {verdict(value <= target)}  "
