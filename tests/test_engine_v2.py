@@ -184,6 +184,54 @@ def test_first_small_calls_run_without_numba_and_give_the_compiled_bits():
         np.testing.assert_array_equal(apex, compiled[: len(apex)])
 
 
+LOADING_CALLS = """
+import json, sys, numpy as np, springleg as sl
+from springleg._kernels import _plain
+from springleg.engine import kernels
+from springleg.engine.batch import apex_map_batch, load_kernels
+kernels.LOAD_WAIT = 600.0  # however busy the machine, the load ends first
+cfg = sl.load_config("examples/human.toml")
+batch = _plain.load()["batch"]
+calls = []
+real = batch.apex_map
+batch.apex_map = lambda *a: calls.append(len(a[6])) or real(*a)
+apex = [cfg.initial.height, cfg.initial.speed]
+if sys.argv[1] == "load":
+    load_kernels(cfg.model)  # loaded and waited for: no call stands in after it
+    states = np.tile([apex], (4, 1))
+else:
+    # past the budget of plain calls before numba loads, and small enough to stand in
+    states = np.tile([apex], (kernels.PLAIN_STRIDES + 1, 1))
+    assert states.shape[0] <= kernels.INTERPRET_STRIDES
+out, _ = apex_map_batch(cfg.model, states)
+print(json.dumps({"plain": calls, "out": out.tolist()}))
+"""
+
+
+@pytest.mark.skipif(_jit.DISABLED, reason="the kernels run uncompiled")
+@pytest.mark.parametrize("how", ["load", "first-call"])
+def test_a_kernel_loading_from_the_cache_is_waited_for_not_stood_in_for(how):
+    """With a warm cache a small call made while its kernel loads waits for the compiled code
+    (a plain call would run a hundred times slower and slow the load); ``load_kernels`` loads
+    both entries up front.  Either way no call runs as plain Python, and the answer is the
+    compiled kernel's."""
+    import json
+
+    from springleg.engine.batch import apex_map_batch
+
+    cfg = sl.load_config(ROOT / "examples" / "human.toml")
+    apex = [cfg.initial.height, cfg.initial.speed]
+    compiled, _ = apex_map_batch(cfg.model, np.array([apex]))  # warms the cache
+    env = dict(os.environ, SPRINGLEG_PLAIN_STANDIN="1", SPRINGLEG_COMPILE_NOTE="1")
+    env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    done = subprocess.run([sys.executable, "-c", LOADING_CALLS, how], cwd=ROOT, env=env,
+                          check=True, capture_output=True, text=True, timeout=600)  # fmt: skip
+    doc = json.loads(done.stdout)
+    assert doc["plain"] == []
+    assert done.stderr == ""  # loaded from the cache: no compile note
+    np.testing.assert_array_equal(np.array(doc["out"]), np.tile(compiled, (len(doc["out"]), 1)))
+
+
 @pytest.mark.parametrize("name", ["edubot-elastica", "edubot-rolling", "edubot-prbm"])
 def test_reference_path_runs_every_leg_on_the_same_equations(name):
     """The scipy reference path integrates the family kernels' right-hand sides with its own

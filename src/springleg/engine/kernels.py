@@ -8,10 +8,13 @@
   run as plain Python, so that a short run does not wait the quarter of a second that
   importing numba takes (``springleg._kernels._jit``); the next call loads the compiled code;
 - while a specialisation is still compiling (its first use on a machine; numba caches it on
-  disk for every later process) or loading from that cache, a small call (a chunk of a few
-  dozen strides, a handful of states) runs on the same kernels as plain Python
-  (``springleg._kernels._plain``), so the first stride of a fresh process needs no compile;
-  a larger call waits for it.
+  disk for every later process), a small call (a chunk of a few dozen strides, a handful of
+  states) runs on the same kernels as plain Python (``springleg._kernels._plain``), so the
+  first stride of a fresh process needs no compile; a larger call waits for it;
+- while it loads from the disk cache (a fraction of a second), every call waits for it, up
+  to ``LOAD_WAIT`` from the load's start: a plain call would run a hundred times slower and,
+  holding the GIL, slow the load down.  A load that takes longer than that is a compile (the
+  cache holds the kernel for other types only), and small calls stand in again.
 
 The compile runs in a background thread, with a line on stderr when it starts and ends
 (``SPRINGLEG_COMPILE_NOTE=0`` silences them; ``SPRINGLEG_PLAIN_STANDIN=0`` makes every
@@ -27,6 +30,7 @@ import atexit
 import os
 import sys
 import threading
+import time
 
 import numpy as np
 
@@ -40,6 +44,7 @@ __all__ = ["apex_map", "run_strides", "specialisation", "wait_for_compiles"]
 INTERPRET_STRIDES = 64  # the most strides a call runs uncompiled while its kernel compiles
 PLAIN_STRIDES = 16  # the most strides a call runs as plain Python before numba is loaded
 PLAIN_BUDGET = 64  # ... and the most, over all calls, before the compiled code is loaded
+LOAD_WAIT = 3.0  # s from its start that calls wait for a kernel the disk cache holds to load
 _budget_lock = threading.Lock()
 _plain_spent = 0  # strides run as plain Python before numba was loaded
 _plain_running = 0  # such calls under way (the compiled kernels are not bound meanwhile)
@@ -118,6 +123,7 @@ class _Entry:
         self.probe = probe  # the smallest call with the same argument types
         self.ready: set = set()
         self.threads: dict = {}
+        self.started: dict = {}  # when each key's compile or load began (time.monotonic)
         self.lock = threading.Lock()
         self._in_cache = False
         self._dispatcher = None
@@ -146,6 +152,36 @@ class _Entry:
             self._in_cache = _jit.cached(self.module, self.name)
         return self._in_cache
 
+    def _start(self, key, args) -> threading.Thread:
+        """The thread that compiles ``key``'s kernel, or loads it from the disk cache (started
+        by the first call of those types; later calls get the same thread)."""
+        with self.lock:
+            thread = self.threads.get(key)
+            if thread is None:
+                # the plain copy is imported first: its import swaps modules in sys.modules
+                # for a moment, which must not overlap numba's compile or cache load
+                _plain.load()
+                # compiles, or loads from the disk cache (quick), while the caller goes on
+                thread = threading.Thread(
+                    target=self._compile, args=(key, args), daemon=True, name="springleg-jit"
+                )
+                self.threads[key] = thread
+                self.started[key] = time.monotonic()
+                thread.start()
+        return thread
+
+    def load(self, *args) -> None:
+        """Compile the kernel for the types of ``args`` now (or load it from the disk cache),
+        and wait for it: the calls that follow run compiled from the first, and a process
+        forked after this hands its workers the compiled code."""
+        if _jit.DISABLED:
+            return
+        key = tuple(type(a) for a in args[:3])
+        if key in self.ready:
+            return
+        _activate()
+        self._start(key, args).join()
+
     def __call__(self, *args):
         if _jit.DISABLED:
             return self.kernel(*args)
@@ -159,21 +195,15 @@ class _Entry:
                 _plain_finished()
         _activate()
         compiled = self.compiled
-        with self.lock:
-            thread = self.threads.get(key)
-            if thread is None:
-                # the plain copy is imported first: its import swaps modules in sys.modules
-                # for a moment, which must not overlap numba's compile or cache load
-                _plain.load()
-                # compiles, or loads from the disk cache (quick), while this call goes on
-                thread = threading.Thread(
-                    target=self._compile, args=(key, args), daemon=True, name="springleg-jit"
-                )
-                self.threads[key] = thread
-                thread.start()
+        thread = self._start(key, args)
         if not thread.is_alive() or self.size(args) > INTERPRET_STRIDES or not _standin():
             thread.join()
             return compiled(*args)
+        if self._cached():
+            # most likely a load from the disk cache: wait for it, until its deadline
+            thread.join(max(0.0, self.started[key] + LOAD_WAIT - time.monotonic()))
+            if not thread.is_alive():
+                return compiled(*args)
         plain = getattr(_plain.load()[self.module], self.name)
         return plain(*(_plain.plain_tag(a) for a in args[:3]), *args[3:])
 

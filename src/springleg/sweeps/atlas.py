@@ -44,7 +44,7 @@ from springleg.analysis.parameters import (
     check_applies,
 )
 from springleg.analysis.returnmap import MapSet, ReturnMap, analysis_settings
-from springleg.engine.batch import release_threads, set_threads, thread_limit
+from springleg.engine.batch import load_kernels, release_threads, set_threads, thread_limit
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
 from springleg.limits import MAX_ATLAS_POINTS, MAX_AXIS_POINTS, MAX_MESH_POINTS
@@ -961,15 +961,10 @@ def warm(spec: AtlasSpec) -> None:
     spec : AtlasSpec
         The atlas whose models are warmed.
     """
-    from springleg.engine.initial import InitialState
     from springleg.engine.kernels import wait_for_compiles
-    from springleg.engine.simulate import simulate
 
     for _, m in spec._models():
-        level = m.energy(0.0, *spec.guess, 0.0) if m.section.energy_level else None
-        rmap = ReturnMap(m, energy=level, settings=spec.settings)
-        rmap(rmap.from_apex(spec.guess)[0])
-        simulate(m, InitialState(height=spec.guess[0], speed=spec.guess[1]), 1)
+        load_kernels(m, spec.settings)
     wait_for_compiles()
     release_threads()  # no thread of the batched maps running when a pool forks
 

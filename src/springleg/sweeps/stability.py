@@ -44,7 +44,7 @@ from springleg.analysis.parameters import (
     with_parameter,
 )
 from springleg.analysis.returnmap import MapSet, ReturnMap, analysis_settings
-from springleg.engine.batch import release_threads, set_threads, thread_limit
+from springleg.engine.batch import load_kernels, release_threads, set_threads, thread_limit
 from springleg.engine.outcomes import Outcome
 from springleg.errors import SpringlegError
 from springleg.limits import MAX_GRID_POINTS, MAX_MESH_POINTS
@@ -517,9 +517,8 @@ def stability_map(
         progress=progress,
         settings=settings,
     )
-    # compile (or load) the kernels here, so forked workers start warm
-    warm = ReturnMap(model, energy=level if model.section.energy_level else None, settings=settings)
-    warm(warm.from_apex(guess)[0])
+    # compile (or load) the kernels here, so that forked workers start warm
+    load_kernels(model, settings)
     rows = {int(i): dict(row) for i, row in (done or {}).items() if 0 <= int(i) < x.num}
     tasks = [
         (model, guess, level, x, i, y, mesh, jacobian, settings)
