@@ -283,3 +283,61 @@ def test_apex_mapset_is_each_map_in_this_thread_and_over_threads(tripod_config):
         ref, codes = rmap.batch(X[sel])
         np.testing.assert_array_equal(a[sel], ref)
         np.testing.assert_array_equal(ca[sel], codes)
+
+
+def test_mesh_signs_from_a_looser_pass_change_no_gait(monkeypatch):
+    """The mesh takes its signs far from zero from a pass at ``SCAN_RTOL`` and maps every cell
+    that may hold a root again at the analysis settings: over a grid with stable and unstable
+    gaits, levels without any and maps that fail on part of their box, it finds the gaits
+    that one pass at the analysis settings finds, to the bit."""
+    import springleg.analysis.fixedpoints as fpm
+
+    pts = [(a, k) for a in np.linspace(10.0, 40.0, 7) for k in np.linspace(5e3, 5e4, 6)]
+    maps, boxes = _level_maps(pts)
+    passes = []
+    real = MapSet.with_settings
+    monkeypatch.setattr(
+        MapSet, "with_settings", lambda self, s: passes.append(s.rtol) or real(self, s)
+    )
+    two = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd")
+    assert passes == [fpm.SCAN_RTOL]  # the looser pass ran
+    monkeypatch.setattr(fpm, "SCAN_RTOL", 0.0)  # analysis settings only
+    one = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd")
+    assert len(passes) == 1  # no looser pass this time
+    assert sum(len(f) for f in one) >= 20
+    assert any(not f for f in one)  # levels without a gait
+    mesh = np.linspace(np.array(boxes)[:, 0], np.array(boxes)[:, 1], 24, axis=1)
+    px, _ = maps.batch(np.repeat(np.arange(len(pts)), 24), mesh.reshape(-1, 1))
+    ran = np.isfinite(px[:, 0]).reshape(len(pts), 24)
+    assert np.any(ran.any(axis=1) & ~ran.all(axis=1))  # maps that fail on part of the box
+    for a, b in zip(two, one, strict=True):
+        assert [p.state for p in a] == [p.state for p in b]
+        assert [p.multipliers for p in a] == [p.multipliers for p in b]
+    # boxes whose sixth mesh point lies a hair from a gait, where the looser pass's sign is
+    # noise: the cell is mapped again, and the gait is still found
+    near, tight_boxes = [], []
+    gaits = [(k, p.apex_height) for k, f in enumerate(one) for p in f]
+    for (k, h), eps in zip(gaits, np.geomspace(1e-12, 1e-7, len(gaits)), strict=True):
+        low, high = boxes[k]
+        start = (23.0 * (h + eps) - 5.0 * high) / 18.0
+        if start > low:  # inside the level's box
+            near.append((k, h))
+            tight_boxes.append((start, high))
+    assert len(near) >= 10
+    close = MapSet(tuple(maps.maps[k] for k, _ in near))
+    ref = find_fixed_points_batch(close, tight_boxes, mesh=24, jacobian="fd")
+    xs = np.linspace(np.array(tight_boxes)[:, 0], np.array(tight_boxes)[:, 1], 24, axis=1)
+    F_one = fpm._mesh_residuals(close, xs)
+    monkeypatch.undo()
+    F_two = fpm._mesh_residuals(close, xs)
+    # the same signs everywhere, and each cell that brackets a root holds the analysis
+    # settings' own values at both ends (the refinement starts from them)
+    np.testing.assert_array_equal(np.sign(F_two), np.sign(F_one))
+    cells = F_one[:, :-1] * F_one[:, 1:] <= 0
+    assert cells.sum() >= len(near)
+    np.testing.assert_array_equal(F_two[:, :-1][cells], F_one[:, :-1][cells])
+    np.testing.assert_array_equal(F_two[:, 1:][cells], F_one[:, 1:][cells])
+    found = find_fixed_points_batch(close, tight_boxes, mesh=24, jacobian="fd")
+    for (_, h), fps, refs in zip(near, found, ref, strict=True):
+        assert any(abs(p.apex_height - h) < 1e-9 for p in fps)
+        assert [p.state for p in fps] == [p.state for p in refs]

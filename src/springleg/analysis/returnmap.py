@@ -16,6 +16,7 @@ vertical velocity alone.  Reported multipliers are those of the reduced map.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 
@@ -286,6 +287,10 @@ class MapSet:
 
     def __len__(self) -> int:
         return len(self.maps)
+
+    def with_settings(self, settings: SolverSettings) -> MapSet:
+        """The same maps with other solver settings."""
+        return MapSet(tuple(dataclasses.replace(m, settings=settings) for m in self.maps))
 
     @property
     def touchdown_heights(self) -> np.ndarray:
