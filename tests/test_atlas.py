@@ -157,6 +157,46 @@ def test_executors_write_the_same_store(tmp_path, monkeypatch):
     xr.testing.assert_identical(serial, dask)
 
 
+@pytest.mark.slow
+def test_a_scheduler_and_workers_started_by_hand_write_the_same_store(tmp_path):
+    """docs/atlas.md's commands for a cluster by hand, on this machine: a ``dask scheduler``
+    and ``dask worker`` processes of their own, and ``atlas run --scheduler ADDRESS``
+    (nothing shared with the atlas process but the network): the store is the serial one."""
+    pytest.importorskip("distributed")
+    import json
+
+    spec_path = _write(tmp_path)
+    serial = _load(_build(read_spec(spec_path), tmp_path / "serial.zarr", executor="serial"))
+    env = {**os.environ, "SPRINGLEG_COMPILE_NOTE": "0"}
+    env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
+    info = tmp_path / "scheduler.json"
+    dask = [sys.executable, "-m", "dask"]
+    quiet = {"env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    procs = [subprocess.Popen(dask + ["scheduler", "--port", "0", "--no-dashboard",
+                                      "--scheduler-file", str(info)], **quiet)]  # fmt: skip
+    try:
+        deadline = time.monotonic() + 60
+        while not info.exists() and time.monotonic() < deadline:
+            time.sleep(0.1)
+        address = json.loads(info.read_text())["address"]
+        worker = ["worker", address, "--nthreads", "1", "--nworkers", "2", "--no-dashboard"]
+        procs.append(subprocess.Popen(dask + worker, **quiet))
+        store = tmp_path / "cluster.zarr"
+        cmd = [sys.executable, "-m", "springleg", "atlas", "run", str(spec_path), "--out",
+               str(store), "--executor", "dask", "--scheduler", address]  # fmt: skip
+        res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
+        assert res.returncode == 0, res.stderr
+        xr.testing.assert_identical(_load(store), serial)
+    finally:
+        for proc in reversed(procs):
+            proc.terminate()
+        for proc in procs:
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
 def _chunks_stored(store: Path) -> int:
     folder = store / "chunk_done"
     if not folder.is_dir():
