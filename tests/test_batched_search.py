@@ -31,6 +31,7 @@ from springleg.analysis.fixedpoints import (
 from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
 from springleg.analysis.parameters import with_parameter
 from springleg.analysis.returnmap import MapSet, ReturnMap, analysis_settings
+from springleg.errors import SpringlegError
 
 # the batched refinement stops at |P(x) - x| <= 1e-12 m, where the root lies within
 # 1e-12 / |1 - mu| of Brent's root: 1e-9 m holds for every |1 - mu| > 1e-3
@@ -150,6 +151,33 @@ def test_batched_newton_is_the_one_point_newton(tripod_config):
         J = fd_jacobian(rmap, np.array(p.state))
         ev = sorted(np.linalg.eigvals(J), key=lambda z: -abs(z))
         assert abs(ev[0]) == pytest.approx(p.spectral_radius, rel=1e-9)
+
+
+def test_newton_from_many_seeds_finds_the_batched_searchs_gaits(tripod_config):
+    """Newton from seeds beside known gaits, several on one map (a continuation's step):
+    each converges to the gait the batched search found, which a simulated stride repeats;
+    a seed in the ground (no stride) gives None."""
+    from springleg.analysis.fixedpoints import newton_fixed_points
+
+    base = tripod_config.model
+    models = [with_parameter(base, "damping", d) for d in (4.0, 12.0)]
+    maps = MapSet(tuple(ReturnMap(m, settings=analysis_settings()) for m in models))
+    ref = find_fixed_point_batch(maps, [[0.14, 0.5], [0.145, 0.55]], jacobian="fd")
+    assert all(p.converged for p in ref)
+    a, b = (np.array(p.state) for p in ref)
+    which = np.array([0, 1, 1, 0])
+    seeds = np.array([a + 1e-3, b - 1e-3, b + [2e-3, 0.0], [1e-4, 0.5]])
+    got = newton_fixed_points(maps, which, seeds, jacobian="fd")
+    assert got[3] is None
+    for p, k in zip(got[:3], which[:3], strict=True):
+        assert p is not None and p.converged and p.residual <= 1e-10
+        np.testing.assert_allclose(p.state, ref[k].state, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(p.multipliers, ref[k].multipliers, rtol=1e-6, atol=1e-9)
+        start = sl.InitialState(height=p.apex_height, speed=p.apex_speed)
+        run = sl.simulate(models[k], start, 1, settings=analysis_settings())
+        assert run.strides["apex_height"][0] == pytest.approx(p.apex_height, abs=1e-9)
+    with pytest.raises(SpringlegError, match="MapSet"):
+        newton_fixed_points(list(maps.maps), which, seeds)
 
 
 def test_two_coordinate_mesh_search_agrees_with_newton_from_the_guess(tripod_config):

@@ -442,6 +442,68 @@ def find_fixed_point_batch(
     return _results(maps, which, X, ok, its, msgs, jacobian, images=(PX, C))
 
 
+def newton_fixed_points(
+    maps: MapSet,
+    which,
+    seeds,
+    *,
+    tol: float = TOL,
+    max_iter: int = 40,
+    max_halvings: int = 30,
+    jacobian: str = "exact",
+    start=None,
+) -> list[FixedPoint | None]:
+    """Damped Newton from each ``seeds[i]`` (a section state) on the map ``which[i]`` of
+    ``maps``, all at once, and the multipliers of each gait it converges to: the step of a
+    continuation, where a neighbour's gait is the seed and a failure falls back on another
+    search (no settling strides, unlike :func:`find_fixed_point_batch`).
+
+    Parameters
+    ----------
+    maps : MapSet
+    which : array of int
+        The map of each seed (several seeds may share a map).
+    seeds : array (n, maps.dim)
+    tol, max_iter, max_halvings, jacobian
+        As for :func:`find_fixed_point_batch`.
+    start : (images, codes), optional
+        ``maps.batch(which, seeds)`` when the caller has it already (computed with other
+        states in one call): the seeds are then not mapped again.
+
+    Returns
+    -------
+    list of FixedPoint or None
+        Per seed, the converged gait, or None where Newton did not converge.
+    """
+    if not isinstance(maps, MapSet):
+        raise SpringlegError(f"maps must be a MapSet, got {type(maps).__name__}")
+    v.choice("jacobian", jacobian, JACOBIANS)
+    v.positive("tol", tol)
+    max_iter = v.whole("max_iter", max_iter, 1)
+    max_halvings = v.whole("max_halvings", max_halvings, 1, 60, "(halvings of a Newton step)")
+    which = np.asarray(which, dtype=np.int64).ravel()
+    seeds = np.asarray(seeds, dtype=float).reshape(which.size, maps.dim)
+    X, ok, its, msgs, PX, C = _newton_batch(
+        maps, which, seeds, tol, max_iter, max_halvings, start=start, images=True
+    )
+    out: list[FixedPoint | None] = [None] * which.size
+    good = np.flatnonzero(ok)
+    if good.size:
+        found = _results(
+            maps,
+            which[good],
+            X[good],
+            ok[good],
+            its[good],
+            [msgs[i] for i in good],
+            jacobian,
+            images=(PX[good], C[good]),
+        )
+        for i, fp in zip(good, found, strict=True):
+            out[i] = fp
+    return out
+
+
 def _results(
     maps: MapSet, which, X, ok, its, msgs, jacobian: str, *, images=None
 ) -> list[FixedPoint]:

@@ -35,7 +35,7 @@ import numpy as np
 from springleg import _validate as v
 from springleg._progress import Progress, report
 from springleg.analysis.fixedpoints import TOL as FIXED_POINT_TOL
-from springleg.analysis.fixedpoints import _newton_batch, _results, find_fixed_point_batch
+from springleg.analysis.fixedpoints import find_fixed_point_batch, newton_fixed_points
 from springleg.analysis.metrics import gait_metrics
 from springleg.analysis.parameters import (
     LEVEL_FIELDS,
@@ -555,24 +555,16 @@ class _ClockSearch:
         X0 = np.concatenate([X1[:head], centres])
         pc, cc = self.maps.batch(kf[r], centres) if r.size else (centres, r)
         start = (np.concatenate([px[:head], pc]), np.concatenate([codes[:head], cc]))
-        X, ok, its, msgs, PX, C = _newton_batch(
-            self.maps, which, X0, TOL, MAX_ITER, MAX_HALVINGS, start=start, images=True
+        fps = newton_fixed_points(
+            self.maps,
+            which,
+            X0,
+            tol=TOL,
+            max_iter=MAX_ITER,
+            max_halvings=MAX_HALVINGS,
+            jacobian=self.jacobian,
+            start=start,
         )
-        fps: list = [None] * which.size
-        good = np.flatnonzero(ok)
-        if good.size:
-            found = _results(
-                self.maps,
-                which[good],
-                X[good],
-                ok[good],
-                its[good],
-                [msgs[i] for i in good],
-                self.jacobian,
-                images=(PX[good], C[good]),
-            )
-            for i, fp in zip(good, found, strict=True):
-                fps[i] = fp
         per: dict[int, list] = {}
         owner = np.concatenate([np.arange(nf), r])
         for o, fp in zip(owner, fps[nc:], strict=True):
