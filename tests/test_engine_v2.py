@@ -190,6 +190,7 @@ from springleg._kernels import _plain
 from springleg.engine import kernels
 from springleg.engine.batch import apex_map_batch, load_kernels
 kernels.LOAD_WAIT = 600.0  # however busy the machine, the load ends first
+kernels.LOAD_STANDIN = 600.0 if sys.argv[1] == "stand-in" else 0.0  # the plain work allowed
 cfg = sl.load_config("examples/human.toml")
 batch = _plain.load()["batch"]
 calls = []
@@ -209,12 +210,12 @@ print(json.dumps({"plain": calls, "out": out.tolist()}))
 
 
 @pytest.mark.skipif(_jit.DISABLED, reason="the kernels run uncompiled")
-@pytest.mark.parametrize("how", ["load", "first-call"])
-def test_a_kernel_loading_from_the_cache_is_waited_for_not_stood_in_for(how):
-    """With a warm cache a small call made while its kernel loads waits for the compiled code
-    (a plain call would run a hundred times slower and slow the load); ``load_kernels`` loads
-    both entries up front.  Either way no call runs as plain Python, and the answer is the
-    compiled kernel's."""
+@pytest.mark.parametrize("how", ["load", "first-call", "stand-in"])
+def test_a_kernel_loading_from_the_cache_is_waited_for_once_its_plain_share_is_spent(how):
+    """With a warm cache a small call made while its kernel loads runs as plain Python only
+    within ``LOAD_STANDIN`` of plain work, and after that waits for the compiled code (a
+    plain call runs a hundred times slower and slows the load); ``load_kernels`` loads both
+    entries up front.  Whichever ran, the answer is the compiled kernel's, to the bit."""
     import json
 
     from springleg.engine.batch import apex_map_batch
@@ -227,7 +228,7 @@ def test_a_kernel_loading_from_the_cache_is_waited_for_not_stood_in_for(how):
     done = subprocess.run([sys.executable, "-c", LOADING_CALLS, how], cwd=ROOT, env=env,
                           check=True, capture_output=True, text=True, timeout=600)  # fmt: skip
     doc = json.loads(done.stdout)
-    assert doc["plain"] == []
+    assert doc["plain"] == ([len(doc["out"])] if how == "stand-in" else [])
     assert done.stderr == ""  # loaded from the cache: no compile note
     np.testing.assert_array_equal(np.array(doc["out"]), np.tile(compiled, (len(doc["out"]), 1)))
 

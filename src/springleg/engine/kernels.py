@@ -11,10 +11,12 @@
   disk for every later process), a small call (a chunk of a few dozen strides, a handful of
   states) runs on the same kernels as plain Python (``springleg._kernels._plain``), so the
   first stride of a fresh process needs no compile; a larger call waits for it;
-- while it loads from the disk cache (a fraction of a second), every call waits for it, up
-  to ``LOAD_WAIT`` from the load's start: a plain call would run a hundred times slower and,
-  holding the GIL, slow the load down.  A load that takes longer than that is a compile (the
-  cache holds the kernel for other types only), and small calls stand in again.
+- while it loads from the disk cache (half a second), small calls stand in for the first
+  ``LOAD_STANDIN`` of plain work (a short command, such as one fixed point, is done by
+  then); after that every call waits for the load, up to ``LOAD_WAIT`` from its start: a
+  plain call runs a hundred times slower and, holding the GIL, slows the load down.  A load
+  that takes longer than that is a compile (the cache holds the kernel for other types
+  only), and small calls stand in again.
 
 The compile runs in a background thread, with a line on stderr when it starts and ends
 (``SPRINGLEG_COMPILE_NOTE=0`` silences them; ``SPRINGLEG_PLAIN_STANDIN=0`` makes every
@@ -44,7 +46,8 @@ __all__ = ["apex_map", "run_strides", "specialisation", "wait_for_compiles"]
 INTERPRET_STRIDES = 64  # the most strides a call runs uncompiled while its kernel compiles
 PLAIN_STRIDES = 16  # the most strides a call runs as plain Python before numba is loaded
 PLAIN_BUDGET = 64  # ... and the most, over all calls, before the compiled code is loaded
-LOAD_WAIT = 3.0  # s from its start that calls wait for a kernel the disk cache holds to load
+LOAD_STANDIN = 0.2  # s of plain calls of a kernel while it loads from the disk cache ...
+LOAD_WAIT = 3.0  # ... after which calls wait for the load, until this long from its start
 _budget_lock = threading.Lock()
 _plain_spent = 0  # strides run as plain Python before numba was loaded
 _plain_running = 0  # such calls under way (the compiled kernels are not bound meanwhile)
@@ -124,6 +127,7 @@ class _Entry:
         self.ready: set = set()
         self.threads: dict = {}
         self.started: dict = {}  # when each key's compile or load began (time.monotonic)
+        self.plain_time: dict = {}  # seconds of plain calls of each key while it loaded
         self.lock = threading.Lock()
         self._in_cache = False
         self._dispatcher = None
@@ -199,13 +203,22 @@ class _Entry:
         if not thread.is_alive() or self.size(args) > INTERPRET_STRIDES or not _standin():
             thread.join()
             return compiled(*args)
-        if self._cached():
-            # most likely a load from the disk cache: wait for it, until its deadline
+        loading = self._cached()  # most likely a load from the disk cache, not a compile
+        if loading and self.plain_time.get(key, 0.0) >= LOAD_STANDIN:
+            # the load's share of plain work is spent: wait for it, until its deadline
             thread.join(max(0.0, self.started[key] + LOAD_WAIT - time.monotonic()))
             if not thread.is_alive():
                 return compiled(*args)
         plain = getattr(_plain.load()[self.module], self.name)
-        return plain(*(_plain.plain_tag(a) for a in args[:3]), *args[3:])
+        t0 = time.perf_counter()
+        try:
+            return plain(*(_plain.plain_tag(a) for a in args[:3]), *args[3:])
+        finally:
+            if loading:
+                with self.lock:
+                    self.plain_time[key] = self.plain_time.get(key, 0.0) + (
+                        time.perf_counter() - t0
+                    )
 
 
 def _stride_probe(args):
