@@ -879,6 +879,73 @@ def atlas_command(spec_path: Path, workers: int) -> AtlasCommand:
     )
 
 
+# one copy of a workload, timed in a fresh process: a plain-Python loop (integer and branch
+# work, little floating point), or springleg's compiled strides on one thread (the atlas's
+# work: the tripod C-leg's one-stride maps)
+SPIN = {
+    "loop": """
+import time
+t = time.perf_counter()
+x = 0.0
+for i in range({n}):
+    x += i * 0.5
+print(time.perf_counter() - t)
+""",
+    "strides": """
+import time, numpy as np, springleg as sl
+from springleg.engine.batch import apex_map_batch, set_threads
+set_threads(1)
+cfg = sl.load_config({config!r})
+states = np.tile([[cfg.initial.height, cfg.initial.speed]], ({n}, 1))
+apex_map_batch(cfg.model, states[:100])  # loads the compiled kernels
+t = time.perf_counter()
+apex_map_batch(cfg.model, states)
+print(time.perf_counter() - t)
+""",
+}
+
+
+@dataclass(frozen=True)
+class Ceiling:
+    """What two busy cores give over one on this machine, for one workload: a copy alone in
+    a fresh process, then two copies in two fresh processes at once.  A shared machine's
+    cores need not be equal, nor stay as fast with the other busy (two hyperthreads of one
+    physical core share its floating-point units)."""
+
+    alone: float  # s, one copy alone (the faster of the repeats)
+    pair: tuple[float, float]  # s, each copy of the pair that ran at once (the best pair)
+
+    @property
+    def steady(self) -> float:
+        """Both copies' rates while both run, over one copy's alone."""
+        return self.alone * (1.0 / self.pair[0] + 1.0 / self.pair[1])
+
+    @property
+    def to_end(self) -> float:
+        """Two copies' work over the slower one's time, over one copy's rate alone."""
+        return 2.0 * self.alone / max(self.pair)
+
+
+def machine_ceiling(kind: str = "loop", n: int = 8_000_000, repeats: int = 2) -> Ceiling:
+    """:class:`Ceiling` of this machine for ``SPIN[kind]``, measured now (``n`` loop turns
+    or strides a copy)."""
+    config = str(ROOT / "examples" / "edubot-tripod.toml")
+    cmd = [sys.executable, "-c", SPIN[kind].format(n=int(n), config=config)]
+
+    def times(k: int) -> list[float]:
+        procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(k)]
+        return [float(p.communicate()[0]) for p in procs]
+
+    alone, pair = math.inf, None
+    for _ in range(repeats):
+        alone = min(alone, times(1)[0])
+        two = tuple(times(2))
+        if pair is None or max(two) < max(pair):
+            pair = two
+    assert pair is not None
+    return Ceiling(alone, pair)
+
+
 def atlas_benchmark(spec: Spec, million: bool = False):
     small = spec.name == "quick"
     # 10^4 points (quick: 10^3), chunks of 1000 points (quick: 100): 10 tasks over 2 workers
@@ -948,6 +1015,17 @@ def atlas_benchmark(spec: Spec, million: bool = False):
         f"{one.total / two.total:.2f}x over the whole command, whose start-up of "
         f"{two.startup + two.outside:.1f} s weighs on a short run, not on a long one)"
     )
+    print("   this machine's ceiling, measured now: two copies at once in fresh processes")
+    for kind, what, n in (
+        ("loop", "a plain-Python loop", 8_000_000),
+        ("strides", "springleg's strides, one thread", 300_000),
+    ):
+        c = machine_ceiling(kind, n=n // 4 if small else n)
+        print(
+            f"      {what:33s}: {c.steady:.2f}x one alone while both run, {c.to_end:.2f}x "
+            f"to the slower's end (alone {c.alone:.2f} s, the pair {c.pair[0]:.2f} and "
+            f"{c.pair[1]:.2f} s)"
+        )
     rate = two.points / two.wall
     extra = two.startup + two.outside + 1e6 / rate
     print(

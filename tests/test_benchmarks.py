@@ -66,3 +66,16 @@ def test_the_atlas_benchmark_reads_what_atlas_run_prints(tmp_path, capsys):
     assert m is not None, out
     assert int(m["points"].replace(",", "")) == 12 and int(m["tasks"]) == 2
     assert float(m["cpu"]) > 0 and float(m["wall"]) > 0 and m["steady"] is None  # serial
+
+
+def test_the_machine_ceiling_is_two_copies_over_one():
+    """The ceiling's two ratios follow from the times: a pair that each ran as fast as one
+    copy alone gives 2, a pair whose slower copy took twice as long gives 1 to its end."""
+    run = _load("run")
+    even = run.Ceiling(alone=1.0, pair=(1.0, 1.0))
+    assert even.steady == pytest.approx(2.0) and even.to_end == pytest.approx(2.0)
+    uneven = run.Ceiling(alone=1.0, pair=(1.0, 2.0))
+    assert uneven.steady == pytest.approx(1.5) and uneven.to_end == pytest.approx(1.0)
+    measured = run.machine_ceiling("loop", n=200_000, repeats=1)
+    assert measured.alone > 0 and min(measured.pair) > 0
+    assert 0.0 < measured.to_end <= measured.steady
