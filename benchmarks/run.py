@@ -879,12 +879,15 @@ def atlas_command(spec_path: Path, workers: int) -> AtlasCommand:
     )
 
 
-# one copy of a workload, timed in a fresh process: a plain-Python loop (integer and branch
-# work, little floating point), or springleg's compiled strides on one thread (the atlas's
-# work: the tripod C-leg's one-stride maps)
+# one copy of a workload, timed in a fresh process once every copy is ready (each says so,
+# then waits for a line on stdin): a plain-Python loop (integer and branch work, little
+# floating point), or springleg's compiled strides on one thread (the tripod C-leg's
+# one-stride maps at the default settings)
 SPIN = {
     "loop": """
-import time
+import sys, time
+print("ready", flush=True)
+sys.stdin.readline()
 t = time.perf_counter()
 x = 0.0
 for i in range({n}):
@@ -892,12 +895,14 @@ for i in range({n}):
 print(time.perf_counter() - t)
 """,
     "strides": """
-import time, numpy as np, springleg as sl
-from springleg.engine.batch import apex_map_batch, set_threads
+import sys, time, numpy as np, springleg as sl
+from springleg.engine.batch import apex_map_batch, load_kernels, set_threads
 set_threads(1)
 cfg = sl.load_config({config!r})
 states = np.tile([[cfg.initial.height, cfg.initial.speed]], ({n}, 1))
-apex_map_batch(cfg.model, states[:100])  # loads the compiled kernels
+load_kernels(cfg.model, entries=("apex_map",))
+print("ready", flush=True)
+sys.stdin.readline()
 t = time.perf_counter()
 apex_map_batch(cfg.model, states)
 print(time.perf_counter() - t)
@@ -931,10 +936,27 @@ def machine_ceiling(kind: str = "loop", n: int = 8_000_000, repeats: int = 2) ->
     or strides a copy)."""
     config = str(ROOT / "examples" / "edubot-tripod.toml")
     cmd = [sys.executable, "-c", SPIN[kind].format(n=int(n), config=config)]
+    env = {**os.environ, "SPRINGLEG_COMPILE_NOTE": "0"}
 
     def times(k: int) -> list[float]:
-        procs = [subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True) for _ in range(k)]
-        return [float(p.communicate()[0]) for p in procs]
+        pipes = {"stdin": subprocess.PIPE, "stdout": subprocess.PIPE, "stderr": subprocess.PIPE}
+        procs = [subprocess.Popen(cmd, env=env, text=True, **pipes) for _ in range(k)]
+        try:
+            for p in procs:  # every copy set up before any starts its clock
+                if p.stdout.readline().strip() != "ready":
+                    raise RuntimeError(f"a copy of {kind!r} failed: {p.communicate()[1]}")
+            for p in procs:
+                p.stdin.write("go\n")
+                p.stdin.flush()
+            out = [p.communicate() for p in procs]
+        finally:
+            for p in procs:
+                if p.poll() is None:
+                    p.kill()
+        bad = [err for p, (_, err) in zip(procs, out, strict=True) if p.returncode != 0]
+        if bad:
+            raise RuntimeError(f"a copy of {kind!r} failed: {bad[0]}")
+        return [float(text) for text, _ in out]
 
     alone, pair = math.inf, None
     for _ in range(repeats):

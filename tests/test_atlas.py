@@ -157,13 +157,27 @@ def test_executors_write_the_same_store(tmp_path, monkeypatch):
     xr.testing.assert_identical(serial, dask)
 
 
+def _scheduler_address(info: Path, proc: subprocess.Popen, log: Path) -> str:
+    """The address a ``dask scheduler --scheduler-file`` wrote (the file may be seen before
+    its JSON is complete)."""
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        assert proc.poll() is None, f"the scheduler ended: {log.read_text()[-2000:]}"
+        try:
+            return json.loads(info.read_text())["address"]
+        except (OSError, ValueError, KeyError):
+            time.sleep(0.1)
+    raise AssertionError(f"no scheduler file after 120 s: {log.read_text()[-2000:]}")
+
+
 @pytest.mark.slow
 def test_a_scheduler_and_workers_started_by_hand_write_the_same_store(tmp_path):
     """docs/atlas.md's commands for a cluster by hand, on this machine: a ``dask scheduler``
-    and ``dask worker`` processes of their own, and ``atlas run --scheduler ADDRESS``
-    (nothing shared with the atlas process but the network): the store is the serial one."""
+    and a ``dask worker`` of two processes, and ``atlas run --scheduler ADDRESS`` once both
+    have joined (nothing shared with the atlas process but the network): the store is the
+    serial one."""
     pytest.importorskip("distributed")
-    import json
+    from distributed import Client
 
     spec_path = _write(tmp_path)
     serial = _load(_build(read_spec(spec_path), tmp_path / "serial.zarr", executor="serial"))
@@ -171,30 +185,41 @@ def test_a_scheduler_and_workers_started_by_hand_write_the_same_store(tmp_path):
     env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
     info = tmp_path / "scheduler.json"
     dask = [sys.executable, "-m", "dask"]
-    quiet = {"env": env, "stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
-    procs = [subprocess.Popen(dask + ["scheduler", "--port", "0", "--no-dashboard",
-                                      "--scheduler-file", str(info)], **quiet)]  # fmt: skip
+    logs = [tmp_path / "scheduler.log", tmp_path / "worker.log"]
+    procs = []
+
+    def start(args, log):
+        with open(log, "w") as out:  # the child keeps its own handle
+            # a session of its own: the worker's nanny and its processes end together
+            procs.append(subprocess.Popen(dask + args, env=env, stdout=out, stderr=out,
+                                          start_new_session=True))  # fmt: skip
+
     try:
-        deadline = time.monotonic() + 60
-        while not info.exists() and time.monotonic() < deadline:
-            time.sleep(0.1)
-        address = json.loads(info.read_text())["address"]
-        worker = ["worker", address, "--nthreads", "1", "--nworkers", "2", "--no-dashboard"]
-        procs.append(subprocess.Popen(dask + worker, **quiet))
+        start(["scheduler", "--port", "0", "--no-dashboard", "--scheduler-file", str(info)],
+              logs[0])  # fmt: skip
+        address = _scheduler_address(info, procs[0], logs[0])
+        start(["worker", address, "--nthreads", "1", "--nworkers", "2", "--no-dashboard"],
+              logs[1])  # fmt: skip
+        with Client(address, timeout="60s") as client:
+            client.wait_for_workers(2, timeout=120)
         store = tmp_path / "cluster.zarr"
         cmd = [sys.executable, "-m", "springleg", "atlas", "run", str(spec_path), "--out",
                str(store), "--executor", "dask", "--scheduler", address]  # fmt: skip
         res = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=600)
         assert res.returncode == 0, res.stderr
+        assert "on 2 workers" in res.stdout, res.stdout  # both took part
         xr.testing.assert_identical(_load(store), serial)
     finally:
         for proc in reversed(procs):
-            proc.terminate()
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGTERM)
         for proc in procs:
             try:
                 proc.wait(timeout=30)
             except subprocess.TimeoutExpired:
-                proc.kill()
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
 
 
 def _chunks_stored(store: Path) -> int:

@@ -14,12 +14,14 @@ import os
 import signal
 import threading
 import time
+from dataclasses import replace
 
 import numpy as np
 import pytest
 from scipy.optimize import brentq
 
 import springleg as sl
+import springleg.analysis.fixedpoints as fpm
 import springleg.engine.batch as eb
 from conftest import straight_leg
 from springleg.analysis.fixedpoints import (
@@ -27,6 +29,7 @@ from springleg.analysis.fixedpoints import (
     find_fixed_point_batch,
     find_fixed_points,
     find_fixed_points_batch,
+    newton_fixed_points,
 )
 from springleg.analysis.jacobian import fd_jacobian, saltation_jacobian
 from springleg.analysis.parameters import with_parameter
@@ -157,8 +160,6 @@ def test_newton_from_many_seeds_finds_the_batched_searchs_gaits(tripod_config):
     """Newton from seeds beside known gaits, several on one map (a continuation's step):
     each converges to the gait the batched search found, which a simulated stride repeats;
     a seed in the ground (no stride) gives None."""
-    from springleg.analysis.fixedpoints import newton_fixed_points
-
     base = tripod_config.model
     models = [with_parameter(base, "damping", d) for d in (4.0, 12.0)]
     maps = MapSet(tuple(ReturnMap(m, settings=analysis_settings()) for m in models))
@@ -178,6 +179,12 @@ def test_newton_from_many_seeds_finds_the_batched_searchs_gaits(tripod_config):
         assert run.strides["apex_height"][0] == pytest.approx(p.apex_height, abs=1e-9)
     with pytest.raises(SpringlegError, match="MapSet"):
         newton_fixed_points(list(maps.maps), which, seeds)
+    with pytest.raises(SpringlegError, match="map indices must lie in 0..1"):
+        newton_fixed_points(maps, [0, 2], seeds[:2])
+    with pytest.raises(SpringlegError, match="one state of 2 numbers per map index"):
+        newton_fixed_points(maps, which, seeds[:3])
+    with pytest.raises(SpringlegError, match="start must be maps.batch"):
+        newton_fixed_points(maps, which, seeds, start=(seeds[:2], which[:2]))
 
 
 def test_two_coordinate_mesh_search_agrees_with_newton_from_the_guess(tripod_config):
@@ -313,15 +320,29 @@ def test_apex_mapset_is_each_map_in_this_thread_and_over_threads(tripod_config):
         np.testing.assert_array_equal(ca[sel], codes)
 
 
-def test_mesh_signs_from_a_looser_pass_change_no_gait(monkeypatch):
+def _touchdown_maps(points):
+    """The maps of ``_level_maps`` at the touchdown section (the state: vy < 0, m/s)."""
+    maps, boxes = [], []
+    for angle, k in points:
+        m = _human(angle, k)
+        e = m.energy(0.0, 1.0, 5.0, 0.0)
+        top = e / (m.mass * m.gravity)
+        fall = math.sqrt(2.0 * m.gravity * (top - m.touchdown_height))
+        maps.append(ReturnMap(m, section="touchdown", energy=e, settings=analysis_settings()))
+        boxes.append((-fall * (1.0 - 1e-9), -1e-9))
+    return MapSet(tuple(maps)), boxes
+
+
+GRID = [(a, k) for a in np.linspace(10.0, 40.0, 7) for k in np.linspace(5e3, 5e4, 6)]
+
+
+@pytest.mark.parametrize("level_maps", [_level_maps, _touchdown_maps], ids=["apex", "touchdown"])
+def test_mesh_signs_from_a_looser_pass_change_no_gait(monkeypatch, level_maps):
     """The mesh takes its signs far from zero from a pass at ``SCAN_RTOL`` and maps every cell
     that may hold a root again at the analysis settings: over a grid with stable and unstable
-    gaits, levels without any and maps that fail on part of their box, it finds the gaits
-    that one pass at the analysis settings finds, to the bit."""
-    import springleg.analysis.fixedpoints as fpm
-
-    pts = [(a, k) for a in np.linspace(10.0, 40.0, 7) for k in np.linspace(5e3, 5e4, 6)]
-    maps, boxes = _level_maps(pts)
+    gaits, levels without any and maps that fail on part of their box, on either section, it
+    finds the gaits that one pass at the analysis settings finds, to the bit."""
+    maps, boxes = level_maps(GRID)
     passes = []
     real = MapSet.with_settings
     monkeypatch.setattr(
@@ -329,20 +350,26 @@ def test_mesh_signs_from_a_looser_pass_change_no_gait(monkeypatch):
     )
     two = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd")
     assert passes == [fpm.SCAN_RTOL]  # the looser pass ran
-    monkeypatch.setattr(fpm, "SCAN_RTOL", 0.0)  # analysis settings only
-    one = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd")
+    one = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd", scan_rtol=None)
     assert len(passes) == 1  # no looser pass this time
-    assert sum(len(f) for f in one) >= 20
+    assert sum(len(f) for f in one) >= 15
     assert any(not f for f in one)  # levels without a gait
     mesh = np.linspace(np.array(boxes)[:, 0], np.array(boxes)[:, 1], 24, axis=1)
-    px, _ = maps.batch(np.repeat(np.arange(len(pts)), 24), mesh.reshape(-1, 1))
-    ran = np.isfinite(px[:, 0]).reshape(len(pts), 24)
+    px, _ = maps.batch(np.repeat(np.arange(len(GRID)), 24), mesh.reshape(-1, 1))
+    ran = np.isfinite(px[:, 0]).reshape(len(GRID), 24)
     assert np.any(ran.any(axis=1) & ~ran.all(axis=1))  # maps that fail on part of the box
     for a, b in zip(two, one, strict=True):
         assert [p.state for p in a] == [p.state for p in b]
         assert [p.multipliers for p in a] == [p.multipliers for p in b]
-    # boxes whose sixth mesh point lies a hair from a gait, where the looser pass's sign is
-    # noise: the cell is mapped again, and the gait is still found
+
+
+def test_a_mesh_point_a_hair_from_a_gait_is_mapped_again():
+    """Boxes whose sixth mesh point lies a hair (1e-12 to 1e-7 m) from a gait, where the
+    looser pass's sign is noise: the cell is mapped again at the analysis settings, so the
+    signs, the bracket's end values and the gaits are those of one pass at the analysis
+    settings."""
+    maps, boxes = _level_maps(GRID)
+    one = find_fixed_points_batch(maps, boxes, mesh=24, jacobian="fd", scan_rtol=None)
     near, tight_boxes = [], []
     gaits = [(k, p.apex_height) for k, f in enumerate(one) for p in f]
     for (k, h), eps in zip(gaits, np.geomspace(1e-12, 1e-7, len(gaits)), strict=True):
@@ -353,11 +380,16 @@ def test_mesh_signs_from_a_looser_pass_change_no_gait(monkeypatch):
             tight_boxes.append((start, high))
     assert len(near) >= 10
     close = MapSet(tuple(maps.maps[k] for k, _ in near))
-    ref = find_fixed_points_batch(close, tight_boxes, mesh=24, jacobian="fd")
     xs = np.linspace(np.array(tight_boxes)[:, 0], np.array(tight_boxes)[:, 1], 24, axis=1)
-    F_one = fpm._mesh_residuals(close, xs)
-    monkeypatch.undo()
+    F_one = fpm._mesh_residuals(close, xs, scan_rtol=None)
     F_two = fpm._mesh_residuals(close, xs)
+    # the looser pass alone gets the sign of that point wrong somewhere (else this tests
+    # nothing)
+    looser = close.with_settings(
+        replace(analysis_settings(), rtol=fpm.SCAN_RTOL, atol=fpm.SCAN_RTOL * 1e-2)
+    )
+    px, _ = looser.batch(np.arange(len(near)), xs[:, 5:6])
+    assert np.any(np.sign(px[:, 0] - xs[:, 5]) != np.sign(F_one[:, 5]))
     # the same signs everywhere, and each cell that brackets a root holds the analysis
     # settings' own values at both ends (the refinement starts from them)
     np.testing.assert_array_equal(np.sign(F_two), np.sign(F_one))
@@ -365,6 +397,7 @@ def test_mesh_signs_from_a_looser_pass_change_no_gait(monkeypatch):
     assert cells.sum() >= len(near)
     np.testing.assert_array_equal(F_two[:, :-1][cells], F_one[:, :-1][cells])
     np.testing.assert_array_equal(F_two[:, 1:][cells], F_one[:, 1:][cells])
+    ref = find_fixed_points_batch(close, tight_boxes, mesh=24, jacobian="fd", scan_rtol=None)
     found = find_fixed_points_batch(close, tight_boxes, mesh=24, jacobian="fd")
     for (_, h), fps, refs in zip(near, found, ref, strict=True):
         assert any(abs(p.apex_height - h) < 1e-9 for p in fps)

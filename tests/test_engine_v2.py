@@ -16,6 +16,7 @@ import springleg as sl
 from conftest import ROOT, clock_model
 from springleg._kernels import _jit, _plain, families, laws, methods, stride, tags
 from springleg._kernels import layout as L
+from springleg.engine import kernels
 from springleg.engine.kernels import specialisation
 from springleg.errors import SpringlegError
 
@@ -190,7 +191,8 @@ from springleg._kernels import _plain
 from springleg.engine import kernels
 from springleg.engine.batch import apex_map_batch, load_kernels
 kernels.LOAD_WAIT = 600.0  # however busy the machine, the load ends first
-kernels.LOAD_STANDIN = 600.0 if sys.argv[1] == "stand-in" else 0.0  # the plain work allowed
+# the plain work allowed while the kernel loads: all, none, or that of the first call
+kernels.LOAD_STANDIN = {"stand-in": 600.0, "share": 1e-9}.get(sys.argv[1], 0.0)
 cfg = sl.load_config("examples/human.toml")
 batch = _plain.load()["batch"]
 calls = []
@@ -205,12 +207,14 @@ else:
     states = np.tile([apex], (kernels.PLAIN_STRIDES + 1, 1))
     assert states.shape[0] <= kernels.INTERPRET_STRIDES
 out, _ = apex_map_batch(cfg.model, states)
+if sys.argv[1] == "share":  # the share is spent: the second call waits for the load
+    out = np.concatenate([out, apex_map_batch(cfg.model, states)[0]])
 print(json.dumps({"plain": calls, "out": out.tolist()}))
 """
 
 
 @pytest.mark.skipif(_jit.DISABLED, reason="the kernels run uncompiled")
-@pytest.mark.parametrize("how", ["load", "first-call", "stand-in"])
+@pytest.mark.parametrize("how", ["load", "first-call", "stand-in", "share"])
 def test_a_kernel_loading_from_the_cache_is_waited_for_once_its_plain_share_is_spent(how):
     """With a warm cache a small call made while its kernel loads runs as plain Python only
     within ``LOAD_STANDIN`` of plain work, and after that waits for the compiled code (a
@@ -218,17 +222,19 @@ def test_a_kernel_loading_from_the_cache_is_waited_for_once_its_plain_share_is_s
     entries up front.  Whichever ran, the answer is the compiled kernel's, to the bit."""
     import json
 
-    from springleg.engine.batch import apex_map_batch
+    from springleg.engine.batch import apex_map_batch, load_kernels
 
     cfg = sl.load_config(ROOT / "examples" / "human.toml")
+    load_kernels(cfg.model)  # both entries in the disk cache
     apex = [cfg.initial.height, cfg.initial.speed]
-    compiled, _ = apex_map_batch(cfg.model, np.array([apex]))  # warms the cache
+    compiled, _ = apex_map_batch(cfg.model, np.array([apex]))
     env = dict(os.environ, SPRINGLEG_PLAIN_STANDIN="1", SPRINGLEG_COMPILE_NOTE="1")
     env["PYTHONPATH"] = str(ROOT / "src") + os.pathsep + env.get("PYTHONPATH", "")
     done = subprocess.run([sys.executable, "-c", LOADING_CALLS, how], cwd=ROOT, env=env,
                           check=True, capture_output=True, text=True, timeout=600)  # fmt: skip
     doc = json.loads(done.stdout)
-    assert doc["plain"] == ([len(doc["out"])] if how == "stand-in" else [])
+    first = kernels.PLAIN_STRIDES + 1  # the first call's states, after the plain budget
+    assert doc["plain"] == ([first] if how in ("stand-in", "share") else [])
     assert done.stderr == ""  # loaded from the cache: no compile note
     np.testing.assert_array_equal(np.array(doc["out"]), np.tile(compiled, (len(doc["out"]), 1)))
 

@@ -19,9 +19,8 @@ instead of Brent's; the one-map ``find_fixed_points`` is the batched search of o
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import elementwise
@@ -461,9 +460,12 @@ def newton_fixed_points(
     Parameters
     ----------
     maps : MapSet
-    which : array of int
-        The map of each seed (several seeds may share a map).
+        The return maps (their section, energy levels and settings).
+    which : array of int (n,)
+        The index into ``maps`` of each seed's map (several seeds may share a map).
     seeds : array (n, maps.dim)
+        Section states to start from, in the section's SI units (apex: height m and speed
+        m/s; touchdown: speed and vertical speed m/s; one coordinate on an energy level).
     tol, max_iter, max_halvings, jacobian
         As for :func:`find_fixed_point_batch`.
     start : (images, codes), optional
@@ -474,6 +476,12 @@ def newton_fixed_points(
     -------
     list of FixedPoint or None
         Per seed, the converged gait, or None where Newton did not converge.
+
+    Raises
+    ------
+    SpringlegError
+        ``maps`` not a MapSet, a map index out of range, seeds or ``start`` of the wrong
+        shape, a bad tolerance or iteration count.
     """
     if not isinstance(maps, MapSet):
         raise SpringlegError(f"maps must be a MapSet, got {type(maps).__name__}")
@@ -481,8 +489,23 @@ def newton_fixed_points(
     v.positive("tol", tol)
     max_iter = v.whole("max_iter", max_iter, 1)
     max_halvings = v.whole("max_halvings", max_halvings, 1, 60, "(halvings of a Newton step)")
-    which = np.asarray(which, dtype=np.int64).ravel()
-    seeds = np.asarray(seeds, dtype=float).reshape(which.size, maps.dim)
+    try:
+        which = np.asarray(which, dtype=np.int64).ravel()
+        seeds = np.asarray(seeds, dtype=float).reshape(which.size, maps.dim)
+    except (TypeError, ValueError):
+        raise SpringlegError(
+            f"seeds must be one state of {maps.dim} numbers per map index "
+            f"({np.size(which)} indices), got {v.short(seeds)}"
+        ) from None
+    if which.size and not (0 <= which.min() and which.max() < len(maps)):
+        raise SpringlegError(f"map indices must lie in 0..{len(maps) - 1}, got {v.short(which)}")
+    if start is not None:
+        px, codes = start
+        if np.shape(px) != seeds.shape or np.shape(codes) != (which.size,):
+            raise SpringlegError(
+                f"start must be maps.batch(which, seeds): images of shape {seeds.shape} and "
+                f"{which.size} outcome codes"
+            )
     X, ok, its, msgs, PX, C = _newton_batch(
         maps, which, seeds, tol, max_iter, max_halvings, start=start, images=True
     )
@@ -659,43 +682,49 @@ def _refine(maps: MapSet, which, a, b, fa, fb, tol: float) -> np.ndarray:
     return np.where(res.status == 0, res.x, np.nan)
 
 
-# The mesh's signs come first from a pass at a looser tolerance, SCAN_RTOL, where the analysis
-# settings are tighter: a stride there costs about two thirds.  A sign is taken from that
-# pass only where |F| >= SCAN_MARGIN max(1, |x|) (section units); over the 100 x 100 grid of
-# the stability-map benchmark the two passes' maps differ by at most 3.4e-7 m, 300 times
-# less.  Every other mesh point next to a possible sign change (or to the edge of the
-# region where the map runs) is mapped again at the analysis settings, so each bracket and
-# every value the refinement starts from are the analysis settings' own: the search finds
-# what one pass at the analysis settings finds, to the bit.
+# The mesh's signs come first from a pass at a looser tolerance, SCAN_RTOL (same method),
+# where the analysis settings are tighter: a stride there costs about two thirds.  A sign is
+# taken from that pass only where |F| >= SCAN_MARGIN max(1, |x|) (section units: m for apex
+# heights, m/s for touchdown speeds); over the 100 x 100 grid of the stability-map benchmark
+# the two passes' maps differ by at most 3.4e-7 m, 300 times less.  A cell whose two ends
+# both fail in that pass, with the same outcome, is taken as failing.  Every other mesh point
+# at the end of a cell that may change sign, or that borders where the map runs or fails
+# otherwise, is mapped again at the analysis settings, so each bracket and every value the
+# refinement starts from are the analysis settings' own.  The search then finds what one pass
+# at the analysis settings finds, to the bit, wherever the looser pass's sure signs and its
+# failures inside a failing region are the tighter pass's (so on every grid tested: apex and
+# touchdown sections, a mesh point a hair from a gait).
 SCAN_RTOL = 1e-8
 SCAN_MARGIN = 1e-4
 
 
-def _mesh_residuals(maps: MapSet, xs: np.ndarray) -> np.ndarray:
+def _mesh_residuals(maps: MapSet, xs: np.ndarray, scan_rtol: float | None = SCAN_RTOL):
     """F = P(x) - x at the mesh ``xs`` (n maps, mesh points): signs far from zero from the
-    looser pass (``SCAN_RTOL``), the values of every cell that may hold a root at the maps'
-    own settings."""
+    looser pass at ``scan_rtol`` (None: none), the values of every cell that may hold a root
+    at the maps' own settings."""
     n, mesh = xs.shape
     which = np.repeat(np.arange(n), mesh)
     settings = maps.maps[0].settings
-    if settings.rtol >= SCAN_RTOL or settings.fixed_step is not None:
+    if scan_rtol is None or settings.rtol >= scan_rtol or settings.fixed_step is not None:
         px, _ = maps.batch(which, xs.reshape(-1, 1))
         return px[:, 0].reshape(n, mesh) - xs
-    loose = SCAN_RTOL / settings.rtol
-    scan = maps.with_settings(
-        dataclasses.replace(settings, rtol=SCAN_RTOL, atol=settings.atol * loose)
+    looser = replace(
+        settings,
+        rtol=scan_rtol,
+        atol=min(settings.atol * scan_rtol / settings.rtol, scan_rtol),
+        method=settings.resolved_method,  # the same compiled kernel
     )
-    px, _ = scan.batch(which, xs.reshape(-1, 1))
+    px, codes = maps.with_settings(looser).batch(which, xs.reshape(-1, 1))
     F = px[:, 0].reshape(n, mesh) - xs
+    codes = codes.reshape(n, mesh)
     finite = np.isfinite(F)
     with np.errstate(invalid="ignore"):
         sure = finite & (np.abs(F) >= SCAN_MARGIN * np.maximum(1.0, np.abs(xs)))
     a, b = F[:, :-1], F[:, 1:]
     # a cell is settled by the looser pass if both its ends are sure and of one sign, or
-    # the map runs at neither end
-    settled = (sure[:, :-1] & sure[:, 1:] & (np.sign(a) == np.sign(b))) | (
-        ~finite[:, :-1] & ~finite[:, 1:]
-    )
+    # the map fails at both, the same way
+    both_fail = ~finite[:, :-1] & ~finite[:, 1:] & (codes[:, :-1] == codes[:, 1:])
+    settled = (sure[:, :-1] & sure[:, 1:] & (np.sign(a) == np.sign(b))) | both_fail
     again = np.zeros_like(finite)
     again[:, :-1] |= ~settled
     again[:, 1:] |= ~settled
@@ -706,12 +735,19 @@ def _mesh_residuals(maps: MapSet, xs: np.ndarray) -> np.ndarray:
     return F
 
 
-def _search_1d(maps: MapSet, boxes: np.ndarray, mesh: int, tol: float, jacobian: str):
+def _search_1d(
+    maps: MapSet,
+    boxes: np.ndarray,
+    mesh: int,
+    tol: float,
+    jacobian: str,
+    scan_rtol: float | None = SCAN_RTOL,
+):
     """The mesh search of :func:`find_fixed_points` on one-coordinate maps, for every map of
     ``maps`` at once (box ``boxes[k]`` for map ``k``)."""
     n = len(maps)
     xs = np.linspace(boxes[:, 0], boxes[:, 1], mesh, axis=1)  # (n, mesh)
-    F = _mesh_residuals(maps, xs)
+    F = _mesh_residuals(maps, xs, scan_rtol)
     a, b = F[:, :-1], F[:, 1:]
     ok = np.isfinite(a) & np.isfinite(b) & (a * b <= 0)
     exact = ok & (a == 0)  # the mesh point is the root
@@ -769,7 +805,13 @@ def _distinct(points: list[FixedPoint], tol: float) -> list[FixedPoint]:
 
 
 def find_fixed_points_batch(
-    maps: MapSet, boxes, *, mesh: int = 40, tol: float = TOL, jacobian: str = "exact"
+    maps: MapSet,
+    boxes,
+    *,
+    mesh: int = 40,
+    tol: float = TOL,
+    jacobian: str = "exact",
+    scan_rtol: float | None = SCAN_RTOL,
 ) -> list[list[FixedPoint]]:
     """:func:`find_fixed_points` for every map of ``maps`` (one-coordinate maps: the
     conservative model on an energy level), the mesh search and the refinement of all maps
@@ -777,7 +819,9 @@ def find_fixed_points_batch(
 
     ``boxes`` is one (low, high) range per map.  Returns, per map, what
     ``find_fixed_points(map.model, box, mesh=mesh, section=..., energy=..., tol=tol,
-    jacobian=jacobian, settings=...)`` returns.
+    jacobian=jacobian, settings=...)`` returns.  ``scan_rtol``: the tolerance of the mesh's
+    first pass (``SCAN_RTOL``, where the maps' settings are tighter; None: one pass at the
+    maps' settings), which gives the same gaits at about two thirds of the cost.
     """
     if not isinstance(maps, MapSet):
         raise SpringlegError(f"maps must be a MapSet, got {type(maps).__name__}")
@@ -785,6 +829,8 @@ def find_fixed_points_batch(
         raise SpringlegError("find_fixed_points_batch searches one-coordinate maps only")
     v.choice("jacobian", jacobian, JACOBIANS)
     v.positive("tol", tol)
+    if scan_rtol is not None:
+        v.positive("scan_rtol", scan_rtol)
     mesh = v.whole("mesh", mesh, 3, MAX_MESH_POINTS, "(springleg.limits.MAX_MESH_POINTS)")
     try:
         boxes = np.asarray(boxes, dtype=float).reshape(len(maps), 2)
@@ -803,7 +849,7 @@ def find_fixed_points_batch(
         k = int(np.flatnonzero(bad)[0])
         _check_box(maps.maps[k], boxes[k])  # the one-map check says what is wrong
         raise SpringlegError(f"box {k} {boxes[k].tolist()} is not a valid range")
-    return _search_1d(maps, boxes, mesh, tol, jacobian)
+    return _search_1d(maps, boxes, mesh, tol, jacobian, scan_rtol)
 
 
 def _check_box(rmap: ReturnMap, box) -> np.ndarray:

@@ -16,9 +16,8 @@ vertical velocity alone.  Reported multipliers are those of the reduced map.
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -289,8 +288,9 @@ class MapSet:
         return len(self.maps)
 
     def with_settings(self, settings: SolverSettings) -> MapSet:
-        """The same maps with other solver settings."""
-        return MapSet(tuple(dataclasses.replace(m, settings=settings) for m in self.maps))
+        """The same maps (models, section, energy levels, strides) under other solver
+        settings: a search's cheaper first pass at a looser tolerance, say."""
+        return MapSet(tuple(replace(m, settings=settings) for m in self.maps))
 
     @property
     def touchdown_heights(self) -> np.ndarray:

@@ -162,27 +162,50 @@ def call_constants(model, settings: SolverSettings):
     return specialisation(model, S), model.leg.kernel_table(), S
 
 
-def load_kernels(model, settings: SolverSettings | None = None) -> None:
+ENTRIES = ("apex_map", "run_strides")  # the compiled entries: batched maps, stride loop
+
+
+def load_kernels(
+    model, settings: SolverSettings | None = None, entries: tuple[str, ...] = ENTRIES
+) -> None:
     """Load the compiled kernels that serve ``model`` under ``settings`` from the disk cache
     (or compile them, on their first use on a machine), and wait for them.
 
     Without this the first calls of a process may run on the plain-Python stand-in while the
     kernels load (``springleg.engine.kernels``).  A sweep calls it before it forks a pool,
-    so that every worker starts with the compiled code.  Both entries are loaded: the batched
-    one-stride map (``apex_map``) and the stride loop of ``simulate`` (``run_strides``).
+    so that every worker starts with the compiled code.
+
+    Parameters
+    ----------
+    model : ConservativeSLIP or ClockDrivenSLIP
+    settings : SolverSettings, optional
+        The settings the calls will use (they pick the integration method).
+    entries : tuple of str
+        Which entries: ``"apex_map"`` (the batched one-stride maps of return maps, searches
+        and sweeps) and ``"run_strides"`` (the stride loop of ``simulate``).
+
+    Raises
+    ------
+    SpringlegError
+        An unknown entry; whatever the model's parameters raise when packed.
     """
+    unknown = sorted(set(entries) - set(ENTRIES))
+    if unknown:
+        raise SpringlegError(f"unknown kernel entries {unknown}: choose from {list(ENTRIES)}")
     settings = settings or SolverSettings()
     (fam, law, method), T, S = call_constants(model, settings)
     P = np.ascontiguousarray(model.pack(), dtype=float)
     apex = (1.05 * model.touchdown_height + 0.01, 1.0)  # a state to run once, of any outcome
-    apex_map.load(
-        fam, law, method, P[None, :].copy(), T, S, np.array([apex]), 1, np.empty((1, 2)),
-        np.empty(1, dtype=np.int64),
-    )  # fmt: skip
-    run_strides.load(
-        fam, law, method, P, T, S, L.SECTION_APEX, np.array([0.0, 0.0, *apex, 0.0]), 1,
-        np.empty((1, L.N_REC)), np.empty((0, L.N_DENSE)), np.empty(L.N_FINAL), 0.0,
-    )  # fmt: skip
+    if "apex_map" in entries:
+        apex_map.load(
+            fam, law, method, P[None, :].copy(), T, S, np.array([apex]), 1, np.empty((1, 2)),
+            np.empty(1, dtype=np.int64),
+        )  # fmt: skip
+    if "run_strides" in entries:
+        run_strides.load(
+            fam, law, method, P, T, S, L.SECTION_APEX, np.array([0.0, 0.0, *apex, 0.0]), 1,
+            np.empty((1, L.N_REC)), np.empty((0, L.N_DENSE)), np.empty(L.N_FINAL), 0.0,
+        )  # fmt: skip
 
 
 def _prepare(model, states, params, settings):

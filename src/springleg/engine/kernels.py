@@ -14,9 +14,9 @@
 - while it loads from the disk cache (half a second), small calls stand in for the first
   ``LOAD_STANDIN`` of plain work (a short command, such as one fixed point, is done by
   then); after that every call waits for the load, up to ``LOAD_WAIT`` from its start: a
-  plain call runs a hundred times slower and, holding the GIL, slows the load down.  A load
-  that takes longer than that is a compile (the cache holds the kernel for other types
-  only), and small calls stand in again.
+  plain call runs a hundred times slower and, holding the GIL, slows the load down.  Where
+  numba reports a compile instead (the cache holds the kernel for other types only), or the
+  load outlasts ``LOAD_WAIT``, small calls stand in again.
 
 The compile runs in a background thread, with a line on stderr when it starts and ends
 (``SPRINGLEG_COMPILE_NOTE=0`` silences them; ``SPRINGLEG_PLAIN_STANDIN=0`` makes every
@@ -46,7 +46,9 @@ __all__ = ["apex_map", "run_strides", "specialisation", "wait_for_compiles"]
 INTERPRET_STRIDES = 64  # the most strides a call runs uncompiled while its kernel compiles
 PLAIN_STRIDES = 16  # the most strides a call runs as plain Python before numba is loaded
 PLAIN_BUDGET = 64  # ... and the most, over all calls, before the compiled code is loaded
-LOAD_STANDIN = 0.2  # s of plain calls of a kernel while it loads from the disk cache ...
+# processor seconds of plain calls of a kernel while it loads from the disk cache (each call
+# already under way when the share runs out finishes) ...
+LOAD_STANDIN = 0.2
 LOAD_WAIT = 3.0  # ... after which calls wait for the load, until this long from its start
 _budget_lock = threading.Lock()
 _plain_spent = 0  # strides run as plain Python before numba was loaded
@@ -177,7 +179,8 @@ class _Entry:
     def load(self, *args) -> None:
         """Compile the kernel for the types of ``args`` now (or load it from the disk cache),
         and wait for it: the calls that follow run compiled from the first, and a process
-        forked after this hands its workers the compiled code."""
+        forked after this hands its workers the compiled code.  A compile that failed in
+        the background is run again here, so that its error reaches the caller."""
         if _jit.DISABLED:
             return
         key = tuple(type(a) for a in args[:3])
@@ -185,6 +188,20 @@ class _Entry:
             return
         _activate()
         self._start(key, args).join()
+        if key not in self.ready:
+            with np.errstate(all="ignore"):
+                self.compiled(*self.probe(args))
+
+    def _wait_for_load(self, key, thread: threading.Thread) -> bool:
+        """Wait for a load from the disk cache, until ``LOAD_WAIT`` from its start or until
+        numba reports a compile (the cache held other types only): whether it is done."""
+        deadline = self.started[key] + LOAD_WAIT
+        while thread.is_alive() and not _COMPILING.is_set():
+            left = deadline - time.monotonic()
+            if left <= 0.0:
+                break
+            thread.join(min(0.05, left))
+        return not thread.is_alive()
 
     def __call__(self, *args):
         if _jit.DISABLED:
@@ -203,22 +220,21 @@ class _Entry:
         if not thread.is_alive() or self.size(args) > INTERPRET_STRIDES or not _standin():
             thread.join()
             return compiled(*args)
-        loading = self._cached()  # most likely a load from the disk cache, not a compile
+        # a load from the disk cache, unless numba reports a compile (it does on a miss only)
+        loading = self._cached() and not _COMPILING.is_set()
         if loading and self.plain_time.get(key, 0.0) >= LOAD_STANDIN:
-            # the load's share of plain work is spent: wait for it, until its deadline
-            thread.join(max(0.0, self.started[key] + LOAD_WAIT - time.monotonic()))
-            if not thread.is_alive():
+            # the load's share of plain work is spent: wait for it
+            if self._wait_for_load(key, thread):
                 return compiled(*args)
         plain = getattr(_plain.load()[self.module], self.name)
-        t0 = time.perf_counter()
+        t0 = time.thread_time()  # this thread's processor time: not its waits for the GIL
         try:
             return plain(*(_plain.plain_tag(a) for a in args[:3]), *args[3:])
         finally:
             if loading:
                 with self.lock:
-                    self.plain_time[key] = self.plain_time.get(key, 0.0) + (
-                        time.perf_counter() - t0
-                    )
+                    spent = self.plain_time.get(key, 0.0) + time.thread_time() - t0
+                    self.plain_time[key] = spent
 
 
 def _stride_probe(args):

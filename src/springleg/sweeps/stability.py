@@ -517,8 +517,8 @@ def stability_map(
         progress=progress,
         settings=settings,
     )
-    # compile (or load) the kernels here, so that forked workers start warm
-    load_kernels(model, settings)
+    # compile (or load) the batched maps here, so that forked workers start warm
+    load_kernels(model, settings, entries=("apex_map",))
     rows = {int(i): dict(row) for i, row in (done or {}).items() if 0 <= int(i) < x.num}
     tasks = [
         (model, guess, level, x, i, y, mesh, jacobian, settings)
