@@ -222,6 +222,44 @@ def test_a_scheduler_and_workers_started_by_hand_write_the_same_store(tmp_path):
                 proc.wait()
 
 
+def test_a_scheduler_without_workers_is_waited_for_with_a_note(tmp_path, capsys):
+    """A scheduler whose workers have not joined yet (batch jobs still queued): the atlas says
+    so on stderr and waits; the workers that join then compute the serial store."""
+    pytest.importorskip("distributed")
+    import threading
+
+    from distributed import LocalCluster
+
+    spec = read_spec(_write(tmp_path))
+    serial = _load(_build(spec, tmp_path / "serial.zarr", executor="serial"))
+    kw = {"n_workers": 0, "processes": False, "dashboard_address": None}
+    with LocalCluster(threads_per_worker=1, **kw) as cluster:
+        address = cluster.scheduler_address
+        store = open_store(tmp_path / "late.zarr", spec)
+        done: list = []
+
+        def run():
+            try:
+                done.append(run_atlas(spec, store.write, executor="dask", scheduler=address))
+            except BaseException as exc:  # noqa: BLE001 - shown by the assertion below
+                done.append(exc)
+
+        worker = threading.Thread(target=run, daemon=True)
+        worker.start()
+        deadline = time.monotonic() + 60
+        err = ""
+        while "has no workers yet" not in err and time.monotonic() < deadline:
+            time.sleep(0.1)
+            err += capsys.readouterr().err
+        assert f"the dask scheduler at {address} has no workers yet" in err
+        assert worker.is_alive()  # waiting, not failed
+        cluster.scale(2)
+        worker.join(300)
+        assert done and not isinstance(done[0], BaseException), done
+        store.finish()
+    xr.testing.assert_identical(_load(tmp_path / "late.zarr"), serial)
+
+
 def _chunks_stored(store: Path) -> int:
     folder = store / "chunk_done"
     if not folder.is_dir():

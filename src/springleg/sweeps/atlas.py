@@ -26,6 +26,7 @@ from __future__ import annotations
 import itertools
 import math
 import os
+import sys
 import time
 from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, field
@@ -1178,8 +1179,22 @@ def _run_dask(spec, todo, workers, scheduler, finished, t0):
     try:
         if cluster is not None:
             client.wait_for_workers(len(cluster.workers))
+        elif not client.scheduler_info().get("workers"):
+            # a cluster's workers may still be queued as batch jobs: wait for the first
+            sys.stderr.write(
+                f"springleg: the dask scheduler at {scheduler} has no workers yet; waiting for "
+                f"the first (start them with: dask worker {scheduler}; Ctrl-C stops) ...\n"
+            )
+            client.wait_for_workers(1)
         n = max(1, len(client.scheduler_info().get("workers", {})))
-        remote = client.scatter(spec, broadcast=True)
+        try:
+            remote = client.scatter(spec, broadcast=True)
+        except TimeoutError:
+            raise SpringlegError(
+                f"the dask scheduler at {v.short(scheduler)} lost its workers before the atlas "
+                "started: start them again (dask worker ADDRESS) and run the same command; the "
+                "chunks stored are kept"
+            ) from None
         client.run(warm, spec)  # every worker loads the kernels before the clock starts
         tasks = plan_tasks(spec, todo, n)
         t0[0] = time.perf_counter()
