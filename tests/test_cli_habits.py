@@ -730,3 +730,29 @@ def test_run_strides_on_anchor_is_named(capsys, tmp_path, monkeypatch):
     )
     code, _, err = _run(capsys, *argv, "--force")
     assert code == 130 and "warning" not in err
+
+
+@pytest.mark.parametrize(
+    "exc, says, advice",
+    [
+        (TimeoutError("No valid workers found"), "TimeoutError: No valid workers found", False),
+        (ConnectionRefusedError(111, "Connection refused"), "ConnectionRefusedError", False),
+        (PermissionError(13, "Permission denied", "/out/x.csv"), "/out/x.csv", True),
+        (OSError(28, "No space left on device", "big.nc"), "big.nc: No space", True),
+    ],
+)
+def test_a_system_error_is_one_line_that_says_what_failed(monkeypatch, capsys, exc, says, advice):
+    """The last net for the system's errors: one line and exit code 2; a file's error names
+    the file and asks for a path that can be written, another (a network's, a timeout) says
+    what it is and gives no advice about paths."""
+    import springleg.cli as cli
+
+    def fail(args):
+        raise exc
+
+    monkeypatch.setitem(cli.COMMANDS, "simulate", fail)
+    code = main(["simulate", str(EXAMPLES / "human.toml")])
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1
+    assert err.startswith("springleg: error: ") and says in err
+    assert ("give a path you can write" in err) is advice

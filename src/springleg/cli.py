@@ -3393,6 +3393,11 @@ def _closed_stdout() -> int:
     return 141
 
 
+# the system's errors that concern a file even where they name none
+_FILE_ERRORS = (FileNotFoundError, FileExistsError, IsADirectoryError, NotADirectoryError,
+                PermissionError)  # fmt: skip
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point; returns the exit code (0 result, 1 no gait found, 2 bad input, 130
     interrupted by SIGINT, 143 by SIGTERM, 141 stdout closed by its reader)."""
@@ -3419,8 +3424,12 @@ def main(argv: list[str] | None = None) -> int:
     except OSError as exc:
         if isinstance(exc, BrokenPipeError) and exc.filename is None:
             return _closed_stdout()
-        # the last net: a file that could not be written (or read) is one line naming it
+        # the last net: a file that could not be written (or read) is one line naming it;
+        # another failure of the system (a network's, a timeout) is one line saying what
         _flush_warnings()
+        if exc.filename is None and not isinstance(exc, _FILE_ERRORS):
+            print(f"springleg: error: {type(exc).__name__}: {_one_line(exc)}", file=sys.stderr)
+            return 2
         where = f"{exc.filename}: " if exc.filename else ""
         print(
             f"springleg: error: cannot write or read {where}{exc.strerror or exc}; give a "
