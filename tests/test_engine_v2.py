@@ -190,9 +190,12 @@ import json, sys, numpy as np, springleg as sl
 from springleg._kernels import _plain
 from springleg.engine import kernels
 from springleg.engine.batch import apex_map_batch, load_kernels
-kernels.LOAD_WAIT = 600.0  # however busy the machine, the load ends first
+# however busy the machine, the load ends before the deadline (but at once: it cannot)
+kernels.LOAD_WAIT = 1e-9 if sys.argv[1] == "deadline" else 600.0
 # the plain work allowed while the kernel loads: all, none, or that of the first call
 kernels.LOAD_STANDIN = {"stand-in": 600.0, "share": 1e-9}.get(sys.argv[1], 0.0)
+if sys.argv[1] == "compiling":
+    kernels._COMPILING.set()  # as numba's compile event sets it: a compile, not a load
 cfg = sl.load_config("examples/human.toml")
 batch = _plain.load()["batch"]
 calls = []
@@ -207,6 +210,7 @@ else:
     states = np.tile([apex], (kernels.PLAIN_STRIDES + 1, 1))
     assert states.shape[0] <= kernels.INTERPRET_STRIDES
 out, _ = apex_map_batch(cfg.model, states)
+kernels._COMPILING.clear()  # (no note at exit of a compile to finish)
 if sys.argv[1] == "share":  # the share is spent: the second call waits for the load
     out = np.concatenate([out, apex_map_batch(cfg.model, states)[0]])
 print(json.dumps({"plain": calls, "out": out.tolist()}))
@@ -214,12 +218,15 @@ print(json.dumps({"plain": calls, "out": out.tolist()}))
 
 
 @pytest.mark.skipif(_jit.DISABLED, reason="the kernels run uncompiled")
-@pytest.mark.parametrize("how", ["load", "first-call", "stand-in", "share"])
+@pytest.mark.parametrize(
+    "how", ["load", "first-call", "stand-in", "share", "deadline", "compiling"]
+)
 def test_a_kernel_loading_from_the_cache_is_waited_for_once_its_plain_share_is_spent(how):
     """With a warm cache a small call made while its kernel loads runs as plain Python only
     within ``LOAD_STANDIN`` of plain work, and after that waits for the compiled code (a
-    plain call runs a hundred times slower and slows the load); ``load_kernels`` loads both
-    entries up front.  Whichever ran, the answer is the compiled kernel's, to the bit."""
+    plain call runs a hundred times slower and slows the load), unless the wait passes
+    ``LOAD_WAIT`` or numba reports a compile; ``load_kernels`` loads both entries up front.
+    Whichever ran, the answer is the compiled kernel's, to the bit."""
     import json
 
     from springleg.engine.batch import apex_map_batch, load_kernels
@@ -234,7 +241,8 @@ def test_a_kernel_loading_from_the_cache_is_waited_for_once_its_plain_share_is_s
                           check=True, capture_output=True, text=True, timeout=600)  # fmt: skip
     doc = json.loads(done.stdout)
     first = kernels.PLAIN_STRIDES + 1  # the first call's states, after the plain budget
-    assert doc["plain"] == ([first] if how in ("stand-in", "share") else [])
+    stood_in = ("stand-in", "share", "deadline", "compiling")
+    assert doc["plain"] == ([first] if how in stood_in else [])
     assert done.stderr == ""  # loaded from the cache: no compile note
     np.testing.assert_array_equal(np.array(doc["out"]), np.tile(compiled, (len(doc["out"]), 1)))
 
