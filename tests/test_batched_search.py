@@ -382,7 +382,7 @@ def test_a_mesh_point_a_hair_from_a_gait_is_mapped_again():
     close = MapSet(tuple(maps.maps[k] for k, _ in near))
     xs = np.linspace(np.array(tight_boxes)[:, 0], np.array(tight_boxes)[:, 1], 24, axis=1)
     F_one = fpm._mesh_residuals(close, xs, scan_rtol=None)
-    F_two = fpm._mesh_residuals(close, xs)
+    F_two = fpm._mesh_residuals(close, xs, fpm.SCAN_RTOL)
     # the looser pass alone gets the sign of that point wrong somewhere (else this tests
     # nothing)
     looser = close.with_settings(

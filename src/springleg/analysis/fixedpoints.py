@@ -698,7 +698,7 @@ SCAN_RTOL = 1e-8
 SCAN_MARGIN = 1e-4
 
 
-def _mesh_residuals(maps: MapSet, xs: np.ndarray, scan_rtol: float | None = SCAN_RTOL):
+def _mesh_residuals(maps: MapSet, xs: np.ndarray, scan_rtol: float | None):
     """F = P(x) - x at the mesh ``xs`` (n maps, mesh points): signs far from zero from the
     looser pass at ``scan_rtol`` (None: none), the values of every cell that may hold a root
     at the maps' own settings."""
@@ -741,7 +741,7 @@ def _search_1d(
     mesh: int,
     tol: float,
     jacobian: str,
-    scan_rtol: float | None = SCAN_RTOL,
+    scan_rtol: float | None,
 ):
     """The mesh search of :func:`find_fixed_points` on one-coordinate maps, for every map of
     ``maps`` at once (box ``boxes[k]`` for map ``k``)."""
@@ -939,7 +939,7 @@ def find_fixed_points(
     say = report(progress)
     if rmap.dim == 1:
         say(MESH_STAGE, 0, 1)
-        found = _search_1d(MapSet((rmap,)), box.reshape(1, 2), mesh, tol, jacobian)[0]
+        found = _search_1d(MapSet((rmap,)), box.reshape(1, 2), mesh, tol, jacobian, SCAN_RTOL)[0]
         say(MESH_STAGE, 1, 1)
         return found
     g0 = np.linspace(box[0, 0], box[0, 1], mesh)

@@ -192,18 +192,17 @@ def load_kernels(
     unknown = sorted(set(entries) - set(ENTRIES))
     if unknown:
         raise SpringlegError(f"unknown kernel entries {unknown}: choose from {list(ENTRIES)}")
-    settings = settings or SolverSettings()
-    (fam, law, method), T, S = call_constants(model, settings)
-    P = np.ascontiguousarray(model.pack(), dtype=float)
     apex = (1.05 * model.touchdown_height + 0.01, 1.0)  # a state to run once, of any outcome
+    # the arguments of a one-state batch, as apex_map_batch prepares them
+    states, Ps, S, (fam, law, method), T = _prepare(
+        model, np.array([apex]), None, settings or SolverSettings()
+    )
     if "apex_map" in entries:
-        apex_map.load(
-            fam, law, method, P[None, :].copy(), T, S, np.array([apex]), 1, np.empty((1, 2)),
-            np.empty(1, dtype=np.int64),
-        )  # fmt: skip
+        out, codes = np.empty((1, 2)), np.empty(1, dtype=np.int64)
+        apex_map.load(fam, law, method, Ps, T, S, states, 1, out, codes)
     if "run_strides" in entries:
         run_strides.load(
-            fam, law, method, P, T, S, L.SECTION_APEX, np.array([0.0, 0.0, *apex, 0.0]), 1,
+            fam, law, method, Ps[0], T, S, L.SECTION_APEX, np.array([0.0, 0.0, *apex, 0.0]), 1,
             np.empty((1, L.N_REC)), np.empty((0, L.N_DENSE)), np.empty(L.N_FINAL), 0.0,
         )  # fmt: skip
 

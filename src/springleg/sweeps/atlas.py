@@ -954,11 +954,8 @@ def warm(spec: AtlasSpec) -> None:
     spec : AtlasSpec
         The atlas whose models are warmed.
     """
-    from springleg.engine.kernels import wait_for_compiles
-
     for _, m in spec._models():
-        load_kernels(m, spec.settings)
-    wait_for_compiles()
+        load_kernels(m, spec.settings)  # each waited for
     release_threads()  # no thread of the batched maps running when a pool forks
 
 
