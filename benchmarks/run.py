@@ -11,7 +11,10 @@ issue's target beside it and PASS or short.
    conservative runner (``examples/human.toml``: 80 kg, l0 = 1 m, k = 20 kN/m, 22 degrees;
    apex 1 m, 5 m/s).  For each, a scipy ``solve_ivp`` RK45 rtol = atol = 1e-9 script written
    the way a user would (benchmarks/scipy_user.py), timed on apex states of the long run below
-   (before and after springleg's timings, the faster kept);
+   (before and after springleg's timings, the faster kept); the same strides compiled with
+   numba the way a user would (benchmarks/numba_user.py: DOP853, the end of stance on its
+   dense output, flight in closed form), the neighbourhood of this machine's limit for one
+   stride, at the loosest tolerance of the sweep meeting the per-stride error bound;
    strides per second per stride inside one long ``simulate()`` run, of ``simulate()`` of one
    stride per call, and of the batched kernel (``apex_map_batch`` over many apex states, as a
    map row needs, on all the cores it uses); each with its ratio to the scipy script and its
@@ -53,7 +56,11 @@ issue's target beside it and PASS or short.
    start of their first task to the end of their last, i.e. the share of a working worker's
    time spent waiting for its next task), with the idle share beside it
    (``RunStats.overhead``: 1 - compute / (workers x wall), which adds the end's imbalance
-   and is not judged), in tasks of 1000 and of 200 points.  ``--atlas-million`` also runs
+   and is not judged), in tasks of 1000 and of 200 points.  Beside the scaling, the
+   machine's ceiling measured in the same run: two copies of a workload started together in
+   fresh processes against one alone (a plain-Python loop, springleg's one-thread strides,
+   and the atlas's own work: every chunk of the spec computed in turn, with no executor);
+   the atlas's ratio is also printed over the last.  ``--atlas-million`` also runs
    the 10^6-point atlas itself (``atlas run``, processes x 2, chunks of 2000).
 """
 
@@ -82,6 +89,7 @@ from springleg.engine.reference import simulate_reference
 from springleg.errors import SpringlegError as SpringlegErrorType
 
 sys.path.insert(0, str(Path(__file__).parent))
+from numba_user import make_numba_clock_run, make_numba_conservative_run  # noqa: E402
 from scipy_user import (  # noqa: E402
     conservative_fixed_points,
     make_conservative_stride,
@@ -189,6 +197,8 @@ class Case:
     model: object
     initial: sl.InitialState
     user: Callable[[float, float], tuple[float, float]]
+    # the compiled user script (benchmarks/numba_user.py) at a tolerance: run(height, speed, n)
+    compiled: Callable[[float], Callable]
 
 
 def cases() -> tuple[Case, ...]:
@@ -201,6 +211,7 @@ def cases() -> tuple[Case, ...]:
             model(),
             sl.InitialState(height=H0, speed=V0),
             make_stride(M, G, B, W, K0, C2, RL, PHI0, rtol=SCIPY_TOL, atol=SCIPY_TOL),
+            lambda r: make_numba_clock_run(M, G, B, W, K0, C2, RL, PHI0, rtol=r, atol=r),
         ),
         Case(
             f"human-scale conservative runner (examples/human.toml), "
@@ -209,6 +220,7 @@ def cases() -> tuple[Case, ...]:
             human.model,
             human.initial,
             make_conservative_stride(**HUMAN, rtol=SCIPY_TOL, atol=SCIPY_TOL),
+            lambda r: make_numba_conservative_run(**HUMAN, rtol=r, atol=r),
         ),
     )
 
@@ -350,6 +362,17 @@ def stride_case(case: Case, spec: Spec) -> dict:
             apex_error([one.strides["apex_height"][0], one.strides["apex_speed"][0]], exact),
         )
 
+    # the compiled user script over the sweep: its first stride's error, and its time per
+    # stride over a run of the long run's length from the same apex
+    compiled = {}
+    for r in SWEEP:
+        run = case.compiled(r)
+        first, _ = run(h0, v0, 1)
+        t, (out, steps) = timed(lambda run=run: run(h0, v0, spec.long_strides), spec.min_time)
+        done = max(1, out.shape[0])
+        compiled[r] = (t / done, apex_error(first[0], exact), steps / done, out.shape[0])
+    pick_compiled = loosest_meeting({r: c[1] for r, c in compiled.items()}, TARGET_ERROR)
+
     t_user = min(t_user, time_user())
 
     pick_long = loosest_meeting({r: runs[r].long_error for r in SWEEP}, TARGET_ERROR)
@@ -369,6 +392,19 @@ def stride_case(case: Case, spec: Spec) -> dict:
             f"(on {len(sample)} apex states of the long run, best of two times)",
         )
     )
+
+    if pick_compiled is not None:
+        tc, ec, sc, nc = compiled[pick_compiled]
+        print(
+            line.format(
+                "numba user script, DOP853",
+                settings_label(pick_compiled) + " *",
+                1 / tc,
+                t_user / tc,
+                ec,
+                f"(benchmarks/numba_user.py: {nc} strides, {sc:.1f} steps a stance)",
+            )
+        )
 
     def mark(r, pick):
         return settings_label(r) + (" *" if r is not None and r == pick else "")
@@ -418,6 +454,15 @@ def stride_case(case: Case, spec: Spec) -> dict:
                 f"{verdict(ok)}{failed}",
             )
         )
+    if pick_compiled is not None and pick_long is not None:
+        tc = compiled[pick_compiled][0]
+        need = TARGET_RATIO / t_user
+        print(
+            f"   simulate() per stride runs at {tc / runs[pick_long].long_time:.0%} of the "
+            f"compiled user script's rate (each at its loosest tolerance meeting "
+            f"{tol(TARGET_ERROR)}); {TARGET_RATIO:.0f}x the scipy script is {need:,.0f} "
+            f"strides/s, {need * tc:.2f}x the compiled script's"
+        )
     if pick_long is None or pick_batch is None:
         print("   (no tolerance of the sweep meets an error bound: its row is left out)")
     print(
@@ -451,7 +496,15 @@ def stride_case(case: Case, spec: Spec) -> dict:
             + "".join(f" {mm.stats.get(k, math.nan):16.2f}" for k in stats)
             + f" {mm.long_error:13.1e} {mm.batch_error:10.1e}"
         )
+    print(
+        f"\n   the compiled user script, {case.short}: strides/s over a run, steps "
+        "(attempted, a stance) and the first stride's error"
+    )
+    for r, (tc, ec, sc, _) in compiled.items():
+        print(f"   {settings_label(r):27s} {1 / tc:11.0f} {sc:7.1f} {ec:10.1e}")
     return {
+        "compiled": compiled,
+        "pick_compiled": pick_compiled,
         "scipy": (t_user, e_user),
         "runs": runs,
         "calls": calls,
@@ -881,8 +934,9 @@ def atlas_command(spec_path: Path, workers: int) -> AtlasCommand:
 
 # one copy of a workload, timed in a fresh process once every copy is ready (each says so,
 # then waits for a line on stdin): a plain-Python loop (integer and branch work, little
-# floating point), or springleg's compiled strides on one thread (the tripod C-leg's
-# one-stride maps at the default settings)
+# floating point), springleg's compiled strides on one thread (the tripod C-leg's
+# one-stride maps at the default settings), or the atlas's own work (section 7's chunks,
+# one after another, with no executor, pool or store)
 SPIN = {
     "loop": """
 import sys, time
@@ -905,6 +959,23 @@ print("ready", flush=True)
 sys.stdin.readline()
 t = time.perf_counter()
 apex_map_batch(cfg.model, states)
+print(time.perf_counter() - t)
+""",
+    # the atlas's own work without an executor: every chunk of section 7's spec, in turn
+    "atlas": """
+import sys, time
+sys.path.insert(0, {bench!r})
+import run
+from springleg.engine.batch import set_threads
+from springleg.sweeps.atlas import compute_chunk, warm
+set_threads(1)
+spec = run.atlas_spec(*{dims!r}, {chunk!r})
+warm(spec)
+print("ready", flush=True)
+sys.stdin.readline()
+t = time.perf_counter()
+for cid in range(spec.n_chunks):
+    compute_chunk(spec, cid)
 print(time.perf_counter() - t)
 """,
 }
@@ -931,11 +1002,20 @@ class Ceiling:
         return 2.0 * self.alone / max(self.pair)
 
 
-def machine_ceiling(kind: str = "loop", n: int = 8_000_000, repeats: int = 2) -> Ceiling:
+def machine_ceiling(
+    kind: str = "loop",
+    n: int = 8_000_000,
+    repeats: int = 2,
+    dims: tuple[int, int, int] = (25, 20, 20),
+    chunk: tuple[int, int, int] = (5, 10, 20),
+) -> Ceiling:
     """:class:`Ceiling` of this machine for ``SPIN[kind]``, measured now (``n`` loop turns
-    or strides a copy)."""
+    or strides a copy; for ``"atlas"``, the atlas ``atlas_spec(*dims, chunk)``)."""
     config = str(ROOT / "examples" / "edubot-tripod.toml")
-    cmd = [sys.executable, "-c", SPIN[kind].format(n=int(n), config=config)]
+    text = SPIN[kind].format(
+        n=int(n), config=config, bench=str(ROOT / "benchmarks"), dims=dims, chunk=chunk
+    )
+    cmd = [sys.executable, "-c", text]
     env = {**os.environ, "SPRINGLEG_COMPILE_NOTE": "0"}
 
     def times(k: int) -> list[float]:
@@ -1038,16 +1118,23 @@ def atlas_benchmark(spec: Spec, million: bool = False):
         f"{two.startup + two.outside:.1f} s weighs on a short run, not on a long one)"
     )
     print("   this machine's ceiling, measured now: two copies at once in fresh processes")
+    ceilings = {}
     for kind, what, n in (
         ("loop", "a plain-Python loop", 8_000_000),
         ("strides", "springleg's strides, one thread", 300_000),
+        ("atlas", "the atlas's points, no executor", 0),
     ):
-        c = machine_ceiling(kind, n=n // 4 if small else n)
+        c = ceilings[kind] = machine_ceiling(kind, n=n // 4 if small else n, dims=dims, chunk=chunk)
         print(
             f"      {what:33s}: {c.steady:.2f}x one alone while both run, {c.to_end:.2f}x "
             f"to the slower's end (alone {c.alone:.2f} s, the pair {c.pair[0]:.2f} and "
             f"{c.pair[1]:.2f} s)"
         )
+    own = ceilings["atlas"].to_end
+    print(
+        f"   the atlas's scaling over the ceiling of its own work (two copies of every chunk, "
+        f"to the slower's end): {ratio:.2f} / {own:.2f} = {ratio / own:.0%}"
+    )
     rate = two.points / two.wall
     extra = two.startup + two.outside + 1e6 / rate
     print(

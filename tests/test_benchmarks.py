@@ -80,3 +80,38 @@ def test_the_machine_ceiling_is_two_copies_over_one():
     measured = run.machine_ceiling("loop", n=200_000, repeats=1)
     assert measured.alone > 0 and min(measured.pair) > 0
     assert math.isfinite(measured.steady) and measured.steady > 0
+
+
+@pytest.mark.slow  # compiles the baseline: several seconds
+def test_compiled_user_strides_agree_with_the_reference_path():
+    """The compiled baseline of section 1 (benchmarks/numba_user.py) runs the same strides:
+    its apexes after three strides agree with springleg's scipy reference path for both
+    models, its error falls as the tolerance tightens, and a runner that cannot touch down
+    ends the run."""
+    run = _load("run")
+    user = _load("numba_user")
+    cfg = sl.load_config(ROOT / "examples" / "human.toml")
+    cases = (
+        (user.make_numba_conservative_run, run.HUMAN, cfg.model, cfg.initial),
+        (
+            user.make_numba_clock_run,
+            {
+                "M": run.M, "g": run.G, "b": run.B, "w": run.W, "k0": run.K0,
+                "c2": run.C2, "rl": run.RL, "phi0": run.PHI0,
+            },  # fmt: skip
+            run.model(),
+            sl.InitialState(height=run.H0, speed=run.V0),
+        ),
+    )
+    for make, params, model, initial in cases:
+        ref = simulate_reference(model, initial, 3, rtol=1e-13, atol=1e-13).strides
+        exact = np.array([(row["apex_height"], row["apex_speed"]) for row in ref])
+        errors = {}
+        for r in (1e-6, 1e-11):
+            out, steps = make(**params, rtol=r, atol=r)(initial.height, initial.speed, 3)
+            assert out.shape == (3, 2) and steps >= 3
+            errors[r] = np.abs(out - exact).max()
+        assert errors[1e-11] < 1e-9, errors
+        assert errors[1e-11] < 1e-2 * errors[1e-6], errors
+        out, steps = make(**params)(0.01, initial.speed, 5)  # below the touchdown height
+        assert out.shape == (0, 2) and steps == 0

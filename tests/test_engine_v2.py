@@ -47,7 +47,7 @@ def test_method_is_picked_by_tolerance_and_can_be_named():
         sl.SolverSettings(method="rk4")
     model = clock_model()
     for method, tag in (("dp5", tags.DP5), ("dop853", tags.DOP853)):
-        S = sl.SolverSettings(method=method).pack(model.mass, model.leg.nominal_stiffness)
+        S = sl.SolverSettings(method=method).pack()
         assert isinstance(specialisation(model, S)[2], tag)
 
 
@@ -88,7 +88,7 @@ def test_plain_stand_in_agrees_with_the_compiled_kernel_to_the_last_bit(name):
     cfg = sl.load_config(ROOT / "examples" / f"{name}.toml")
     m = cfg.model
     P, T = m.pack(), m.leg.kernel_table()
-    S = cfg.settings.pack(m.mass, m.leg.nominal_stiffness)
+    S = cfg.settings.pack()
     fam, law, method = specialisation(m, S)
     z0 = cfg.initial.vector(m)
     out = []
@@ -282,3 +282,46 @@ def test_prune_cache_removes_only_old_folders_of_other_sources(tmp_path):
     assert removed == [old] and not old.exists()
     assert ours.exists() and recent.exists() and other.exists()
     assert ours.stat().st_mtime > past + 86400.0  # marked used
+
+
+def test_models_of_one_law_share_a_compiled_call_and_keep_their_own_step():
+    """The settings vector holds the settings only: maps of one leg law whose mass and
+    stiffness differ form one group of a MapSet (one compiled call), and each state still
+    takes its own model's default largest step (a share of its natural period), so that the
+    shared call maps every state to the bit as its model alone does, and a model with a
+    largest step of its own changes the result."""
+    import dataclasses
+
+    from springleg.analysis.returnmap import MapSet, ReturnMap
+    from springleg.engine.batch import apex_map_batch
+
+    cfg = sl.load_config(ROOT / "examples" / "human.toml")
+    # loose enough that the default largest step (a twentieth of the period for DP5) binds
+    st = dataclasses.replace(cfg.settings, rtol=1e-5, atol=1e-5)
+    leg = cfg.model.leg
+    models = [
+        dataclasses.replace(
+            cfg.model,
+            mass=mass,
+            leg=dataclasses.replace(leg, stiffness=dataclasses.replace(leg.stiffness, stiffness=k)),
+        )
+        for mass, k in ((80.0, 14000.0), (80.0, 20000.0), (70.0, 26000.0))
+    ]
+    assert len({m.natural_period for m in models}) == 3
+    maps = MapSet(tuple(ReturnMap(m, settings=st) for m in models))
+    assert len(maps._calls) == 1  # one compiled call for all three
+    x = np.array([[1.0, 5.0]] * 3)
+    mapped, codes = maps.batch(np.arange(3), x)
+    for i, m in enumerate(models):
+        alone, c = apex_map_batch(m, x[:1], settings=st)
+        assert c[0] == codes[i] == sl.Outcome.STRIDE_LIMIT.code
+        assert np.array_equal(alone[0], mapped[i])  # its own step, to the bit
+    rows = np.stack([m.pack() for m in models])
+    shared, _ = apex_map_batch(models[0], x, params=rows, settings=st)
+    assert np.array_equal(shared, mapped)
+    # the default step is a real limit here: a far larger one gives other (close) apexes
+    big = dataclasses.replace(st, max_step=10.0)
+    other, _ = apex_map_batch(models[0], x, params=rows, settings=big)
+    for i in range(3):
+        assert not np.array_equal(other[i], mapped[i])
+        assert np.abs(other[i] - mapped[i]).max() < 1e-3

@@ -33,6 +33,7 @@ from springleg._kernels.layout import (
     OUT_SOLVER_FAILURE,
     OUT_STRIDE_LIMIT,
     P_AT_LIMIT,
+    P_NATURAL_PERIOD,
     PHASE_STANCE,
     S_ATOL,
     S_EVENT_TOL,
@@ -42,6 +43,7 @@ from springleg._kernels.layout import (
     S_MAX_STEP,
     S_MAX_STEPS,
     S_RTOL,
+    S_STEPS_PER_PERIOD,
 )
 from springleg._kernels.records import dense_row
 
@@ -53,7 +55,13 @@ def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps):
     """The step to try from t: (size, whether it stops short of a jump of the flow at the
     kink, whether it reaches the stance time limit)."""
     fixed = S[S_FIXED_STEP]
-    hh = fixed if fixed > 0.0 else min(h, S[S_MAX_STEP])
+    if fixed > 0.0:
+        hh = fixed
+    else:
+        cap = S[S_MAX_STEP]
+        if not cap > 0.0:  # the default: a share of the model's natural period
+            cap = P[P_NATURAL_PERIOD] / S[S_STEPS_PER_PERIOD]
+        hh = min(h, cap)
     to_kink = False
     t_break = families.next_break(family, law, P, phi_td, t, t_kink)
     if t < t_break < t + hh:

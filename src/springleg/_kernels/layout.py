@@ -48,7 +48,8 @@ P_PHI_KNOT = 26  # every so many nodes from the first is a knot of the curvature
 N_PHI_ROW = 8
 P_FOOT_MOTION = 32  # FOOT_SLIDE (the study's constant slide speed) or FOOT_ROLL
 P_EL_INV = 33  # 4 floats: 1 / step of the elastica table's psi, d_r, d_t axes, the node psi = 0
-N_P = 37
+P_NATURAL_PERIOD = 37  # 2 pi sqrt(M / k) of the leg's nominal stiffness, s: the default step
+N_P = 38
 
 DAMP_RADIAL = 0
 DAMP_VELOCITY = 1
@@ -72,7 +73,7 @@ LOW_APEX_AT_APEX = 1
 # ---------------------------------------------------------------- settings vector S
 S_RTOL = 0
 S_ATOL = 1
-S_MAX_STEP = 2
+S_MAX_STEP = 2  # s; 0: the model's natural period over S_STEPS_PER_PERIOD
 S_FIXED_STEP = 3  # > 0: fixed step, no error control (order studies)
 S_EVENT_TOL = 4  # relative tolerance on event times
 S_MAX_STEPS = 5  # integration steps allowed in one stride
@@ -80,7 +81,10 @@ S_MAX_STANCE_TIME = 6  # s
 S_SAMPLE_DT = 7  # flight sampling interval of dense output, s
 S_MAX_EVENT_ITER = 8
 S_METHOD = 9  # METHOD_DP5 or METHOD_DOP853 (what the settings resolved; tags pick the code)
-N_S = 10
+# the largest step is S_MAX_STEP where > 0, else P_NATURAL_PERIOD / S_STEPS_PER_PERIOD: the
+# settings vector does not depend on the model, so models of one law share a compiled call
+S_STEPS_PER_PERIOD = 10
+N_S = 11
 
 METHOD_DP5 = 0
 METHOD_DOP853 = 1

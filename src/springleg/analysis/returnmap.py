@@ -243,8 +243,8 @@ class MapSet:
                     "the maps of a MapSet share section, strides, settings and energy levels"
                 )
         object.__setattr__(self, "maps", maps)
-        # the kernels' settings vector depends on the model (mass and leg stiffness set the
-        # default step): states are grouped by everything a compiled call takes once
+        # states are grouped by everything a compiled call takes once (tags, table, settings
+        # vector, packed size): the maps of one leg law share a call whatever their parameters
         keys: dict = {}
         group = np.empty(len(maps), dtype=np.int64)
         params = []

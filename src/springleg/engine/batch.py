@@ -154,11 +154,11 @@ def _blocks(n_states: int, n_threads: int) -> int:
 def call_constants(model, settings: SolverSettings):
     """What a compiled batch call takes once for all its states: ``(tags, T, S)``, the
     (family, law, method) tags of the compiled run that serves the model, the leg's table
-    and the settings vector (which depends on the model: its mass and leg stiffness set the
-    default step).  Models with equal constants (the same tags and ``T`` object, equal
-    ``S``) and packed parameter vectors of one size can share a call (``params=`` one row
-    per state)."""
-    S = settings.pack(model.mass, model.leg.nominal_stiffness)
+    and the settings vector (the settings' alone: each state's default step comes from its
+    own packed natural period).  Models with equal constants (the same tags and ``T``
+    object, equal ``S``) and packed parameter vectors of one size share a call
+    (``params=`` one row per state), however their mass and stiffness differ."""
+    S = settings.pack()
     return specialisation(model, S), model.leg.kernel_table(), S
 
 
@@ -267,9 +267,8 @@ def apex_map_groups(
 ) -> list[tuple[np.ndarray, np.ndarray]]:
     """:func:`apex_map_batch` of several ``(model, states, params)`` jobs, run together.
 
-    The settings vector of the kernels depends on the model (its mass and leg stiffness set
-    the default largest step), so points of a grid whose stiffness varies are one job per
-    model; their blocks share the thread pool, so that many small jobs still use every core.
+    Models of other families, leg laws or tables are one job each; the jobs' blocks share
+    the thread pool, so that many small jobs still use every core.
     Returns one ``(mapped, outcomes)`` pair per job, as :func:`apex_map_batch` does.
     """
     settings = settings or SolverSettings()

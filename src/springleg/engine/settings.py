@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -81,24 +80,22 @@ class SolverSettings:
             return self.method
         return "dop853" if self.rtol < DOP853_BELOW else "dp5"
 
-    def pack(self, mass: float, stiffness: float) -> np.ndarray:
-        """The settings vector of the kernels, for a body of ``mass`` on a leg of ``stiffness``.
+    def pack(self) -> np.ndarray:
+        """The settings vector of the kernels (layout in ``_kernels.layout``).
 
-        Raises ``SpringlegError`` if the leg's natural period 2 pi sqrt(M/k), which sets the
-        default step, is not a finite number > 0 (inputs that overflow or underflow it).
+        It holds the settings only, whatever the model: the default largest step, the
+        model's natural period (``P_NATURAL_PERIOD``, validated with the model) over
+        ``STEPS_PER_PERIOD``, is formed in the kernel, so that the models of one leg law share
+        a compiled call however their mass and stiffness vary.
         """
         S = np.zeros(L.N_S)
         S[L.S_RTOL] = self.rtol
         S[L.S_ATOL] = self.atol
-        k = v.derived("the leg stiffness", stiffness, "the leg's parameters")
-        natural = 2.0 * math.pi * math.sqrt(float(mass) / k)
-        if self.max_step is None:
-            v.derived("the natural period 2 pi sqrt(M/k)", natural, "mass and the leg stiffness")
         method = METHODS[self.resolved_method]
         assert method is not None  # resolved_method is never "auto"
         S[L.S_METHOD] = method
-        per_period = STEPS_PER_PERIOD[method]
-        S[L.S_MAX_STEP] = self.max_step if self.max_step is not None else natural / per_period
+        S[L.S_MAX_STEP] = self.max_step if self.max_step is not None else 0.0
+        S[L.S_STEPS_PER_PERIOD] = STEPS_PER_PERIOD[method]
         S[L.S_FIXED_STEP] = self.fixed_step if self.fixed_step is not None else 0.0
         S[L.S_EVENT_TOL] = self.event_tol
         S[L.S_MAX_STEPS] = self.max_steps_per_stride

@@ -97,7 +97,7 @@ def simulate(
     initial.check_against(model)
     P = model.pack()
     T = model.leg.kernel_table()
-    S = settings.pack(model.mass, model.leg.nominal_stiffness)
+    S = settings.pack()
     z0 = initial.vector(model)
     if not np.all(np.isfinite(z0)):
         raise SpringlegError(

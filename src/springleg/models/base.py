@@ -197,6 +197,9 @@ class HybridModel(Protocol):
     def has_saltation_jacobian(self) -> bool: ...
 
     @property
+    def natural_period(self) -> float: ...
+
+    @property
     def sweep_limit(self) -> float: ...
 
     @property
@@ -308,10 +311,16 @@ class ModelBase:
         # the engine's time scale (its first step, its default largest step)
         v.derived(
             "the natural period 2 pi sqrt(M/k)",
-            2.0 * math.pi * math.sqrt(self.mass / self.leg.nominal_stiffness),
+            self.natural_period,
             f"mass {v.short(self.mass)} kg and the leg stiffness",
         )
         self.leg.check_sweep_limit(self.sweep_limit)
+
+    @property
+    def natural_period(self) -> float:
+        """2 pi sqrt(M/k) (s) of the leg's nominal stiffness: the engine's time scale (its
+        default largest step is this over ``STEPS_PER_PERIOD`` of the method)."""
+        return 2.0 * math.pi * math.sqrt(float(self.mass) / float(self.leg.nominal_stiffness))
 
     @property
     def sweep_limit(self) -> float:
@@ -340,6 +349,7 @@ class ModelBase:
         P[L.P_AT_LIMIT] = AT_SWEEP_LIMIT[self.rules.at_sweep_limit]
         P[L.P_LOW_APEX] = LOW_APEX[self.rules.low_apex]
         P[L.P_GROUND_CLEARANCE] = self.rules.ground_clearance
+        P[L.P_NATURAL_PERIOD] = self.natural_period
         self._pack_family(P)
         return P
 
