@@ -7,7 +7,8 @@ springleg:
 - the stance integrated with the Dormand-Prince 8(5,3) pair (DOP853; Hairer, Norsett and
   Wanner, "Solving Ordinary Differential Equations I", 2nd ed., sec. II.10), its published
   coefficients read from scipy, with Hairer's error norm, the standard step control (safety
-  0.9, factors 0.2 to 10) and Hairer's first-step rule;
+  0.9, factors 0.2 to 10 as scipy's, no growth right after a rejection) and Hairer's
+  first-step rule;
 - the end of stance located on the 7th-order dense output (regula falsi, Anderson-Bjorck);
 - flight in closed form.
 
@@ -46,6 +47,17 @@ def _norm(W, iv, rtol, atol, n):
         a = W[iv, i] / (atol + rtol * abs(W[Y, i]))
         s += a * a
     return math.sqrt(s / n)
+
+
+@nb.njit
+def _interpolate(W, x, n):
+    """The dense output at the fraction x of the step into row TMP."""
+    for i in range(n):
+        acc = 0.0
+        for k in range(7):
+            acc += W[DENSE + 6 - k, i]
+            acc *= x if k % 2 == 0 else 1.0 - x
+        W[TMP, i] = W[Y, i] + acc
 
 
 @nb.njit
@@ -89,6 +101,7 @@ def _stance(rhs, guard, n, p, W, t_max, rtol, atol):
     h = min(100.0 * h0, h1)
     t = 0.0
     steps = 0
+    rejected = False
     g0 = guard(t, W, Y, p)
     if g0 >= 0.0:
         g0 = -1e-300  # starting on the guard: armed from the start
@@ -121,8 +134,9 @@ def _stance(rhs, guard, n, p, W, t_max, rtol, atol):
             s5 += (a5 / sc) ** 2
             s3 += (a3 / sc) ** 2
         err = 0.0 if s5 == 0.0 else abs(h) * s5 / math.sqrt((s5 + 0.01 * s3) * n)
-        if err > 1.0:
-            h *= max(0.2, 0.9 * err ** (-1.0 / 8.0))
+        if not err <= 1.0:  # rejected (a non-finite step too)
+            h *= 0.2 if not math.isfinite(err) else max(0.2, 0.9 * err ** (-1.0 / 8.0))
+            rejected = True
             continue
         g1 = guard(t + h, W, YN, p)
         if g1 >= 0.0:
@@ -146,14 +160,9 @@ def _stance(rhs, guard, n, p, W, t_max, rtol, atol):
             for _ in range(60):
                 x_old = x
                 x = lo - glo * (hi - lo) / (ghi - glo)
+                _interpolate(W, x, n)
                 if abs(x - x_old) * h <= 1e-13:
                     break
-                for i in range(n):
-                    acc = 0.0
-                    for k in range(7):
-                        acc += W[DENSE + 6 - k, i]
-                        acc *= x if k % 2 == 0 else 1.0 - x
-                    W[TMP, i] = W[Y, i] + acc
                 g = guard(t + x * h, W, TMP, p)
                 if g == 0.0:
                     break
@@ -178,7 +187,9 @@ def _stance(rhs, guard, n, p, W, t_max, rtol, atol):
         g0 = g1
         if last:
             return t, steps
-        h *= 10.0 if err == 0.0 else min(10.0, max(0.2, 0.9 * err ** (-1.0 / 8.0)))
+        grow = 10.0 if err == 0.0 else min(10.0, max(0.2, 0.9 * err ** (-1.0 / 8.0)))
+        h *= min(1.0, grow) if rejected else grow  # no growth right after a rejection
+        rejected = False
     return t, steps
 
 

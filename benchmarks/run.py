@@ -89,7 +89,6 @@ from springleg.engine.reference import simulate_reference
 from springleg.errors import SpringlegError as SpringlegErrorType
 
 sys.path.insert(0, str(Path(__file__).parent))
-from numba_user import make_numba_clock_run, make_numba_conservative_run  # noqa: E402
 from scipy_user import (  # noqa: E402
     conservative_fixed_points,
     make_conservative_stride,
@@ -202,6 +201,9 @@ class Case:
 
 
 def cases() -> tuple[Case, ...]:
+    # numba and scipy's DOP853 table load only for section 1
+    from numba_user import make_numba_clock_run, make_numba_conservative_run
+
     human = sl.load_config(str(ROOT / "examples" / "human.toml"))
     return (
         Case(
@@ -370,7 +372,8 @@ def stride_case(case: Case, spec: Spec) -> dict:
         first, _ = run(h0, v0, 1)
         t, (out, steps) = timed(lambda run=run: run(h0, v0, spec.long_strides), spec.min_time)
         done = max(1, out.shape[0])
-        compiled[r] = (t / done, apex_error(first[0], exact), steps / done, out.shape[0])
+        err = apex_error(first[0], exact) if first.shape[0] else math.inf  # it fell at once
+        compiled[r] = (t / done, err, steps / done, out.shape[0])
     pick_compiled = loosest_meeting({r: c[1] for r, c in compiled.items()}, TARGET_ERROR)
 
     t_user = min(t_user, time_user())
@@ -402,7 +405,7 @@ def stride_case(case: Case, spec: Spec) -> dict:
                 1 / tc,
                 t_user / tc,
                 ec,
-                f"(benchmarks/numba_user.py: {nc} strides, {sc:.1f} steps a stance)",
+                f"(benchmarks/numba_user.py: {nc} strides, {sc:.1f} attempted steps a stance)",
             )
         )
 
@@ -469,6 +472,12 @@ def stride_case(case: Case, spec: Spec) -> dict:
         "   * the loosest tolerance of the sweep whose error, and every tighter one's, meets "
         "the target's bound"
     )
+    for r, (_, _, _, nc) in compiled.items():
+        if nc < spec.long_strides:
+            print(
+                f"   note: the compiled user script's run at {settings_label(r)} fell after "
+                f"{nc} strides"
+            )
     for r in (*SWEEP, None):
         if runs[r].long_outcome != Outcome.STRIDE_LIMIT.label:
             print(
@@ -516,7 +525,8 @@ def stride_case(case: Case, spec: Spec) -> dict:
 def stride_benchmark(spec: Spec):
     print(
         "\n1. one stride: springleg against a scipy solve_ivp RK45 rtol = atol = 1e-9 user "
-        "script (benchmarks/scipy_user.py)"
+        "script (benchmarks/scipy_user.py), beside the same strides compiled with numba by "
+        "hand (benchmarks/numba_user.py)"
     )
     print(
         f"   error: max |apex height (m), apex speed (m/s)| against springleg's scipy "

@@ -95,10 +95,9 @@ def test_compiled_user_strides_agree_with_the_reference_path():
         (user.make_numba_conservative_run, run.HUMAN, cfg.model, cfg.initial),
         (
             user.make_numba_clock_run,
-            {
-                "M": run.M, "g": run.G, "b": run.B, "w": run.W, "k0": run.K0,
-                "c2": run.C2, "rl": run.RL, "phi0": run.PHI0,
-            },  # fmt: skip
+            dict(
+                M=run.M, g=run.G, b=run.B, w=run.W, k0=run.K0, c2=run.C2, rl=run.RL, phi0=run.PHI0
+            ),
             run.model(),
             sl.InitialState(height=run.H0, speed=run.V0),
         ),
@@ -115,3 +114,13 @@ def test_compiled_user_strides_agree_with_the_reference_path():
         assert errors[1e-11] < 1e-2 * errors[1e-6], errors
         out, steps = make(**params)(0.01, initial.speed, 5)  # below the touchdown height
         assert out.shape == (0, 2) and steps == 0
+
+
+def test_every_ceiling_workload_is_python_that_compiles():
+    """Section 7's copies run ``SPIN[kind]`` filled in by ``machine_ceiling``: each kind's
+    text formats and compiles (a typo in one would surface only in a full benchmark run)."""
+    run = _load("run")
+    for kind, text in run.SPIN.items():
+        code = text.format(n=10, config="c.toml", bench="b", dims=(2, 2, 2), chunk=(1, 1, 2))
+        compile(code, f"<SPIN[{kind!r}]>", "exec")
+        assert 'print("ready", flush=True)' in code and "sys.stdin.readline()" in code

@@ -325,3 +325,34 @@ def test_models_of_one_law_share_a_compiled_call_and_keep_their_own_step():
     for i in range(3):
         assert not np.array_equal(other[i], mapped[i])
         assert np.abs(other[i] - mapped[i]).max() < 1e-3
+
+
+@pytest.mark.parametrize("name", ["human", "edubot-tripod"])
+def test_default_largest_step_is_the_natural_period_over_the_methods_share(name):
+    """The kernel's default largest step is ``model.natural_period / STEPS_PER_PERIOD`` of
+    the method: the same run, to the bit, as that step given by hand, for the single-run
+    loop and the batched maps, at a loose tolerance (where the cap binds, DP5) and a tight
+    one (DOP853); a row of parameters without its natural period is refused."""
+    import dataclasses
+
+    from springleg.engine.batch import apex_map_batch
+    from springleg.engine.settings import METHODS, STEPS_PER_PERIOD
+
+    cfg = sl.load_config(ROOT / "examples" / f"{name}.toml")
+    m = cfg.model
+    x = np.array([[cfg.initial.height, cfg.initial.speed]])
+    for rtol in (1e-5, 1e-10):
+        st = dataclasses.replace(cfg.settings, rtol=rtol, atol=rtol)
+        share = STEPS_PER_PERIOD[METHODS[st.resolved_method]]
+        hand = dataclasses.replace(st, max_step=m.natural_period / share)
+        a = sl.simulate(m, cfg.initial, 3, settings=st).strides
+        b = sl.simulate(m, cfg.initial, 3, settings=hand).strides
+        for k in ("apex_height", "apex_speed", "steps"):
+            assert np.array_equal(np.asarray(a[k]), np.asarray(b[k])), (rtol, k)
+        assert np.array_equal(
+            apex_map_batch(m, x, settings=st)[0], apex_map_batch(m, x, settings=hand)[0]
+        )
+    rows = m.pack()[None, :].copy()
+    rows[0, L.P_NATURAL_PERIOD] = 0.0
+    with pytest.raises(SpringlegError, match="natural period"):
+        apex_map_batch(m, x, params=rows)

@@ -105,7 +105,7 @@ def _run_all(calls, threaded: bool = True) -> None:
                 run(*args)
             return
         pool = _executor(n)
-        # many small calls (one per model of a grid) go in a few bundles of about equal
+        # many small calls (one per leg law or block of a grid) go in a few bundles of about equal
         # size, so that a thread hand-off is paid per bundle, not per call
         bundles = [[] for _ in range(min(len(calls), 4 * n))]
         loads = [0] * len(bundles)
@@ -227,6 +227,13 @@ def _prepare(model, states, params, settings):
                     f"params rows hold another {what} than the model: give rows of "
                     "model.pack() of models of the same family and leg law"
                 )
+        period = Ps[:, L.P_NATURAL_PERIOD]
+        if not np.all(np.isfinite(period) & (period > 0.0)):
+            # the default largest step is a share of it: 0 would step by 0 until `chatter`
+            raise SpringlegError(
+                "params rows must hold the model's natural period (slot P_NATURAL_PERIOD, "
+                "> 0 s): give rows of model.pack()"
+            )
     tags, T, S = call_constants(model, settings)
     return states, Ps, S, tags, T
 
