@@ -51,17 +51,22 @@ TINY = 1e-300  # a guard at zero that is falling counts as just below it
 
 
 @njit(inline=True)
-def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps):
-    """The step to try from t: (size, whether it stops short of a jump of the flow at the
-    kink, whether it reaches the stance time limit)."""
+def largest_step(P, S):
+    """The stance's largest step (s): the settings' ``max_step``, else the model's natural
+    period over the method's share."""
+    cap = S[S_MAX_STEP]
+    if cap > 0.0:
+        return cap
+    return P[P_NATURAL_PERIOD] / S[S_STEPS_PER_PERIOD]
+
+
+@njit(inline=True)
+def step_size(family, law, P, S, phi_td, t, h, t_kink, jumps, cap):
+    """The step to try from t, at most ``cap`` (:func:`largest_step`): (size, whether it
+    stops short of a jump of the flow at the kink, whether it reaches the stance time
+    limit)."""
     fixed = S[S_FIXED_STEP]
-    if fixed > 0.0:
-        hh = fixed
-    else:
-        cap = S[S_MAX_STEP]
-        if not cap > 0.0:  # the default: a share of the model's natural period
-            cap = P[P_NATURAL_PERIOD] / S[S_STEPS_PER_PERIOD]
-        hh = min(h, cap)
+    hh = fixed if fixed > 0.0 else min(h, cap)
     to_kink = False
     t_break = families.next_break(family, law, P, phi_td, t, t_kink)
     if t < t_break < t + hh:
@@ -167,6 +172,7 @@ def integrate_stance(method, family, law, P, T, S, phi_td, t_abs0, foot0, W, h, 
     n_err = families.n_dynamic(family, law)
     ctl = methods.controller(method)
     max_steps = int(S[S_MAX_STEPS])
+    cap = largest_step(P, S)
     t = 0.0
     stats[0] = 0
     stats[1] = 0
@@ -188,7 +194,7 @@ def integrate_stance(method, family, law, P, T, S, phi_td, t_abs0, foot0, W, h, 
         attempts += 1
         if attempts > max_steps:
             return OUT_CHATTER, -1, t, h, maxcomp, nd
-        hh, to_kink, last = step_size(family, law, P, S, phi_td, t, h, t_kink, jumps)
+        hh, to_kink, last = step_size(family, law, P, S, phi_td, t, h, t_kink, jumps, cap)
         ok, h, failed = try_step(method, family, law, P, T, S, phi_td, t, W, hh, n_err, ctl)
         if failed:
             return OUT_SOLVER_FAILURE, -1, t, h, maxcomp, nd

@@ -243,8 +243,9 @@ class MapSet:
                     "the maps of a MapSet share section, strides, settings and energy levels"
                 )
         object.__setattr__(self, "maps", maps)
-        # states are grouped by everything a compiled call takes once (tags, table, settings
-        # vector, packed size): the maps of one leg law share a call whatever their parameters
+        # states are grouped by everything a compiled call takes once (tags, table, packed
+        # size; the settings vector is the maps' shared settings'): the maps of one leg law
+        # share a call whatever their parameters
         keys: dict = {}
         group = np.empty(len(maps), dtype=np.int64)
         params = []
@@ -254,7 +255,7 @@ class MapSet:
             tags, T, S = call_constants(m.model, m.settings)
             # tags are named tuples: their classes are the choice (equal codes of two
             # families must not meet in one call)
-            key = (tuple((type(t), t) for t in tags), id(T), S.tobytes(), P.size)
+            key = (tuple((type(t), t) for t in tags), id(T), P.size)  # S: the shared settings
             group[k] = keys.setdefault(key, len(keys))
             if group[k] == len(calls):
                 calls.append((tags, T, S))
