@@ -42,7 +42,7 @@ issue's target beside it and PASS or short.
 7. The design atlas (issue 14) of the clock-driven C-leg of section 1 over touchdown angle x
    stiffness x sweep rate, 10^4 points in chunks of 1000, as a user runs it: ``springleg atlas
    run SPEC --executor processes --workers N`` in a fresh process for 1 and 2 workers
-   (interleaved, twice, the faster of each kept), its
+   (three times each, in the order 1 2 2 1 1 2, the faster of each kept), its
    time in parts (the start-up in the command: kernels loaded, pool started; the computing;
    the rest: the process's start, the imports, the store opened and finished) and its rates
    (over the whole command, while every worker computed, per processor-second).  The scaling
@@ -1071,10 +1071,11 @@ def atlas_benchmark(spec: Spec, million: bool = False):
     cmds = {}
     with tempfile.TemporaryDirectory() as tmp:
         spec_path = atlas_files(Path(tmp), dims, chunk)
-        # 1 and 2 workers interleaved, twice (quick: once), the faster computing of each kept:
-        # a shared machine's speed drifts by tens of per cent over minutes, and a drift
-        # between two single runs would read as scaling
-        for workers in (1, 2) * (1 if small else 2):
+        # 1 and 2 workers interleaved, three times each (quick: once) in the order 1 2 2 1 1 2,
+        # which a steady drift of the machine's speed favours neither way, the faster
+        # computing of each kept: a shared machine's speed drifts by tens of per cent over
+        # minutes, and a drift between two single runs would read as scaling
+        for workers in (1, 2) if small else (1, 2, 2, 1, 1, 2):
             load = os.getloadavg()[0]
             c = atlas_command(spec_path, workers)
             if workers not in cmds or c.wall < cmds[workers].wall:
@@ -1126,6 +1127,17 @@ def atlas_benchmark(spec: Spec, million: bool = False):
         f"      ({two.steady / one.steady:.2f}x while every worker computes; "
         f"{one.total / two.total:.2f}x over the whole command, whose start-up of "
         f"{two.startup + two.outside:.1f} s weighs on a short run, not on a long one)"
+    )
+    # where the 2 workers' time went: while both computed, their rate against what their
+    # tasks' processor time gives (the rest: the parent gathering and storing the results on
+    # the same cores, the machine's other load); over the whole computing, against that
+    # steady rate (the rest: the run's start and its end, where the last tasks leave a
+    # worker idle)
+    cores = two.steady / (2 * two.points / two.cpu)
+    ends = (two.points / two.wall) / two.steady
+    print(
+        f"      (2 workers: while both computed, {cores:.1%} of the rate their tasks' "
+        f"processor time gives; over the whole computing, {ends:.1%} of that steady rate)"
     )
     print("   this machine's ceiling, measured now: two copies at once in fresh processes")
     ceilings = {}

@@ -402,3 +402,39 @@ def test_a_mesh_point_a_hair_from_a_gait_is_mapped_again():
     for (_, h), fps, refs in zip(near, found, ref, strict=True):
         assert any(abs(p.apex_height - h) < 1e-9 for p in fps)
         assert [p.state for p in fps] == [p.state for p in refs]
+
+
+def test_line_search_trying_several_halvings_at_once_takes_the_same_steps(
+    monkeypatch, tripod_config
+):
+    """Where few states still search, the line search maps several halvings of each step
+    in one call: each state takes the first halving that lowers its residual, the one that
+    a halving a call takes, so every iterate, count and message is the same to the bit, in
+    fewer calls."""
+    base = tripod_config.model
+    models = [with_parameter(base, "damping", d) for d in (4.0, 8.0, 12.0, 16.0)]
+    maps = MapSet(tuple(ReturnMap(m, settings=analysis_settings()) for m in models))
+    y_td = base.touchdown_height
+    # seeds over the box, far from the gaits too: steps that overshoot need halvings
+    hs, vs = np.meshgrid(np.linspace(y_td + 5e-3, 0.3, 5), np.linspace(0.2, 1.4, 5))
+    seeds = np.column_stack([hs.ravel(), vs.ravel()])
+    which = np.arange(seeds.shape[0]) % len(models)
+    calls = []
+    batch = MapSet.batch
+
+    def counted(self, w, x):
+        calls.append(np.asarray(w).size)
+        return batch(self, w, x)
+
+    monkeypatch.setattr(MapSet, "batch", counted)
+    runs = {}
+    for label, size in (("one halving a call", 1), ("several", fpm.LINE_BATCH)):
+        monkeypatch.setattr(fpm, "LINE_BATCH", size)
+        calls.clear()
+        runs[label] = (fpm._newton_batch(maps, which, seeds, 1e-10, 10, 12), len(calls))
+    (X1, ok1, it1, msg1), n1 = runs["one halving a call"]
+    (X2, ok2, it2, msg2), n2 = runs["several"]
+    assert np.array_equal(X1, X2, equal_nan=True)
+    assert np.array_equal(ok1, ok2) and np.array_equal(it1, it2) and msg1 == msg2
+    assert ok1.any() and not ok1.all()  # gaits found, and seeds where Newton gives up
+    assert n2 < n1

@@ -51,6 +51,9 @@ GRAZING_TIME = 1e-3
 # a Newton iteration that stagnates with max|P(x) - x| within this multiple of the tolerance
 # has reached the rounding floor of the map and counts as converged
 ACCEPT_FLOOR = 100.0
+# states a line-search call maps at most when it tries several halvings of each step at once
+# (where few states still search): a call's fixed cost is that of some tens of strides
+LINE_BATCH = 48
 
 
 def multiplier_pairs(multipliers) -> list[list[float]]:
@@ -333,8 +336,10 @@ def _newton_batch(
     for i in np.flatnonzero(~active):
         msgs[i] = "the map is undefined at the guess"
     for it in range(1, max_iter + 1):
+        with np.errstate(invalid="ignore"):
+            res = np.max(np.abs(F), axis=1)  # max|F| of every state (exact: a max)
         for i in np.flatnonzero(active):
-            if tests[i].update(np.max(np.abs(F[i]))) == CONVERGED:
+            if tests[i].update(float(res[i])) == CONVERGED:
                 ok[i], its[i], msgs[i], active[i] = True, it - 1, "converged", False
         idx = np.flatnonzero(active)
         if idx.size == 0:
@@ -356,18 +361,33 @@ def _newton_batch(
         Pt = np.empty((idx.size, n))
         Ct = np.empty(idx.size, dtype=np.int64)
         searching = np.ones(idx.size, dtype=bool)
-        for _ in range(max_halvings):
+        tried = 0
+        while tried < max_halvings:
             s = np.flatnonzero(searching)
             if s.size == 0:
                 break
-            xt = X[idx[s]] + lam[s, None] * dx[s]
-            pt, ct = maps.batch(which[idx[s]], xt)
-            ft = pt - xt
-            Xt[s], Ft[s], Pt[s], Ct[s] = xt, ft, pt, ct
+            # the full step first; then, where few states still search, several of the next
+            # halvings of each at once: the first that lowers the residual is taken, as one
+            # halving a call would take it (a state's image does not depend on the states
+            # batched with it), in fewer calls
+            k = 1 if tried == 0 else max(1, min(max_halvings - tried, LINE_BATCH // s.size))
+            lams = lam[s, None] * 0.5 ** np.arange(k)  # exact: powers of 2
+            xt = X[idx[s]][:, None, :] + lams[:, :, None] * dx[s][:, None, :]
+            pt, ct = maps.batch(np.repeat(which[idx[s]], k), xt.reshape(-1, n))
+            ft = pt - xt.reshape(-1, n)
             with np.errstate(invalid="ignore"):
-                better = np.all(np.isfinite(ft), axis=1) & (np.max(np.abs(ft), axis=1) < norm[s])
-            searching[s[better]] = False
-            lam[s[~better]] *= 0.5
+                ok_t = np.all(np.isfinite(ft), axis=1)
+                better = (ok_t & (np.max(np.abs(ft), axis=1) < np.repeat(norm[s], k))).reshape(
+                    s.size, k
+                )
+            found = better.any(axis=1)
+            pick = np.where(found, better.argmax(axis=1), k - 1)
+            at = np.arange(s.size) * k + pick
+            Xt[s], Ft[s] = xt.reshape(-1, n)[at], ft[at]
+            Pt[s], Ct[s] = pt[at], ct[at]
+            searching[s[found]] = False
+            lam[s[~found]] *= 0.5**k
+            tried += k
         for r in np.flatnonzero(searching):
             i = idx[r]
             its[i], active[i] = it, False

@@ -429,11 +429,12 @@ class AtlasStore:
         return {int(c) for c in np.flatnonzero(flags == 1)}
 
     def write(self, cid: int, arrays: dict) -> None:
-        """Store chunk ``cid``'s arrays in their region, then flag it done."""
+        """Store chunk ``cid``'s arrays in their region, then flag it done (the flag only
+        once every array is written: a run killed in between computes the chunk again)."""
         region = self.spec.chunk_slices(cid)
-        for name, arr in arrays.items():
-            self._group[name][region] = arr
-        self._group["chunk_done"][cid : cid + 1] = np.ones(1, dtype=np.int8)
+        g = self._group
+        _write_all([(g[name], region, arr) for name, arr in arrays.items()])
+        g["chunk_done"][cid : cid + 1] = np.ones(1, dtype=np.int8)
 
     def finish(self) -> dict:
         """Shares over the whole store as attrs, ``complete`` 1, metadata consolidated;
@@ -483,6 +484,33 @@ class AtlasStore:
             warnings.simplefilter("ignore")
             zarr.consolidate_metadata(str(self.path), zarr_format=ZARR_FORMAT)
         return extra
+
+
+def _write_all(writes) -> None:
+    """``array[region] = values`` for each ``(array, region, values)``, all at once: one
+    call into zarr's event loop for the chunk's arrays instead of one each, which halves the
+    processor time a chunk's store costs the process that gathers the results (it shares
+    the cores with the workers)."""
+    try:
+        from zarr.core.sync import sync
+    except ImportError:  # a zarr without it: one array after another
+        sync = None
+    if sync is None:
+        for array, region, values in writes:
+            array[region] = values
+        return
+    import asyncio
+
+    async def every():
+        await asyncio.gather(
+            *(_async(array).setitem(region, values) for array, region, values in writes)
+        )
+
+    sync(every())
+
+
+def _async(array):
+    return array.async_array if hasattr(array, "async_array") else array._async_array
 
 
 def _identity(spec: AtlasSpec) -> dict:
