@@ -1071,10 +1071,10 @@ def atlas_benchmark(spec: Spec, million: bool = False):
     cmds = {}
     with tempfile.TemporaryDirectory() as tmp:
         spec_path = atlas_files(Path(tmp), dims, chunk)
-        # 1 and 2 workers interleaved, three times each (quick: once) in the order 1 2 2 1 1 2,
-        # which a steady drift of the machine's speed favours neither way, the faster
-        # computing of each kept: a shared machine's speed drifts by tens of per cent over
-        # minutes, and a drift between two single runs would read as scaling
+        # 1 and 2 workers interleaved, three times each (quick: once), the faster computing of
+        # each kept: a shared machine's speed drifts by tens of per cent over minutes, a drift
+        # between two single runs would read as scaling, and three runs each make it likelier
+        # that both counts catch a quiet spell
         for workers in (1, 2) if small else (1, 2, 2, 1, 1, 2):
             load = os.getloadavg()[0]
             c = atlas_command(spec_path, workers)
@@ -1130,9 +1130,11 @@ def atlas_benchmark(spec: Spec, million: bool = False):
     )
     # where the 2 workers' time went: while both computed, their rate against what their
     # tasks' processor time gives (the rest: the parent gathering and storing the results on
-    # the same cores, the machine's other load); over the whole computing, against that
-    # steady rate (the rest: the run's start and its end, where the last tasks leave a
-    # worker idle)
+    # the same cores, the machine's other load; the processor time per point is that of all
+    # tasks, the end's parts too, which cost a little more per point than the whole chunks
+    # of the steady window: the share reads a little high); over the whole computing,
+    # against that steady rate (the rest: the run's start and its end, where the last tasks
+    # leave a worker idle)
     cores = two.steady / (2 * two.points / two.cpu)
     ends = (two.points / two.wall) / two.steady
     print(

@@ -711,3 +711,22 @@ def test_the_steady_rate_counts_the_window_where_all_workers_compute():
     assert atlas_mod._steady(records, 2) == pytest.approx((75 + 50 + 80) / 4.0)
     assert np.isnan(atlas_mod._steady(records, 3))  # a third worker never computed
     assert atlas_mod._steady(records[:2], 1) == pytest.approx(200 / 6.0)
+
+
+def test_a_chunk_whose_write_fails_is_not_flagged_done(tmp_path):
+    """A chunk's arrays are written together: one that cannot be written raises once the
+    others have ended, and the chunk is not flagged done (a resume computes it again); the
+    arrays written read back as given."""
+    spec = read_spec(_write(tmp_path))
+    store = open_store(tmp_path / "a.zarr", spec)
+    arrays = atlas_mod.compute_chunk(spec, 1)
+    bad = dict(arrays, mean_speed=arrays["mean_speed"][..., :-1])  # one point short
+    with pytest.raises(ValueError):
+        store.write(1, bad)
+    assert store.done() == set()
+    store.write(1, arrays)
+    assert store.done() == {1}
+    ds = _load(tmp_path / "a.zarr")
+    region = spec.chunk_slices(1)
+    for name in ("apex_state", "spectral_radius", "outcome"):
+        np.testing.assert_array_equal(ds[name].values[region], arrays[name])

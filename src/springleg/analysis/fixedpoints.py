@@ -305,8 +305,10 @@ def _newton_batch(
     images: bool = False,
 ):
     """:func:`_newton` from each row of ``X0`` on the map ``which[i]``, all at once: every
-    finite-difference Jacobian of an iteration in one batched call, and each halving of the
-    line search in one call over the states still searching.  Each state keeps its own stop
+    finite-difference Jacobian of an iteration in one batched call, and the line search's
+    halvings batched over the states still searching (one halving of each a call while many
+    search; several of each in one call of at most ``LINE_BATCH`` states once few do, each
+    state taking the first that lowers its residual).  Each state keeps its own stop
     rule (a :class:`ResidualTest` on max|F| in SI units), so it stops where, and with the
     message that, :func:`_newton` would (with the default ``max_halvings``, the halvings of
     the step that the line search tries before it gives up).
@@ -371,7 +373,7 @@ def _newton_batch(
             # halving a call would take it (a state's image does not depend on the states
             # batched with it), in fewer calls
             k = 1 if tried == 0 else max(1, min(max_halvings - tried, LINE_BATCH // s.size))
-            lams = lam[s, None] * 0.5 ** np.arange(k)  # exact: powers of 2
+            lams = np.ldexp(lam[s, None], -np.arange(k))  # exact: powers of 2
             xt = X[idx[s]][:, None, :] + lams[:, :, None] * dx[s][:, None, :]
             pt, ct = maps.batch(np.repeat(which[idx[s]], k), xt.reshape(-1, n))
             ft = pt - xt.reshape(-1, n)
@@ -420,8 +422,8 @@ def find_fixed_point_batch(
     ``maps``, for every map at once: the Newton iterations, the settling strides and the
     Jacobians of all maps batched together.  Returns, per map, what
     ``find_fixed_point(map.model, apex of seeds[i], ...)`` returns (with the default
-    ``max_halvings``: the halvings of a Newton step its line search tries, each one batched
-    call; a search over many seeds far from any gait may stop them sooner)."""
+    ``max_halvings``: the halvings of a Newton step its line search tries, batched over
+    the maps; a search over many seeds far from any gait may stop them sooner)."""
     if not isinstance(maps, MapSet):
         raise SpringlegError(f"maps must be a MapSet, got {type(maps).__name__}")
     v.choice("jacobian", jacobian, JACOBIANS)

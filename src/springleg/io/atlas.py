@@ -488,28 +488,34 @@ class AtlasStore:
 
 def _write_all(writes) -> None:
     """``array[region] = values`` for each ``(array, region, values)``, all at once: one
-    call into zarr's event loop for the chunk's arrays instead of one each, which halves the
-    processor time a chunk's store costs the process that gathers the results (it shares
-    the cores with the workers)."""
+    call into zarr's event loop for the chunk's arrays instead of one each, which cuts the
+    processor time a chunk's store costs (about 20 ms instead of 35) in the process that
+    gathers the results (it shares the cores with the workers).  Every write has ended when
+    it returns, or raises the first write's error once the others have ended."""
     try:
         from zarr.core.sync import sync
-    except ImportError:  # a zarr without it: one array after another
-        sync = None
-    if sync is None:
+
+        jobs = [(_async(array), region, values) for array, region, values in writes]
+    except (ImportError, AttributeError):  # a zarr without them: one array after another
         for array, region, values in writes:
             array[region] = values
         return
     import asyncio
 
     async def every():
-        await asyncio.gather(
-            *(_async(array).setitem(region, values) for array, region, values in writes)
+        return await asyncio.gather(
+            *(array.setitem(region, values) for array, region, values in jobs),
+            return_exceptions=True,
         )
 
-    sync(every())
+    for outcome in sync(every()):
+        if isinstance(outcome, BaseException):
+            raise outcome
 
 
 def _async(array):
+    """The zarr array's asynchronous array (``async_array``, public in the newer zarr 3
+    releases; ``_async_array`` before)."""
     return array.async_array if hasattr(array, "async_array") else array._async_array
 
 
