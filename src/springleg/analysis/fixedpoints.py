@@ -338,8 +338,7 @@ def _newton_batch(
     for i in np.flatnonzero(~active):
         msgs[i] = "the map is undefined at the guess"
     for it in range(1, max_iter + 1):
-        with np.errstate(invalid="ignore"):
-            res = np.max(np.abs(F), axis=1)  # max|F| of every state (exact: a max)
+        res = np.max(np.abs(F), axis=1)  # max|F| of every state (exact: a max)
         for i in np.flatnonzero(active):
             if tests[i].update(float(res[i])) == CONVERGED:
                 ok[i], its[i], msgs[i], active[i] = True, it - 1, "converged", False
@@ -357,7 +356,6 @@ def _newton_batch(
             its[i], msgs[i], active[i] = it, "singular Jacobian (a fold?)", False
         idx, dx = idx[solved], dx[solved]
         norm = np.max(np.abs(F[idx]), axis=1)
-        lam = np.ones(idx.size)
         Xt = np.empty((idx.size, n))
         Ft = np.empty((idx.size, n))
         Pt = np.empty((idx.size, n))
@@ -371,24 +369,22 @@ def _newton_batch(
             # the full step first; then, where few states still search, several of the next
             # halvings of each at once: the first that lowers the residual is taken, as one
             # halving a call would take it (a state's image does not depend on the states
-            # batched with it), in fewer calls
+            # batched with it), in fewer calls.  Every state still searching has tried the
+            # same halvings: its next step lengths are 2^-tried, 2^-(tried + 1), ... (exact)
             k = 1 if tried == 0 else max(1, min(max_halvings - tried, LINE_BATCH // s.size))
-            lams = np.ldexp(lam[s, None], -np.arange(k))  # exact: powers of 2
-            xt = X[idx[s]][:, None, :] + lams[:, :, None] * dx[s][:, None, :]
+            lams = np.ldexp(1.0, -(tried + np.arange(k)))
+            xt = X[idx[s]][:, None, :] + lams[None, :, None] * dx[s][:, None, :]
             pt, ct = maps.batch(np.repeat(which[idx[s]], k), xt.reshape(-1, n))
             ft = pt - xt.reshape(-1, n)
             with np.errstate(invalid="ignore"):
-                ok_t = np.all(np.isfinite(ft), axis=1)
-                better = (ok_t & (np.max(np.abs(ft), axis=1) < np.repeat(norm[s], k))).reshape(
-                    s.size, k
-                )
+                lower = np.max(np.abs(ft), axis=1) < np.repeat(norm[s], k)
+                better = (np.all(np.isfinite(ft), axis=1) & lower).reshape(s.size, k)
             found = better.any(axis=1)
             pick = np.where(found, better.argmax(axis=1), k - 1)
             at = np.arange(s.size) * k + pick
             Xt[s], Ft[s] = xt.reshape(-1, n)[at], ft[at]
             Pt[s], Ct[s] = pt[at], ct[at]
             searching[s[found]] = False
-            lam[s[~found]] *= 0.5**k
             tried += k
         for r in np.flatnonzero(searching):
             i = idx[r]

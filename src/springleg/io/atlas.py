@@ -492,19 +492,13 @@ def _write_all(writes) -> None:
     processor time a chunk's store costs (about 20 ms instead of 35) in the process that
     gathers the results (it shares the cores with the workers).  Every write has ended when
     it returns, or raises the first write's error once the others have ended."""
-    try:
-        from zarr.core.sync import sync
-
-        jobs = [(_async(array), region, values) for array, region, values in writes]
-    except (ImportError, AttributeError):  # a zarr without them: one array after another
-        for array, region, values in writes:
-            array[region] = values
-        return
     import asyncio
+
+    from zarr.core.sync import sync
 
     async def every():
         return await asyncio.gather(
-            *(array.setitem(region, values) for array, region, values in jobs),
+            *(_async(array).setitem(region, values) for array, region, values in writes),
             return_exceptions=True,
         )
 
@@ -515,7 +509,7 @@ def _write_all(writes) -> None:
 
 def _async(array):
     """The zarr array's asynchronous array (``async_array``, public in the newer zarr 3
-    releases; ``_async_array`` before)."""
+    releases; ``_async_array`` from 3.0)."""
     return array.async_array if hasattr(array, "async_array") else array._async_array
 
 
